@@ -1,0 +1,100 @@
+//! Normalised Blinn-Phong: f_r = ρ_d/π + ρ_s · c(α) · (n·h)^α, h = (ω_i + ω_o)/|ω_i + ω_o|.
+//!
+//! | name | type | default | meaning |
+//! |---|---|---|---|
+//! | `diffuse` | colour | (0.5, 0.5, 0.5) | ρ_d |
+//! | `specular` | colour | (0.4, 0.4, 0.4) | ρ_s |
+//! | `exponent` | 1..=10,000 | 15 | α (the paper edits α: 15 and 70 in its Fig. 9) |
+//!
+//! # Normalisation
+//!
+//! c(α) = (α + 2)(α + 4) / (8π (2^(−α/2) + α)), the exact factor (F. Giesen, "Derivation
+//! of Phong and Blinn-Phong BRDF normalization factors", 2009) that makes the lobe's
+//! directional albedo ∫ c (n·h)^α cos θ_i dω_i exactly 1 at normal incidence, where it is
+//! largest; so ρ_d + ρ_s ≤ 1 conserves energy. The common (α + 8)/(8π) approximates it
+//! and overshoots by about 8/α at normal incidence.
+//!
+//! The lobe is reciprocal (h is symmetric in ω_i and ω_o).
+
+use glam::Vec3;
+
+use super::{BrdfModel, ParamVisitor, PreparedBrdf, ScalarParam};
+
+/// Normalised Blinn-Phong BRDF.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BlinnPhong {
+    /// Diffuse albedo ρ_d.
+    pub diffuse: [f32; 3],
+    /// Specular albedo ρ_s.
+    pub specular: [f32; 3],
+    /// Exponent α.
+    pub exponent: f32,
+}
+
+impl Default for BlinnPhong {
+    fn default() -> Self {
+        Self {
+            diffuse: [0.5; 3],
+            specular: [0.4; 3],
+            exponent: 15.0,
+        }
+    }
+}
+
+/// c(α), the exact normal-incidence normalisation.
+pub fn normalisation(alpha: f32) -> f32 {
+    let a = alpha as f64;
+    ((a + 2.0) * (a + 4.0) / (8.0 * std::f64::consts::PI * ((-a / 2.0).exp2() + a))) as f32
+}
+
+/// Blinn-Phong at one vertex.
+#[derive(Clone, Copy, Debug)]
+pub struct PreparedBlinnPhong {
+    diffuse: Vec3,
+    specular: Vec3,
+    alpha: f32,
+    n: Vec3,
+    wo: Vec3,
+    /// Below this n·h the lobe is under 10⁻⁸ of its peak and is skipped.
+    cutoff: f32,
+}
+
+impl PreparedBrdf for PreparedBlinnPhong {
+    #[inline(always)]
+    fn eval(&self, wi: Vec3) -> Vec3 {
+        let h = (wi + self.wo).normalize_or_zero();
+        let nh = self.n.dot(h);
+        if nh <= self.cutoff {
+            return self.diffuse;
+        }
+        self.diffuse + self.specular * nh.powf(self.alpha)
+    }
+}
+
+impl BrdfModel for BlinnPhong {
+    type Prepared = PreparedBlinnPhong;
+
+    fn prepare(&self, n: Vec3, wo: Vec3) -> PreparedBlinnPhong {
+        PreparedBlinnPhong {
+            diffuse: Vec3::from(self.diffuse) * std::f32::consts::FRAC_1_PI,
+            specular: Vec3::from(self.specular) * normalisation(self.exponent),
+            alpha: self.exponent,
+            n,
+            wo,
+            cutoff: (1e-8f32).powf(1.0 / self.exponent).max(0.0),
+        }
+    }
+
+    fn visit(&mut self, v: &mut dyn ParamVisitor) {
+        v.color("diffuse", &mut self.diffuse);
+        v.color("specular", &mut self.specular);
+        v.scalar(ScalarParam {
+            name: "exponent",
+            value: &mut self.exponent,
+            min: 1.0,
+            max: 10_000.0,
+            logarithmic: true,
+        });
+    }
+}

@@ -1,0 +1,38 @@
+//! # viscut-core
+//!
+//! The machinery of *visibility cuts* for rendering dynamic scenes under all-frequency
+//! environment lighting, as `METHOD.md` restates the paper (Wakayama University,
+//! "Fast Rendering of Dynamic Scenes using Visibility Cuts"):
+//!
+//! | module | what | METHOD.md |
+//! |---|---|---|
+//! | [`sphere`] | N directions by point repulsion, uniformity figures | "Shading" |
+//! | [`tree`] | the complete binary direction tree, level-order indices | "The direction tree" |
+//! | [`cut`] | cuts, height and index coding, value quantisation, byte accounting | "Cuts", "The compact cut" |
+//! | [`select`] | choosing a cut for a function under error and solid-angle thresholds | "Cuts" |
+//! | [`merge`] | the counter merge with zero skip, and the overlap-search baseline | "The cut merge" |
+//! | [`light`] | projecting an environment map onto the directions, the light tree | "Rendering" 1 |
+//! | [`brdf`] | BRDF models with a parameter visitor | "Shading" |
+//! | [`shade`] | vertex colour from a merged cut, equation (3) | "Rendering" 3 |
+//! | [`field`] | VCF sample points, lookup and trilinear weights | "Cuts", "Rendering" 2 |
+//! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
+//! | [`format`] | the cut data file | "The compact cut" |
+//!
+//! The crate depends on no GPU, window or ray-tracing library.
+
+#![warn(missing_docs)]
+
+pub mod brdf;
+pub mod cut;
+pub mod error;
+pub mod field;
+pub mod format;
+pub mod light;
+pub mod merge;
+pub mod occluder;
+pub mod select;
+pub mod shade;
+pub mod sphere;
+pub mod tree;
+
+pub use error::{CoreError, FormatError};
