@@ -17,6 +17,7 @@
 //! | [`field`] | VCF sample points, lookup and trilinear weights | "Cuts", "Rendering" 2 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
 //! | [`format`] | the cut data file | "The compact cut" |
+//! | [`synth`] | SVC- and VCF-like synthetic cuts for benchmarks | — |
 //!
 //! The crate depends on no GPU, window or ray-tracing library.
 
@@ -24,6 +25,7 @@
 
 pub mod brdf;
 pub mod cut;
+pub mod data_dir;
 pub mod error;
 pub mod field;
 pub mod format;
@@ -33,6 +35,7 @@ pub mod occluder;
 pub mod select;
 pub mod shade;
 pub mod sphere;
+pub mod synth;
 pub mod tree;
 
 pub use error::{CoreError, FormatError};

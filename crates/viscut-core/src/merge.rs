@@ -141,6 +141,24 @@ impl MergeOp {
         self.group_ends.len()
     }
 
+    /// Number of inputs in each group.
+    pub fn group_sizes(&self) -> Vec<usize> {
+        let mut prev = 0;
+        self.group_ends
+            .iter()
+            .map(|&e| {
+                let s = e as usize - prev;
+                prev = e as usize;
+                s
+            })
+            .collect()
+    }
+
+    /// Weight of each input.
+    pub fn weights(&self) -> &[f32] {
+        &self.weights
+    }
+
     fn check(&self, inputs: usize) {
         assert_eq!(inputs, self.weights.len(), "one weight per input");
         assert!(inputs > 0, "a merge needs an input");
@@ -391,18 +409,22 @@ fn counter_impl<const K: usize>(big_h: u32, inputs: &[HeightCutRef<'_>], op: &Me
                 let hp = cut.height(p);
                 let v = cut.value(p);
                 let ne = c + (1u32 << hp);
-                if ne > m2 || (skip_zero && v == 0.0) {
-                    // f's next node is coarser than another cut's, or a zero to skip:
-                    // hand back to the general step.
+                if ne > m2 {
+                    // f's next node is coarser than another cut's: hand back to the
+                    // general step.
                     pos[f] = p;
                     end[f] = ne;
                     comb.set(f, v);
                     comb.refresh();
                     break;
                 }
-                let val = (a + w * v) * b;
-                if !(op.drop_zeros && val == 0.0) {
-                    out.push(node_index(big_h, hp, c), val);
+                // A zero SVC node inside the run is skipped on the spot: no other cut
+                // has to move before c reaches m2.
+                if !(skip_zero && v == 0.0) {
+                    let val = (a + w * v) * b;
+                    if !(op.drop_zeros && val == 0.0) {
+                        out.push(node_index(big_h, hp, c), val);
+                    }
                 }
                 c = ne;
                 if c == n {
