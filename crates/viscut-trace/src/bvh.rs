@@ -34,6 +34,15 @@ impl BvhOccluder {
         Self { bvh, tris: ordered }
     }
 
+    /// Directions go through `+ 0.0`, which turns −0.0 into +0.0: obvhs takes a ray's
+    /// octant from the sign bits of its direction but its inverse from the value, so a
+    /// component of −0.0 sent rays such as −Z straight through the sphere (see the test
+    /// `negative_zero_directions_hit`).
+    #[inline(always)]
+    fn sanitise(d: Vec3) -> Vec3A {
+        Vec3A::from(d) + Vec3A::ZERO
+    }
+
     #[inline]
     fn hit(&self, r: ORay) -> bool {
         !self.bvh.ray_traverse_miss(r, |ray, id| self.tris[id].intersect(ray))
@@ -48,13 +57,13 @@ impl Occluder for BvhOccluder {
     fn occluded_from(&self, origin: Vec3, dirs: &[Vec3], tnear: f32, out: &mut [bool]) {
         let o = Vec3A::from(origin);
         for (d, hit) in dirs.iter().zip(out.iter_mut()) {
-            *hit = self.hit(ORay::new(o, Vec3A::from(*d), tnear, f32::INFINITY));
+            *hit = self.hit(ORay::new(o, Self::sanitise(*d), tnear, f32::INFINITY));
         }
     }
 
     fn occluded(&self, rays: &[Ray], out: &mut [bool]) {
         for (r, hit) in rays.iter().zip(out.iter_mut()) {
-            *hit = self.hit(ORay::new(Vec3A::from(r.origin), Vec3A::from(r.dir), r.tnear, r.tfar));
+            *hit = self.hit(ORay::new(Vec3A::from(r.origin), Self::sanitise(r.dir), r.tnear, r.tfar));
         }
     }
 }

@@ -69,6 +69,16 @@ fn back_ends_agree_on_the_bunny() {
 }
 
 #[test]
+fn negative_zero_directions_hit() {
+    let s = primitives::icosphere(1.0, 3);
+    for occ in backends(&s.positions, &s.triangles) {
+        let mut out = [false; 2];
+        occ.occluded_from(Vec3::new(0.013, 0.021, 3.0), &[-Vec3::Z, Vec3::new(-0.0, 0.0, -1.0)], 0.0, &mut out);
+        assert_eq!(out, [true, true], "{}", occ.name());
+    }
+}
+
+#[test]
 fn refuses_bad_geometry() {
     assert!(build(Backend::Bvh, &[Vec3::ZERO], &[]).is_err());
     assert!(build(Backend::Bvh, &[Vec3::ZERO], &[[0, 1, 2]]).is_err());
