@@ -431,3 +431,13 @@ mod tests {
         assert!(DirectionTree::build(&[Vec3::ZERO; 4], LeafOrdering::MedianSplit).is_err());
     }
 }
+
+/// Generates the directions and builds the tree over them: what precomputation and
+/// rendering share. Deterministic, about a second at N = 65,536.
+pub fn build_direction_tree(
+    params: &crate::sphere::RepulsionParams,
+    ordering: LeafOrdering,
+) -> Result<DirectionTree, CoreError> {
+    let dirs = crate::sphere::generate_directions(params)?;
+    DirectionTree::build(&dirs, ordering)
+}

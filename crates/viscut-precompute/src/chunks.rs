@@ -1,0 +1,130 @@
+//! Chunk files of an interrupted or running precomputation.
+//!
+//! Each finished chunk is written to `<output>.partial/<kind>-<index>.chunk` through a
+//! temporary file and a rename, so a chunk file is either whole or absent:
+//!
+//! ```text
+//!     magic "VCCHUNK1" | source hash [32] | kind u8 | 7 reserved | first item u64 |
+//!     item count u64 | position bytes u64 | value bytes u64 |
+//!     positions | values | (count + 1) u64 offsets | CRC-32 of everything before
+//! ```
+//!
+//! A chunk that does not read back exactly (wrong hash, size or checksum) is computed
+//! again.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use viscut_core::cut::{CutCoding, CutStreams, ValueCoding};
+
+use crate::PrecomputeError;
+
+const MAGIC: &[u8; 8] = b"VCCHUNK1";
+
+/// What a chunk holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChunkKind {
+    /// SVCs of a run of vertices.
+    Svc,
+    /// VCF cuts of a run of field points.
+    Vcf,
+}
+
+impl ChunkKind {
+    fn code(self) -> u8 {
+        match self {
+            ChunkKind::Svc => 0,
+            ChunkKind::Vcf => 1,
+        }
+    }
+    fn name(self) -> &'static str {
+        match self {
+            ChunkKind::Svc => "svc",
+            ChunkKind::Vcf => "vcf",
+        }
+    }
+}
+
+/// The path of chunk `index` of `kind` in `dir`.
+pub fn chunk_path(dir: &Path, kind: ChunkKind, index: usize) -> PathBuf {
+    dir.join(format!("{}-{index:05}.chunk", kind.name()))
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> PrecomputeError + '_ {
+    move |e| PrecomputeError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    }
+}
+
+/// Writes a chunk atomically.
+pub fn write_chunk(path: &Path, hash: &[u8; 32], kind: ChunkKind, first: u64, s: &CutStreams) -> Result<(), PrecomputeError> {
+    let mut b = Vec::with_capacity(96 + s.positions.len() + s.values.len() + 8 * s.offsets.len());
+    b.extend_from_slice(MAGIC);
+    b.extend_from_slice(hash);
+    b.push(kind.code());
+    b.extend_from_slice(&[0; 7]);
+    b.extend_from_slice(&first.to_le_bytes());
+    b.extend_from_slice(&(s.len() as u64).to_le_bytes());
+    b.extend_from_slice(&(s.positions.len() as u64).to_le_bytes());
+    b.extend_from_slice(&(s.values.len() as u64).to_le_bytes());
+    b.extend_from_slice(&s.positions);
+    b.extend_from_slice(&s.values);
+    for o in &s.offsets {
+        b.extend_from_slice(&o.to_le_bytes());
+    }
+    let crc = crc32fast::hash(&b);
+    b.extend_from_slice(&crc.to_le_bytes());
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io(path))?;
+    tmp.write_all(&b).map_err(io(path))?;
+    tmp.as_file().sync_data().map_err(io(path))?;
+    tmp.persist(path).map_err(|e| io(path)(e.error))?;
+    Ok(())
+}
+
+/// Reads a chunk back; `None` when it is absent or not exactly what is expected.
+pub fn read_chunk(
+    path: &Path,
+    hash: &[u8; 32],
+    kind: ChunkKind,
+    first: u64,
+    count: usize,
+    big_h: u32,
+    coding: CutCoding,
+    values: ValueCoding,
+) -> Option<CutStreams> {
+    let b = std::fs::read(path).ok()?;
+    if b.len() < 84 || &b[..8] != MAGIC || &b[8..40] != hash || b[40] != kind.code() {
+        return None;
+    }
+    let (body, tail) = b.split_at(b.len() - 4);
+    if crc32fast::hash(body) != u32::from_le_bytes(tail.try_into().ok()?) {
+        return None;
+    }
+    let u = |at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap());
+    if u(48) != first || u(56) as usize != count {
+        return None;
+    }
+    let (np, nv) = (u(64) as usize, u(72) as usize);
+    let start = 80;
+    if body.len() != start + np + nv + 8 * (count + 1) {
+        return None;
+    }
+    let positions = body[start..start + np].to_vec();
+    let vals = body[start + np..start + np + nv].to_vec();
+    let offsets = body[start + np + nv..]
+        .chunks_exact(8)
+        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    let s = CutStreams {
+        big_h,
+        coding,
+        value_coding: values,
+        positions,
+        values: vals,
+        offsets,
+    };
+    s.view().validate().ok()?;
+    Some(s)
+}

@@ -1,0 +1,295 @@
+//! Running a precomputation: chunks, parallelism, progress, resumption, the data file.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use viscut_core::cut::{Cut, CutStreamWriter, CutStreams};
+use viscut_core::field::FieldGeometry;
+use viscut_core::format::{DataFile, DataParams, FieldHeader, write_data_file};
+use viscut_core::tree::{DirectionTree, build_direction_tree};
+use viscut_mesh::Mesh;
+use viscut_trace::{Backend, RayOffset};
+
+use crate::chunks::{ChunkKind, chunk_path, read_chunk, write_chunk};
+use crate::svc::SvcWorker;
+use crate::vcf::VcfWorker;
+use crate::{PrecomputeError, PrecomputeParams};
+
+/// The hash that identifies an object's data: its geometry and every parameter that
+/// decides the cuts.
+pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
+    let mut h = blake3::Hasher::new();
+    h.update(b"viscut-precompute-v1");
+    mesh.hash_into(&mut h);
+    // serde_json writes fields in declaration order and floats exactly.
+    h.update(serde_json::to_string(params).expect("parameters serialise").as_bytes());
+    *h.finalize().as_bytes()
+}
+
+/// What a run did.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct PrecomputeReport {
+    /// The back end used.
+    pub backend: String,
+    /// Vertices.
+    pub vertices: usize,
+    /// Field points.
+    pub points: usize,
+    /// SVC rays traced in this run.
+    pub svc_rays: u64,
+    /// VCF rays traced in this run.
+    pub vcf_rays: u64,
+    /// VCF rays culled in this run.
+    pub vcf_culled: u64,
+    /// Seconds spent on SVCs in this run.
+    pub svc_seconds: f64,
+    /// Seconds spent on VCF cuts in this run.
+    pub vcf_seconds: f64,
+    /// Seconds for the whole run.
+    pub total_seconds: f64,
+    /// Chunks found from an earlier run.
+    pub chunks_resumed: usize,
+    /// Chunks computed in this run.
+    pub chunks_computed: usize,
+}
+
+/// A precomputation job for one object.
+///
+/// Typical use: `Precomputer::new(&mesh, &params).run(path)`.
+pub struct Precomputer<'a> {
+    mesh: &'a Mesh,
+    params: &'a PrecomputeParams,
+    /// Ray tracing back end.
+    pub backend: Backend,
+    /// Vertices per SVC chunk.
+    pub chunk_vertices: usize,
+    /// Points per VCF chunk (default: one sphere of the field).
+    pub chunk_points: Option<usize>,
+    /// Show a progress bar on standard error.
+    pub progress: bool,
+    /// A tree already built for these parameters, to skip rebuilding it.
+    pub tree: Option<&'a DirectionTree>,
+}
+
+impl<'a> Precomputer<'a> {
+    /// A job with the default settings: the best back end, 2,048 vertices or one field
+    /// sphere per chunk, no progress bar.
+    pub fn new(mesh: &'a Mesh, params: &'a PrecomputeParams) -> Self {
+        Self {
+            mesh,
+            params,
+            backend: Backend::best(),
+            chunk_vertices: 2048,
+            chunk_points: None,
+            progress: false,
+            tree: None,
+        }
+    }
+
+    /// The data parameters the file will record.
+    pub fn data_params(&self) -> Result<DataParams, PrecomputeError> {
+        let (centre, radius) = self.mesh.bounding_sphere();
+        let p = self.params;
+        Ok(DataParams {
+            directions: p.directions,
+            ordering: p.ordering,
+            coding: p.coding,
+            svc_values: p.svc_values,
+            vcf_values: p.vcf_values,
+            svc: p.svc,
+            vcf: p.vcf,
+            field: Some(FieldHeader {
+                params: p.field,
+                centre: centre.to_array(),
+                radius,
+            }),
+            vertex_count: self.mesh.positions.len() as u64,
+            source_hash: source_hash(self.mesh, p),
+        })
+    }
+
+    /// Computes the object's data into `out` (resuming from `<out>.partial/` if an
+    /// earlier run left chunks there).
+    pub fn run(&self, out: &Path) -> Result<PrecomputeReport, PrecomputeError> {
+        let t0 = Instant::now();
+        self.params.validate()?;
+        if self.chunk_vertices == 0 || self.chunk_points == Some(0) {
+            return Err(PrecomputeError::Params("chunk sizes must be positive".into()));
+        }
+        let dp = self.data_params()?;
+        let hash = dp.source_hash;
+        let field = dp.field.as_ref().expect("meshes have fields").geometry()?;
+        let owned_tree;
+        let tree = match self.tree {
+            Some(t) => t,
+            None => {
+                owned_tree = build_direction_tree(&self.params.directions, self.params.ordering)?;
+                &owned_tree
+            }
+        };
+        let partial = partial_dir(out);
+        prepare_partial(&partial, &hash, self.backend)?;
+
+        let verts = self.mesh.positions.len();
+        let points = field.point_count();
+        let chunk_points = self.chunk_points.unwrap_or(field.params().points_per_sphere());
+        let svc_chunks = verts.div_ceil(self.chunk_vertices);
+        let vcf_chunks = points.div_ceil(chunk_points);
+        let bar = if self.progress {
+            ProgressBar::with_draw_target(Some((verts + points) as u64), ProgressDrawTarget::stderr_with_hz(4))
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {msg:12} [{bar:36}] {percent:>3}% {human_pos}/{human_len} ({per_sec}, ETA {eta})")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        let occluder = viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
+        let (_, radius) = self.mesh.bounding_sphere();
+        let offset = RayOffset {
+            normal: self.params.ray_offset * radius,
+            tnear: self.params.ray_offset * radius,
+        };
+        let mut report = PrecomputeReport {
+            backend: self.backend.name().into(),
+            vertices: verts,
+            points,
+            ..Default::default()
+        };
+        let rays = AtomicU64::new(0);
+        let culled = AtomicU64::new(0);
+        let big_h = tree.height();
+        let (coding, sv, vv) = (self.params.coding, self.params.svc_values, self.params.vcf_values);
+
+        // SVCs.
+        bar.set_message("SVC");
+        let ts = Instant::now();
+        for c in 0..svc_chunks {
+            let (a, b) = (c * self.chunk_vertices, ((c + 1) * self.chunk_vertices).min(verts));
+            let path = chunk_path(&partial, ChunkKind::Svc, c);
+            if read_chunk(&path, &hash, ChunkKind::Svc, a as u64, b - a, big_h, coding, sv).is_some() {
+                report.chunks_resumed += 1;
+                bar.inc((b - a) as u64);
+                continue;
+            }
+            let cuts: Vec<Cut> = (a..b)
+                .into_par_iter()
+                .map_init(
+                    || SvcWorker::new(tree, occluder.as_ref(), offset),
+                    |w, v| {
+                        let before = w.rays;
+                        let cut = w.cut(self.mesh.positions[v], self.mesh.normals[v], &self.params.svc);
+                        rays.fetch_add(w.rays - before, Ordering::Relaxed);
+                        bar.inc(1);
+                        cut
+                    },
+                )
+                .collect();
+            write_chunk(&path, &hash, ChunkKind::Svc, a as u64, &CutStreams::pack(big_h, coding, sv, &cuts))?;
+            report.chunks_computed += 1;
+        }
+        report.svc_rays = rays.swap(0, Ordering::Relaxed);
+        report.svc_seconds = ts.elapsed().as_secs_f64();
+
+        // VCF cuts.
+        bar.set_message("VCF");
+        let tv = Instant::now();
+        let (centre, radius) = (field.centre(), field.radius());
+        for c in 0..vcf_chunks {
+            let (a, b) = (c * chunk_points, ((c + 1) * chunk_points).min(points));
+            let path = chunk_path(&partial, ChunkKind::Vcf, c);
+            if read_chunk(&path, &hash, ChunkKind::Vcf, a as u64, b - a, big_h, coding, vv).is_some() {
+                report.chunks_resumed += 1;
+                bar.inc((b - a) as u64);
+                continue;
+            }
+            let cuts: Vec<Cut> = (a..b)
+                .into_par_iter()
+                .map_init(
+                    || VcfWorker::new(tree, occluder.as_ref(), centre, radius, true),
+                    |w, i| {
+                        let (r0, c0) = (w.rays, w.culled);
+                        let cut = w.cut(field.point(i), &self.params.vcf);
+                        rays.fetch_add(w.rays - r0, Ordering::Relaxed);
+                        culled.fetch_add(w.culled - c0, Ordering::Relaxed);
+                        bar.inc(1);
+                        cut
+                    },
+                )
+                .collect();
+            write_chunk(&path, &hash, ChunkKind::Vcf, a as u64, &CutStreams::pack(big_h, coding, vv, &cuts))?;
+            report.chunks_computed += 1;
+        }
+        report.vcf_rays = rays.load(Ordering::Relaxed);
+        report.vcf_culled = culled.load(Ordering::Relaxed);
+        report.vcf_seconds = tv.elapsed().as_secs_f64();
+        bar.set_message("assembling");
+
+        // Assemble the chunks in order into the data file.
+        let assemble = |kind: ChunkKind, chunks: usize, size: usize, total: usize, values| -> Result<CutStreams, PrecomputeError> {
+            let mut w = CutStreamWriter::new(big_h, coding, values);
+            for c in 0..chunks {
+                let (a, b) = (c * size, ((c + 1) * size).min(total));
+                let s = read_chunk(&chunk_path(&partial, kind, c), &hash, kind, a as u64, b - a, big_h, coding, values).ok_or_else(|| {
+                    PrecomputeError::Params(format!("chunk {c} of {kind:?} vanished or changed while the run was assembling it"))
+                })?;
+                let v = s.view();
+                for i in 0..v.len() {
+                    w.push(&v.cut(i).to_cut(big_h)?);
+                }
+            }
+            Ok(w.finish())
+        };
+        let svc = assemble(ChunkKind::Svc, svc_chunks, self.chunk_vertices, verts, sv)?;
+        let vcf = assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?;
+        if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io { path: parent.to_path_buf(), source: e })?;
+        }
+        write_data_file(out, &dp, &svc, Some(&vcf))?;
+        // Read it back once: what we hand over must open.
+        DataFile::open(out, Some(&hash))?;
+        std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io { path: partial.clone(), source: e })?;
+        bar.finish_and_clear();
+        report.total_seconds = t0.elapsed().as_secs_f64();
+        Ok(report)
+    }
+}
+
+/// `<out>.partial`, where chunks of a run are kept until it finishes.
+pub fn partial_dir(out: &Path) -> PathBuf {
+    let mut s = out.as_os_str().to_owned();
+    s.push(".partial");
+    PathBuf::from(s)
+}
+
+/// Makes sure the partial folder belongs to this data and back end; starts it afresh
+/// otherwise.
+fn prepare_partial(dir: &Path, hash: &[u8; 32], backend: Backend) -> Result<(), PrecomputeError> {
+    let io = |e: std::io::Error| PrecomputeError::Io { path: dir.to_path_buf(), source: e };
+    let manifest = dir.join("manifest");
+    let want = format!("{}\n{}\n", hash.iter().map(|b| format!("{b:02x}")).collect::<String>(), backend.name());
+    match std::fs::read_to_string(&manifest) {
+        Ok(m) if m == want => return Ok(()),
+        Ok(_) => std::fs::remove_dir_all(dir).map_err(io)?,
+        Err(_) if dir.exists() => std::fs::remove_dir_all(dir).map_err(io)?,
+        Err(_) => {}
+    }
+    std::fs::create_dir_all(dir).map_err(io)?;
+    std::fs::write(&manifest, want).map_err(io)?;
+    Ok(())
+}
+
+/// Checks a finished file against a mesh and parameters.
+pub fn is_current(path: &Path, mesh: &Mesh, params: &PrecomputeParams) -> bool {
+    DataFile::open(path, Some(&source_hash(mesh, params))).is_ok()
+}
+
+/// The field geometry the data file of `mesh` will record.
+pub fn field_geometry(mesh: &Mesh, params: &PrecomputeParams) -> Result<FieldGeometry, PrecomputeError> {
+    let (c, r) = mesh.bounding_sphere();
+    Ok(FieldGeometry::new(params.field, c, r)?)
+}

@@ -1,0 +1,142 @@
+//! Visibility cuts fields: at sample point p, V(p, ω) against the object at every leaf,
+//! then cut selection with the VCF thresholds.
+//!
+//! # Culling
+//!
+//! A tree node whose cone (axis a, half-angle β) misses the object's bounding sphere
+//! (centre c, radius r) as seen from p — angle(a, c − p) > β + asin(r/|c − p|) — is
+//! visible as a whole, so its leaves are not traced. With a zero error threshold the
+//! cut is then built straight from the culling test
+//! ([`viscut_core::select::classifier_cut`]), which visits only the nodes that face the
+//! object; with a positive threshold the culled leaves are filled with 1 and the general
+//! selection runs. Both give exactly the cut that tracing every direction gives: culled
+//! directions cannot hit anything inside the sphere (a test checks it).
+
+use glam::Vec3;
+use viscut_core::cut::Cut;
+use viscut_core::select::{CutSelector, NodeClass, SelectParams, classifier_cut};
+use viscut_core::tree::DirectionTree;
+use viscut_trace::Occluder;
+
+/// Per-thread workspace for VCF cuts.
+pub struct VcfWorker<'a> {
+    tree: &'a DirectionTree,
+    occluder: &'a dyn Occluder,
+    centre: Vec3,
+    radius: f32,
+    cull: bool,
+    selector: CutSelector,
+    f: Vec<f32>,
+    dirs: Vec<Vec3>,
+    slots: Vec<u32>,
+    hits: Vec<bool>,
+    stack: Vec<u32>,
+    /// Rays traced so far.
+    pub rays: u64,
+    /// Rays culled so far.
+    pub culled: u64,
+}
+
+impl<'a> VcfWorker<'a> {
+    /// A worker for an object with bounding sphere (centre, radius); `cull = false`
+    /// traces every direction (for tests of the culling).
+    pub fn new(tree: &'a DirectionTree, occluder: &'a dyn Occluder, centre: Vec3, radius: f32, cull: bool) -> Self {
+        let n = tree.leaf_count();
+        Self {
+            tree,
+            occluder,
+            centre,
+            radius,
+            cull,
+            selector: CutSelector::new(tree.height()),
+            f: vec![1.0; n],
+            dirs: Vec::with_capacity(n),
+            slots: Vec::with_capacity(n),
+            hits: vec![false; n],
+            stack: Vec::with_capacity(64),
+            rays: 0,
+            culled: 0,
+        }
+    }
+
+    /// Whether node i's cone can meet the bounding sphere seen from p, given the
+    /// direction u towards the centre and the sphere's angular radius α (None: p is
+    /// inside the sphere, everything can).
+    #[inline]
+    fn may_hit(&self, i: u32, u: Vec3, alpha: Option<f32>) -> bool {
+        let Some(alpha) = alpha else { return true };
+        let a = self.tree.node_dirs()[i as usize];
+        let beta = self.tree.node_cone_cos()[i as usize].clamp(-1.0, 1.0).acos();
+        let ang = a.dot(u).clamp(-1.0, 1.0).acos();
+        // A small margin keeps rounding from culling a grazing direction.
+        ang <= beta + alpha + 1e-4
+    }
+
+    fn view(&self, p: Vec3) -> (Vec3, Option<f32>) {
+        let to = self.centre - p;
+        let d = to.length();
+        if !self.cull || d <= self.radius * 1.0001 {
+            (Vec3::Y, None)
+        } else {
+            (to / d, Some((self.radius / d).min(1.0).asin()))
+        }
+    }
+
+    /// V at every leaf (leaf order) seen from p; culled leaves are 1.
+    pub fn function(&mut self, p: Vec3) -> &[f32] {
+        let (u, alpha) = self.view(p);
+        let big_h = self.tree.height();
+        let n = self.tree.leaf_count() as u32;
+        self.dirs.clear();
+        self.slots.clear();
+        self.f.fill(1.0);
+        self.stack.clear();
+        self.stack.push(0);
+        let leaves = self.tree.leaf_dirs();
+        while let Some(i) = self.stack.pop() {
+            if !self.may_hit(i, u, alpha) {
+                continue;
+            }
+            if i >= n - 1 {
+                let s = i - (n - 1);
+                self.dirs.push(leaves[s as usize]);
+                self.slots.push(s);
+            } else {
+                self.stack.push(2 * i + 2);
+                self.stack.push(2 * i + 1);
+            }
+        }
+        let _ = big_h;
+        let traced = self.dirs.len();
+        let hits = &mut self.hits[..traced];
+        self.occluder.occluded_from(p, &self.dirs, 0.0, hits);
+        self.rays += traced as u64;
+        self.culled += (n as usize - traced) as u64;
+        for (&s, &h) in self.slots.iter().zip(hits.iter()) {
+            if h {
+                self.f[s as usize] = 0.0;
+            }
+        }
+        &self.f
+    }
+
+    /// The VCF cut at p.
+    pub fn cut(&mut self, p: Vec3, params: &SelectParams) -> Cut {
+        self.function(p);
+        let mut c = Cut::default();
+        if params.max_error == 0.0 && params.max_solid_angle.is_infinite() {
+            let (u, alpha) = self.view(p);
+            let f = &self.f;
+            let this = &*self;
+            classifier_cut(
+                self.tree.height(),
+                |i| if this.may_hit(i, u, alpha) { NodeClass::Mixed } else { NodeClass::Uniform(1.0) },
+                |s| f[s as usize],
+                &mut c,
+            );
+        } else {
+            self.selector.select_into(&self.f, params, &mut c);
+        }
+        c
+    }
+}
