@@ -19,13 +19,20 @@ use crate::vcf::VcfWorker;
 use crate::{PrecomputeError, PrecomputeParams};
 
 /// The hash that identifies an object's data: its geometry and every parameter that
-/// decides the cuts.
+/// decides the cuts. The codings are left out: they decide how the cuts are stored, not
+/// what they are, so a file re-encoded losslessly (`viscut convert`) keeps its identity.
 pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     let mut h = blake3::Hasher::new();
     h.update(b"viscut-precompute-v1");
     mesh.hash_into(&mut h);
+    let canonical = PrecomputeParams {
+        coding: PrecomputeParams::default().coding,
+        svc_values: PrecomputeParams::default().svc_values,
+        vcf_values: PrecomputeParams::default().vcf_values,
+        ..params.clone()
+    };
     // serde_json writes fields in declaration order and floats exactly.
-    h.update(serde_json::to_string(params).expect("parameters serialise").as_bytes());
+    h.update(serde_json::to_string(&canonical).expect("parameters serialise").as_bytes());
     *h.finalize().as_bytes()
 }
 
@@ -131,7 +138,14 @@ impl<'a> Precomputer<'a> {
             }
         };
         let partial = partial_dir(out);
-        prepare_partial(&partial, &hash, self.backend)?;
+        let layout = format!(
+            "{} {} {} {}",
+            self.backend.name(),
+            self.params.coding.name(),
+            self.params.svc_values.name(),
+            self.params.vcf_values.name()
+        );
+        prepare_partial(&partial, &hash, &layout)?;
 
         let verts = self.mesh.positions.len();
         let points = field.point_count();
@@ -266,12 +280,12 @@ pub fn partial_dir(out: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Makes sure the partial folder belongs to this data and back end; starts it afresh
-/// otherwise.
-fn prepare_partial(dir: &Path, hash: &[u8; 32], backend: Backend) -> Result<(), PrecomputeError> {
+/// Makes sure the partial folder belongs to this data, back end and coding; starts it
+/// afresh otherwise.
+fn prepare_partial(dir: &Path, hash: &[u8; 32], layout: &str) -> Result<(), PrecomputeError> {
     let io = |e: std::io::Error| PrecomputeError::Io { path: dir.to_path_buf(), source: e };
     let manifest = dir.join("manifest");
-    let want = format!("{}\n{}\n", hash.iter().map(|b| format!("{b:02x}")).collect::<String>(), backend.name());
+    let want = format!("{}\n{layout}\n", hash.iter().map(|b| format!("{b:02x}")).collect::<String>());
     match std::fs::read_to_string(&manifest) {
         Ok(m) if m == want => return Ok(()),
         Ok(_) => std::fs::remove_dir_all(dir).map_err(io)?,

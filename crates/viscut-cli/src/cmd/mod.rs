@@ -1,0 +1,6 @@
+//! The subcommands.
+
+pub mod convert;
+pub mod inspect;
+pub mod options;
+pub mod precompute;

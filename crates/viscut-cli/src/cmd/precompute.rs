@@ -1,0 +1,89 @@
+//! `viscut precompute`: one mesh in, one data file out.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use viscut_mesh::{LoadOptions, Weld, load};
+use viscut_precompute::{PrecomputeParams, Precomputer};
+use viscut_trace::Backend;
+
+use super::options::{MeshOptions, PrecomputeOptions};
+
+/// Arguments of `viscut precompute`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The mesh (.obj, .ply, .gltf, .glb).
+    pub input: PathBuf,
+    /// The data file to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub mesh: MeshOptions,
+    #[command(flatten)]
+    pub params: PrecomputeOptions,
+    /// Ray tracing back end: bvh or embree (default: the fastest compiled in).
+    #[arg(long)]
+    pub backend: Option<Backend>,
+    /// Vertices per SVC chunk (the unit of resumption).
+    #[arg(long, default_value_t = 2048)]
+    pub chunk_vertices: usize,
+    /// Field points per VCF chunk (default: one sphere).
+    #[arg(long)]
+    pub chunk_points: Option<usize>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Print the run's report as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `viscut precompute`.
+pub fn run(a: Args) -> Result<()> {
+    let opts = LoadOptions {
+        weld: a.mesh.weld.map_or(Weld::Off, Weld::Tolerance),
+        normals: a.mesh.normals.unwrap_or_default(),
+    };
+    let loaded = load(&a.input, &opts)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {}: {w}", a.input.display());
+    }
+    let mut mesh = loaded.mesh;
+    if let Some(s) = a.mesh.fit {
+        if !(s > 0.0 && s.is_finite()) {
+            bail!("--fit needs a positive size, got {s}");
+        }
+        mesh.fit(s);
+    }
+    let mut params = PrecomputeParams::default();
+    a.params.apply(&mut params);
+    let mut job = Precomputer::new(&mesh, &params);
+    if let Some(b) = a.backend {
+        job.backend = b;
+    }
+    job.chunk_vertices = a.chunk_vertices;
+    job.chunk_points = a.chunk_points;
+    job.progress = !a.quiet;
+    let report = job.run(&a.output).with_context(|| format!("precomputing {}", a.input.display()))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        let mrays = |r: u64, s: f64| if s > 0.0 { r as f64 / s / 1e6 } else { 0.0 };
+        println!(
+            "{}: {} vertices, {} field points, back end {}\n  SVC {:.1} s ({:.1} Mrays/s), VCF {:.1} s ({:.1} Mrays/s, {:.1}% of rays culled), total {:.1} s; {} chunks resumed, {} computed",
+            a.output.display(),
+            report.vertices,
+            report.points,
+            report.backend,
+            report.svc_seconds,
+            mrays(report.svc_rays, report.svc_seconds),
+            report.vcf_seconds,
+            mrays(report.vcf_rays, report.vcf_seconds),
+            100.0 * report.vcf_culled as f64 / (report.vcf_culled + report.vcf_rays).max(1) as f64,
+            report.total_seconds,
+            report.chunks_resumed,
+            report.chunks_computed
+        );
+    }
+    Ok(())
+}

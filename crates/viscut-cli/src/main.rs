@@ -1,0 +1,40 @@
+//! `viscut`: the command-line program. It parses options into plain data and calls the
+//! libraries; every subcommand lives in `cmd/`.
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+
+/// Interactive lighting and material design with visibility cuts.
+#[derive(Parser, Debug)]
+#[command(name = "viscut", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Precompute SVCs and VCF cuts of a mesh (or of every object of a scene).
+    Precompute(cmd::precompute::Args),
+    /// Show a data file's parameters, cut sizes and bytes in both encodings.
+    Inspect(cmd::inspect::Args),
+    /// Re-encode a data file losslessly (height ↔ index coding, wider values).
+    Convert(cmd::convert::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Precompute(a) => cmd::precompute::run(a),
+        Command::Inspect(a) => cmd::inspect::run(a),
+        Command::Convert(a) => cmd::convert::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        for cause in e.chain().skip(1) {
+            eprintln!("  caused by: {cause}");
+        }
+        std::process::exit(1);
+    }
+}
