@@ -21,6 +21,14 @@ enum Command {
     Inspect(cmd::inspect::Args),
     /// Re-encode a data file losslessly (height ↔ index coding, wider values).
     Convert(cmd::convert::Args),
+    /// Render a scene (precomputing what is missing or stale).
+    Render(cmd::render::Args),
+    /// Render a scene by brute force: every direction traced from every vertex.
+    Reference(cmd::reference::Args),
+    /// Error figures of a result against a reference, and a heat map.
+    Compare(cmd::compare::Args),
+    /// The embedded default scene: precompute, render, edit, compare, with timings.
+    Demo(cmd::demo::Args),
 }
 
 fn main() {
@@ -29,6 +37,10 @@ fn main() {
         Command::Precompute(a) => cmd::precompute::run(a),
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::Convert(a) => cmd::convert::run(a),
+        Command::Render(a) => cmd::render::run(a),
+        Command::Reference(a) => cmd::reference::run(a),
+        Command::Compare(a) => cmd::compare::run(a),
+        Command::Demo(a) => cmd::demo::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -73,6 +73,8 @@ pub struct DataParams {
     pub svc_values: ValueCoding,
     /// How VCF values are coded.
     pub vcf_values: ValueCoding,
+    /// What the SVCs hold.
+    pub svc_function: SvcFunction,
     /// SVC selection thresholds.
     pub svc: SelectParams,
     /// VCF selection thresholds.
@@ -84,10 +86,71 @@ pub struct DataParams {
     /// BLAKE3 hash of the source mesh and every parameter that decides the cuts.
     #[serde(serialize_with = "hex")]
     pub source_hash: [u8; 32],
+    /// BLAKE3 hash of what decides the VCF cuts alone (geometry, directions, field, VCF
+    /// thresholds), so that a run with other SVC settings can take them over.
+    #[serde(serialize_with = "hex")]
+    pub vcf_hash: [u8; 32],
 }
 
 fn hex<S: serde::Serializer>(h: &[u8; 32], s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(&h.iter().map(|b| format!("{b:02x}")).collect::<String>())
+}
+
+/// What an SVC is a cut of (choice).
+///
+/// The paper's SVC is Ṽ_s = V_s · max(0, n·ω): [`SvcFunction::VisibilityCosine`]. With
+/// [`SvcFunction::Visibility`] (default) the cut holds V_s alone, 0 below the tangent
+/// plane, and shading applies the cosine at each node's direction
+/// ([`crate::shade::ShadeContext::cosine`]): the cut is then exact (binary, zero error
+/// threshold, 1-bit values) and only the solid-angle threshold limits node size.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SvcFunction {
+    /// V_s, with the cosine applied at shading.
+    #[default]
+    Visibility,
+    /// V_s · max(0, n·ω), as the paper.
+    VisibilityCosine,
+}
+
+impl SvcFunction {
+    /// Stable numeric code used in data files.
+    pub fn code(self) -> u8 {
+        match self {
+            SvcFunction::Visibility => 0,
+            SvcFunction::VisibilityCosine => 1,
+        }
+    }
+
+    /// Inverse of [`SvcFunction::code`].
+    pub fn from_code(c: u8) -> Option<Self> {
+        match c {
+            0 => Some(SvcFunction::Visibility),
+            1 => Some(SvcFunction::VisibilityCosine),
+            _ => None,
+        }
+    }
+
+    /// Name as used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            SvcFunction::Visibility => "visibility",
+            SvcFunction::VisibilityCosine => "visibility-cosine",
+        }
+    }
+}
+
+impl std::str::FromStr for SvcFunction {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "visibility" => Ok(SvcFunction::Visibility),
+            "visibility-cosine" => Ok(SvcFunction::VisibilityCosine),
+            _ => Err(CoreError::InvalidParameter(format!(
+                "unknown SVC function {s:?} (expected visibility or visibility-cosine)"
+            ))),
+        }
+    }
 }
 
 /// Kinds of sections.
@@ -195,7 +258,7 @@ fn put_params(p: &mut Put, d: &DataParams) {
     p.u8(d.svc.measure.code());
     p.u8(d.vcf.measure.code());
     p.u8(u8::from(d.field.is_some()));
-    p.u8(0);
+    p.u8(d.svc_function.code());
     p.u8(0);
     p.f32(d.svc.max_error);
     p.f32(d.svc.max_solid_angle);
@@ -217,6 +280,7 @@ fn put_params(p: &mut Put, d: &DataParams) {
     p.f32(f.radius);
     p.u64(d.vertex_count);
     p.0.extend_from_slice(&d.source_hash);
+    p.0.extend_from_slice(&d.vcf_hash);
 }
 
 fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
@@ -234,7 +298,8 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
     let svc_measure = ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC error measure"))?;
     let vcf_measure = ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown VCF error measure"))?;
     let has_field = g.u8()?;
-    let _ = (g.u8()?, g.u8()?);
+    let svc_function = SvcFunction::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC function"))?;
+    let _ = g.u8()?;
     let svc = SelectParams {
         max_error: g.f32()?,
         max_solid_angle: g.f32()?,
@@ -256,6 +321,7 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
     let radius = g.f32()?;
     let vertex_count = g.u64()?;
     let source_hash: [u8; 32] = g.take(32)?.try_into().unwrap();
+    let vcf_hash: [u8; 32] = g.take(32)?.try_into().unwrap();
     if !(crate::sphere::MIN_LOG2_N..=crate::sphere::MAX_LOG2_N).contains(&log2_n) {
         return Err(bad("direction count out of range"));
     }
@@ -287,11 +353,13 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
         coding,
         svc_values,
         vcf_values,
+        svc_function,
         svc,
         vcf,
         field,
         vertex_count,
         source_hash,
+        vcf_hash,
     })
 }
 
@@ -376,6 +444,20 @@ pub fn write_data_file(path: &Path, params: &DataParams, svc: &CutStreams, vcf: 
     }
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
+    make_readable(path).map_err(io)?;
+    Ok(())
+}
+
+/// Gives a file written through a temporary file the usual permissions (rw-r--r--):
+/// temporary files are created private.
+pub fn make_readable(path: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o644))?;
+    }
+    #[cfg(not(unix))]
+    let _ = path;
     Ok(())
 }
 
@@ -440,6 +522,35 @@ impl DataFile {
             v.validate().map_err(|e| inconsistent("VCF", e))?;
         }
         Ok(f)
+    }
+
+    /// Reads only the header's parameters (magic, version and header checksum
+    /// checked; sections not read): for finding a file among many.
+    pub fn read_params(path: &Path) -> Result<DataParams, CoreError> {
+        use std::io::Read;
+        let fail = |kind: FormatError| CoreError::Format { path: path.to_path_buf(), kind };
+        let mut f = std::fs::File::open(path).map_err(|e| CoreError::Io { path: path.to_path_buf(), source: e })?;
+        let mut head = vec![0u8; 16];
+        f.read_exact(&mut head).map_err(|_| fail(FormatError::Truncated("shorter than any header".into())))?;
+        if head[..8] != MAGIC {
+            return Err(fail(FormatError::BadMagic));
+        }
+        let version = u32::from_le_bytes(head[8..12].try_into().unwrap());
+        if version != VERSION {
+            return Err(fail(FormatError::WrongVersion { found: version, expected: VERSION }));
+        }
+        let size = u32::from_le_bytes(head[12..16].try_into().unwrap()) as usize;
+        if !(20..=1 << 20).contains(&size) {
+            return Err(fail(FormatError::Inconsistent("header size".into())));
+        }
+        head.resize(size, 0);
+        f.read_exact(&mut head[16..]).map_err(|_| fail(FormatError::Truncated("header".into())))?;
+        let stored = u32::from_le_bytes(head[size - 4..].try_into().unwrap());
+        let found = crc32fast::hash(&head[..size - 4]);
+        if stored != found {
+            return Err(fail(FormatError::Corrupted { section: "header", found, expected: stored }));
+        }
+        get_params(&mut Get { b: &head[..size - 4], at: 16 }).map_err(fail)
     }
 
     fn parse(b: &[u8], expect_hash: Option<&[u8; 32]>) -> Result<(DataParams, CutSet, Option<CutSet>), FormatError> {
@@ -722,6 +833,7 @@ mod tests {
             coding,
             svc_values: ValueCoding::U8,
             vcf_values: ValueCoding::Bit,
+            svc_function: SvcFunction::VisibilityCosine,
             svc: SelectParams {
                 max_error: 0.05,
                 max_solid_angle: 0.5,
@@ -739,6 +851,7 @@ mod tests {
             }),
             vertex_count: 3,
             source_hash: [7; 32],
+            vcf_hash: [9; 32],
         };
         let a = Cut::from_parts(6, vec![5, 4, 3, 3], vec![0.0, 0.5, 1.0, 0.2]).unwrap();
         let b = Cut::root(6, 0.7);

@@ -344,6 +344,7 @@ pub struct EnvProjector {
     runs: Vec<Run>,
     row_start: Vec<u32>,
     band: Vec<f64>,
+    leaf_dirs: Vec<Vec3>,
 }
 
 impl EnvProjector {
@@ -401,6 +402,7 @@ impl EnvProjector {
             runs: all,
             row_start,
             band,
+            leaf_dirs: tree.leaf_dirs().to_vec(),
         })
     }
 
@@ -465,36 +467,82 @@ impl EnvProjector {
                     a
                 },
             );
-        Ok(LightTree::from_leaves(self.big_h, &leaves))
+        Ok(LightTree::from_leaves(self.big_h, &leaves, &self.leaf_dirs))
     }
 }
 
-/// Lighting integrated over every node's solid angle, by level-order index.
+/// Lighting integrated over every node's solid angle, by level-order index, with each
+/// node's light-weighted mean direction.
+///
+/// # Node directions (choice)
+///
+/// Equation (3) evaluates f_r (and, for visibility-only SVCs, the cosine) at one
+/// direction ω_k per node. METHOD.md's ω_k is the node's mean direction. The light tree
+/// also keeps ω̂_k = normalise(Σ_leaves Y(l_leaf) ω_leaf), Y the luminance: the centroid of
+/// the node's light. For a node whose light comes from one bright spot (a sun) ω̂_k is
+/// that spot, so the sun is shaded where it is; in general the first-order error of a
+/// one-point rule vanishes at the centroid. A leaf's ω̂ is its own direction, so a cut of
+/// leaves still shades exactly like the reference. Nodes without light fall back to
+/// their mean direction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LightTree {
     big_h: u32,
     nodes: Vec<Rgb>,
+    dirs: Vec<Vec3>,
 }
 
 impl LightTree {
-    /// Builds the tree from leaf values (leaf order), summing bottom-up in f64.
-    pub fn from_leaves(big_h: u32, leaves: &[[f64; 3]]) -> Self {
+    /// Builds the tree from leaf values (leaf order) and leaf directions, summing
+    /// bottom-up in f64.
+    pub fn from_leaves(big_h: u32, leaves: &[[f64; 3]], leaf_dirs: &[Vec3]) -> Self {
         let n = 1usize << big_h;
         assert_eq!(leaves.len(), n);
+        assert_eq!(leaf_dirs.len(), n);
         let mut sums = vec![[0.0f64; 3]; 2 * n - 1];
-        sums[n - 1..].copy_from_slice(leaves);
-        for i in (0..n - 1).rev() {
-            for k in 0..3 {
-                sums[i][k] = sums[2 * i + 1][k] + sums[2 * i + 2][k];
-            }
+        let mut lit = vec![glam::DVec3::ZERO; 2 * n - 1];
+        let mut mean = vec![glam::DVec3::ZERO; 2 * n - 1];
+        let mut weight = vec![0.0f64; 2 * n - 1];
+        for s in 0..n {
+            let l = leaves[s];
+            let y = (0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2]).max(0.0);
+            let d = leaf_dirs[s].as_dvec3();
+            sums[n - 1 + s] = l;
+            lit[n - 1 + s] = d * y;
+            mean[n - 1 + s] = d;
+            weight[n - 1 + s] = y;
         }
+        for i in (0..n - 1).rev() {
+            let (a, b) = (2 * i + 1, 2 * i + 2);
+            for k in 0..3 {
+                sums[i][k] = sums[a][k] + sums[b][k];
+            }
+            lit[i] = lit[a] + lit[b];
+            mean[i] = mean[a] + mean[b];
+            weight[i] = weight[a] + weight[b];
+        }
+        let dirs = (0..2 * n - 1)
+            .map(|i| {
+                if i >= n - 1 {
+                    return leaf_dirs[i - (n - 1)];
+                }
+                let l = lit[i].length();
+                if weight[i] > 0.0 && l > 1e-6 * weight[i] {
+                    (lit[i] / l).as_vec3()
+                } else {
+                    mean[i].normalize_or(glam::DVec3::Y).as_vec3()
+                }
+            })
+            .collect();
         Self {
             big_h,
-            nodes: sums
-                .iter()
-                .map(|s| [s[0] as f32, s[1] as f32, s[2] as f32])
-                .collect(),
+            nodes: sums.iter().map(|s| [s[0] as f32, s[1] as f32, s[2] as f32]).collect(),
+            dirs,
         }
+    }
+
+    /// Light-weighted mean direction of every node, by level-order index.
+    pub fn dirs(&self) -> &[Vec3] {
+        &self.dirs
     }
 
     /// Height of the tree.
@@ -522,6 +570,15 @@ impl LightTree {
     /// The total: the root.
     pub fn total(&self) -> Rgb {
         self.nodes[0]
+    }
+
+    /// Multiplies every node by `s` (the environment's intensity).
+    pub fn scale(&mut self, s: f32) {
+        for n in &mut self.nodes {
+            for c in n.iter_mut() {
+                *c *= s;
+            }
+        }
     }
 }
 

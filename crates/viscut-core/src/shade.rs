@@ -9,9 +9,24 @@
 //! direction; l_k and ω_k are found by the node's level-order index. f_r is evaluated
 //! here, at render time, so BRDF edits need no precomputation.
 //!
+//! # Cosine in the cut or at the node (choice)
+//!
+//! The paper's SVCs hold Ṽ_s = V_s · max(0, n·ω), so a node's value already carries the
+//! node's *mean* cosine. With [`ShadeContext::cosine`] set, the cuts hold visibility
+//! alone (exactly 0 or 1 on every SVC node) and the cosine is evaluated here at the
+//! node's direction, next to f_r:
+//!
+//! ```text
+//!     B(x, ω_o) ≈ Σ_k v_k · l_k · max(0, n·ω_k) · f_r(ω_k, ω_o)
+//! ```
+//!
+//! Together with light-weighted node directions ([`crate::light::LightTree::dirs`]) this
+//! shades a sun that lies inside a large node at the sun's own direction, where a mean
+//! cosine is off by up to the node's angular radius times tan θ.
+//!
 //! The model is matched once per vertex, not per node (pbrt-v4's closed set dispatched
-//! without virtual calls); when f_r is constant (Lambert) the lighting is summed first
-//! and multiplied once.
+//! without virtual calls); when f_r is constant (Lambert) and the cosine is in the cut,
+//! the lighting is summed first and multiplied once.
 
 use glam::Vec3;
 
@@ -23,15 +38,40 @@ use crate::light::LightTree;
 pub struct ShadeContext<'a> {
     /// Lighting per node.
     pub light: &'a LightTree,
-    /// Mean direction per node (the direction tree's `node_dirs`).
+    /// Direction per node: the tree's mean directions or the light tree's
+    /// light-weighted ones.
     pub node_dirs: &'a [Vec3],
+    /// Whether cuts hold visibility alone and the cosine is applied per node.
+    pub cosine: bool,
 }
 
 impl ShadeContext<'_> {
     /// Outgoing radiance towards `wo` of a vertex with normal `n` and merged cut
     /// (`indices`, `values`).
     pub fn shade(&self, indices: &[u32], values: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
-        each_model!(brdf, m => self.shade_with(&m.prepare(n, wo), indices, values))
+        each_model!(brdf, m => if self.cosine {
+            self.shade_cosine(&m.prepare(n, wo), n, indices, values)
+        } else {
+            self.shade_with(&m.prepare(n, wo), indices, values)
+        })
+    }
+
+    fn shade_cosine<P: PreparedBrdf>(&self, p: &P, n: Vec3, indices: &[u32], values: &[f32]) -> Vec3 {
+        let light = self.light.nodes();
+        let mut s = Vec3::ZERO;
+        if let Some(c) = p.constant() {
+            for (&i, &v) in indices.iter().zip(values) {
+                let cos = n.dot(self.node_dirs[i as usize]).max(0.0);
+                s += (v * cos) * Vec3::from(light[i as usize]);
+            }
+            return s * c;
+        }
+        for (&i, &v) in indices.iter().zip(values) {
+            let w = self.node_dirs[i as usize];
+            let cos = n.dot(w).max(0.0);
+            s += ((v * cos) * Vec3::from(light[i as usize])) * p.eval(w);
+        }
+        s
     }
 
     fn shade_with<P: PreparedBrdf>(&self, p: &P, indices: &[u32], values: &[f32]) -> Vec3 {
@@ -86,8 +126,8 @@ mod tests {
         let d = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
         let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
         let leaves: Vec<[f64; 3]> = t.leaf_dirs().iter().map(|d| [1.0 + d.y as f64, 0.5, 2.0 * d.x.abs() as f64]).collect();
-        let lt = LightTree::from_leaves(10, &leaves);
-        let ctx = ShadeContext { light: &lt, node_dirs: t.node_dirs() };
+        let lt = LightTree::from_leaves(10, &leaves, t.leaf_dirs());
+        let ctx = ShadeContext { light: &lt, node_dirs: t.node_dirs(), cosine: false };
         let n = Vec3::new(0.3, 0.9, 0.1).normalize();
         let f: Vec<f32> = t.leaf_dirs().iter().map(|d| n.dot(*d).max(0.0)).collect();
         let cut = CutSelector::new(10).select(&f, &SelectParams { max_error: 0.0, max_solid_angle: 1e-6, measure: ErrorMeasure::MeanAbsolute });

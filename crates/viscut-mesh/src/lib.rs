@@ -84,7 +84,6 @@ pub struct MeshError {
     /// The file.
     pub path: PathBuf,
     /// What is wrong.
-    #[source]
     pub kind: MeshErrorKind,
 }
 

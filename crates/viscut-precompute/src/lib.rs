@@ -20,7 +20,7 @@ pub mod svc;
 pub mod vcf;
 
 pub use params::PrecomputeParams;
-pub use run::{PrecomputeReport, Precomputer, source_hash};
+pub use run::{PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash};
 
 /// Errors of the precomputation.
 #[derive(Debug, thiserror::Error)]

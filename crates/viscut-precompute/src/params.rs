@@ -4,24 +4,25 @@
 //! |---|---|---|
 //! | `directions` | N = 2^15, seed 1, 30 iterations | the sample directions (METHOD.md: 32,768 or 65,536) |
 //! | `ordering` | median-split | leaf ordering of the direction tree |
-//! | `svc.max_error` | 0.02 | SVC error threshold, mean absolute deviation of Ṽ_s within a node |
+//! | `svc_function` | visibility | what SVCs hold: V_s (cosine at shading) or, as the paper, V_s · cos |
+//! | `svc.max_error` | 0 | SVC error threshold (mean absolute deviation within a node); 0 keeps visibility exact |
 //! | `svc.max_solid_angle` | 0.0125 sr | SVC solid-angle threshold: nodes of at most 32 leaves at N = 32,768 |
 //! | `vcf.max_error` | 0 | VCF error threshold: only regions of equal visibility merge (METHOD.md: "under 0.25") |
 //! | `vcf.max_solid_angle` | none | METHOD.md: no solid-angle threshold for VCFs |
 //! | `field` | 32 spheres, 6 × 32 × 32, 0.2 r .. 10 r, linear | VCF sample points |
 //! | `coding` | height | cut positions: 4-bit heights (the paper), or indices (the baseline) |
-//! | `svc_values` | u8 | SVC values: 8 bits, a step of 1/255 ≈ 0.004, well below the error threshold |
+//! | `svc_values` | bit | SVC values: 1 bit (binary visibility); u8 (a step of 1/255) for V_s · cos |
 //! | `vcf_values` | bit | VCF values: 1 bit, exact for a zero error threshold |
 //! | `ray_offset` | 10⁻⁴ | origin offset along the normal and t_near, in bounding radii |
 //!
-//! The SVC thresholds were chosen on the bunny so that per-vertex shading errors stay
-//! under 1% against the brute-force reference for diffuse and Blinn-Phong α = 70
-//! (`docs/BENCHMARKS.md` has the sweep): the solid-angle limit keeps the BRDF and the
-//! cosine nearly constant within a node even for a sharp lobe, the error limit keeps
-//! shadow boundaries resolved.
+//! With visibility SVCs the cut is exact and the solid-angle limit alone decides how
+//! well the cosine and the BRDF are sampled within a node; `docs/BENCHMARKS.md` has the
+//! sweep on the bunny against the brute-force reference. The paper's configuration is
+//! `svc_function = "visibility-cosine"`, `svc_error = 0.02`, `svc_values = "u8"`.
 
 use viscut_core::cut::{CutCoding, ValueCoding};
 use viscut_core::field::FieldParams;
+use viscut_core::format::SvcFunction;
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::sphere::RepulsionParams;
 use viscut_core::tree::LeafOrdering;
@@ -36,6 +37,8 @@ pub struct PrecomputeParams {
     pub directions: RepulsionParams,
     /// Leaf ordering of the direction tree.
     pub ordering: LeafOrdering,
+    /// What SVCs hold.
+    pub svc_function: SvcFunction,
     /// SVC thresholds.
     pub svc: SelectParams,
     /// VCF thresholds.
@@ -57,8 +60,9 @@ impl Default for PrecomputeParams {
         Self {
             directions: RepulsionParams::default(),
             ordering: LeafOrdering::MedianSplit,
+            svc_function: SvcFunction::Visibility,
             svc: SelectParams {
-                max_error: 0.02,
+                max_error: 0.0,
                 max_solid_angle: 0.0125,
                 measure: ErrorMeasure::MeanAbsolute,
             },
@@ -69,7 +73,7 @@ impl Default for PrecomputeParams {
             },
             field: FieldParams::default(),
             coding: CutCoding::Height,
-            svc_values: ValueCoding::U8,
+            svc_values: ValueCoding::Bit,
             vcf_values: ValueCoding::Bit,
             ray_offset: 1e-4,
         }
@@ -83,10 +87,9 @@ impl PrecomputeParams {
         Self {
             directions: RepulsionParams::with_log2_n(log2_n),
             svc: SelectParams {
-                max_error: 0.02,
                 // The same solid angle per node as the default at N = 32,768, at least one leaf.
                 max_solid_angle: 0.0125f32.max(4.0 * std::f32::consts::PI / n * 1.01),
-                measure: ErrorMeasure::MeanAbsolute,
+                ..Self::default().svc
             },
             field: FieldParams {
                 spheres,
@@ -116,8 +119,10 @@ impl PrecomputeParams {
                 "1-bit VCF values need a zero VCF error threshold (interpolated values are not binary); use --vcf-values u8".into(),
             ));
         }
-        if self.svc_values == ValueCoding::Bit {
-            return Err(PrecomputeError::Params("SVC values are not binary (they carry the cosine); use u8 or f32".into()));
+        if self.svc_values == ValueCoding::Bit && (self.svc_function != SvcFunction::Visibility || self.svc.max_error > 0.0) {
+            return Err(PrecomputeError::Params(
+                "1-bit SVC values need visibility SVCs with a zero error threshold (V_s · cos and merged clusters are not binary); use --svc-values u8".into(),
+            ));
         }
         if !(self.ray_offset >= 0.0 && self.ray_offset < 0.1) {
             return Err(PrecomputeError::Params(format!("ray offset must be within [0, 0.1) bounding radii, got {}", self.ray_offset)));

@@ -36,6 +36,44 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     *h.finalize().as_bytes()
 }
 
+/// The hash of what decides the VCF cuts alone: geometry (positions and triangles,
+/// not normals), directions, tree ordering, field and VCF thresholds.
+pub fn vcf_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
+    let mut h = blake3::Hasher::new();
+    h.update(b"viscut-vcf-v1");
+    for p in &mesh.positions {
+        for c in p.to_array() {
+            h.update(&c.to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        for i in t {
+            h.update(&i.to_le_bytes());
+        }
+    }
+    let part = (&params.directions, &params.ordering, &params.field, &params.vcf);
+    h.update(serde_json::to_string(&part).expect("parameters serialise").as_bytes());
+    *h.finalize().as_bytes()
+}
+
+/// Finds, among the `.vcut` files of `dir`, one whose VCF cuts this object can take
+/// over (same VCF hash), for a run that changes only SVC settings.
+pub fn find_vcf_donor(dir: &Path, hash: &[u8; 32], except: &Path) -> Option<DataFile> {
+    let entries = std::fs::read_dir(dir).ok()?;
+    for e in entries.flatten() {
+        let p = e.path();
+        if p == except || p.extension().and_then(|x| x.to_str()) != Some("vcut") {
+            continue;
+        }
+        if DataFile::read_params(&p).is_ok_and(|d| d.vcf_hash == *hash) {
+            if let Ok(f) = DataFile::open(&p, None) {
+                return Some(f);
+            }
+        }
+    }
+    None
+}
+
 /// What a run did.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct PrecomputeReport {
@@ -61,6 +99,8 @@ pub struct PrecomputeReport {
     pub chunks_resumed: usize,
     /// Chunks computed in this run.
     pub chunks_computed: usize,
+    /// The file whose VCF cuts were taken over, if any.
+    pub vcf_from: Option<PathBuf>,
 }
 
 /// A precomputation job for one object.
@@ -79,6 +119,9 @@ pub struct Precomputer<'a> {
     pub progress: bool,
     /// A tree already built for these parameters, to skip rebuilding it.
     pub tree: Option<&'a DirectionTree>,
+    /// A data file with the same VCF hash whose VCF cuts are taken over instead of
+    /// traced again (see [`find_vcf_donor`]).
+    pub vcf_donor: Option<&'a DataFile>,
 }
 
 impl<'a> Precomputer<'a> {
@@ -93,6 +136,7 @@ impl<'a> Precomputer<'a> {
             chunk_points: None,
             progress: false,
             tree: None,
+            vcf_donor: None,
         }
     }
 
@@ -106,6 +150,7 @@ impl<'a> Precomputer<'a> {
             coding: p.coding,
             svc_values: p.svc_values,
             vcf_values: p.vcf_values,
+            svc_function: p.svc_function,
             svc: p.svc,
             vcf: p.vcf,
             field: Some(FieldHeader {
@@ -115,6 +160,7 @@ impl<'a> Precomputer<'a> {
             }),
             vertex_count: self.mesh.positions.len() as u64,
             source_hash: source_hash(self.mesh, p),
+            vcf_hash: vcf_hash(self.mesh, p),
         })
     }
 
@@ -193,7 +239,7 @@ impl<'a> Precomputer<'a> {
             let cuts: Vec<Cut> = (a..b)
                 .into_par_iter()
                 .map_init(
-                    || SvcWorker::new(tree, occluder.as_ref(), offset),
+                    || SvcWorker::new(tree, occluder.as_ref(), offset, self.params.svc_function),
                     |w, v| {
                         let before = w.rays;
                         let cut = w.cut(self.mesh.positions[v], self.mesh.normals[v], &self.params.svc);
@@ -213,7 +259,16 @@ impl<'a> Precomputer<'a> {
         bar.set_message("VCF");
         let tv = Instant::now();
         let (centre, radius) = (field.centre(), field.radius());
-        for c in 0..vcf_chunks {
+        let donor = self.vcf_donor.filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
+        let donated = match donor {
+            Some(d) => {
+                report.vcf_from = Some(d.path().to_path_buf());
+                bar.inc(points as u64);
+                Some(d.vcf_streams().expect("checked").reencode(coding, vv)?)
+            }
+            None => None,
+        };
+        for c in 0..if donated.is_some() { 0 } else { vcf_chunks } {
             let (a, b) = (c * chunk_points, ((c + 1) * chunk_points).min(points));
             let path = chunk_path(&partial, ChunkKind::Vcf, c);
             if read_chunk(&path, &hash, ChunkKind::Vcf, a as u64, b - a, big_h, coding, vv).is_some() {
@@ -259,7 +314,10 @@ impl<'a> Precomputer<'a> {
             Ok(w.finish())
         };
         let svc = assemble(ChunkKind::Svc, svc_chunks, self.chunk_vertices, verts, sv)?;
-        let vcf = assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?;
+        let vcf = match donated {
+            Some(v) => v,
+            None => assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?,
+        };
         if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io { path: parent.to_path_buf(), source: e })?;
         }

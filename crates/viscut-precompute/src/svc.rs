@@ -1,9 +1,11 @@
-//! Self-visibility cuts: at vertex x with normal n, Ṽ_s(ω) = V(x, ω) · max(0, n·ω) at every
-//! leaf direction, V against the vertex's own object, then cut selection with the SVC
-//! thresholds. Directions with n·ω ≤ 0 are 0 without tracing.
+//! Self-visibility cuts: at vertex x with normal n, at every leaf direction, either
+//! Ṽ_s(ω) = V(x, ω) · max(0, n·ω) (the paper) or V(x, ω) with V = 0 below the tangent
+//! plane ([`SvcFunction`]), V against the vertex's own object; then cut selection with
+//! the SVC thresholds. Directions with n·ω ≤ 0 are 0 without tracing.
 
 use glam::Vec3;
 use viscut_core::cut::Cut;
+use viscut_core::format::SvcFunction;
 use viscut_core::select::{CutSelector, SelectParams};
 use viscut_core::tree::DirectionTree;
 use viscut_trace::{Occluder, RayOffset};
@@ -13,6 +15,7 @@ pub struct SvcWorker<'a> {
     tree: &'a DirectionTree,
     occluder: &'a dyn Occluder,
     offset: RayOffset,
+    function: SvcFunction,
     selector: CutSelector,
     f: Vec<f32>,
     dirs: Vec<Vec3>,
@@ -24,12 +27,13 @@ pub struct SvcWorker<'a> {
 
 impl<'a> SvcWorker<'a> {
     /// A worker over `tree` tracing against `occluder`.
-    pub fn new(tree: &'a DirectionTree, occluder: &'a dyn Occluder, offset: RayOffset) -> Self {
+    pub fn new(tree: &'a DirectionTree, occluder: &'a dyn Occluder, offset: RayOffset, function: SvcFunction) -> Self {
         let n = tree.leaf_count();
         Self {
             tree,
             occluder,
             offset,
+            function,
             selector: CutSelector::new(tree.height()),
             f: vec![0.0; n],
             dirs: Vec::with_capacity(n),
@@ -39,13 +43,16 @@ impl<'a> SvcWorker<'a> {
         }
     }
 
-    /// Ṽ_s at every leaf (leaf order) of the vertex at `x` with normal `n`.
+    /// The SVC's function at every leaf (leaf order) of the vertex at `x` with normal `n`.
     pub fn function(&mut self, x: Vec3, n: Vec3) -> &[f32] {
         self.dirs.clear();
         self.slots.clear();
         for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
             let c = n.dot(*d);
-            self.f[s] = c.max(0.0);
+            self.f[s] = match self.function {
+                SvcFunction::VisibilityCosine => c.max(0.0),
+                SvcFunction::Visibility => f32::from(c > 0.0),
+            };
             if c > 0.0 {
                 self.dirs.push(*d);
                 self.slots.push(s as u32);

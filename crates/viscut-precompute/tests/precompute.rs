@@ -26,7 +26,7 @@ fn convex_objects_do_not_shadow_themselves() {
     let s = primitives::icosphere(1.0, 3);
     for backend in Backend::available() {
         let occ = build(backend, &s.positions, &s.triangles).unwrap();
-        let mut w = SvcWorker::new(&t, occ.as_ref(), RayOffset::for_radius(1.0));
+        let mut w = SvcWorker::new(&t, occ.as_ref(), RayOffset::for_radius(1.0), viscut_core::format::SvcFunction::VisibilityCosine);
         let (mut lit, mut blocked) = (0usize, 0usize);
         for v in (0..s.positions.len()).step_by(7) {
             let n = s.normals[v];

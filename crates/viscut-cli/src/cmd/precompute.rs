@@ -7,7 +7,8 @@ use viscut_mesh::{LoadOptions, Weld, load};
 use viscut_precompute::{PrecomputeParams, Precomputer};
 use viscut_trace::Backend;
 
-use super::options::{MeshOptions, PrecomputeOptions};
+use viscut_mesh::NormalMode;
+use viscut_render::options::PrecomputeOverrides;
 
 /// Arguments of `viscut precompute`.
 #[derive(clap::Args, Debug)]
@@ -17,10 +18,17 @@ pub struct Args {
     /// The data file to write.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Weld vertices closer than this fraction of the bounding-box diagonal.
+    #[arg(long, value_name = "TOLERANCE")]
+    pub weld: Option<f32>,
+    /// Vertex normals: angle, area or file.
+    #[arg(long)]
+    pub normals: Option<NormalMode>,
+    /// Scale the mesh so that its largest extent is SIZE, base on y = 0, centred in x, z.
+    #[arg(long, value_name = "SIZE")]
+    pub fit: Option<f32>,
     #[command(flatten)]
-    pub mesh: MeshOptions,
-    #[command(flatten)]
-    pub params: PrecomputeOptions,
+    pub params: PrecomputeOverrides,
     /// Ray tracing back end: bvh or embree (default: the fastest compiled in).
     #[arg(long)]
     pub backend: Option<Backend>,
@@ -41,15 +49,15 @@ pub struct Args {
 /// Runs `viscut precompute`.
 pub fn run(a: Args) -> Result<()> {
     let opts = LoadOptions {
-        weld: a.mesh.weld.map_or(Weld::Off, Weld::Tolerance),
-        normals: a.mesh.normals.unwrap_or_default(),
+        weld: a.weld.map_or(Weld::Off, Weld::Tolerance),
+        normals: a.normals.unwrap_or_default(),
     };
     let loaded = load(&a.input, &opts)?;
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.input.display());
     }
     let mut mesh = loaded.mesh;
-    if let Some(s) = a.mesh.fit {
+    if let Some(s) = a.fit {
         if !(s > 0.0 && s.is_finite()) {
             bail!("--fit needs a positive size, got {s}");
         }

@@ -1,0 +1,113 @@
+//! Loading a scene with command-line overrides and building its engine.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use viscut_render::build::{BuildOptions, BuildReport, build_engine, scene_camera};
+use viscut_render::camera::Camera;
+use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
+use viscut_render::options::PrecomputeOverrides;
+use viscut_render::scene::Scene;
+use viscut_trace::Backend;
+
+use super::edits::Edits;
+
+/// Options of every command that builds a scene.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SceneArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    #[command(flatten)]
+    pub edits: Edits,
+    #[command(flatten)]
+    pub params: PrecomputeOverrides,
+    /// Ray tracing back end: bvh or embree (default: the fastest compiled in).
+    #[arg(long)]
+    pub backend: Option<Backend>,
+    /// Merge traversal: counter (ours), literal (the paper's), overlap (the baseline [2]).
+    #[arg(long, value_parser = parse_method)]
+    pub method: Option<MergeMethod>,
+    /// Node directions for shading: light-weighted (default) or mean (METHOD.md's).
+    #[arg(long)]
+    pub node_directions: Option<NodeDirections>,
+    /// Leave field sample points inside objects out of the interpolation (by default all
+    /// 8 are interpolated, as the paper does).
+    #[arg(long)]
+    pub skip_inside_points: bool,
+    /// Recompute data files even when current ones exist.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress output.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+fn parse_method(s: &str) -> Result<MergeMethod, String> {
+    match s {
+        "counter" => Ok(MergeMethod::Counter),
+        "literal" => Ok(MergeMethod::CounterLiteral),
+        "overlap" => Ok(MergeMethod::Overlap),
+        _ => Err(format!("unknown merge method {s:?} (expected counter, literal or overlap)")),
+    }
+}
+
+/// A built scene.
+pub struct Built {
+    /// The scene with its edits.
+    pub scene: Scene,
+    /// The engine, merged and shaded for the camera.
+    pub engine: Engine,
+    /// The camera.
+    pub camera: Camera,
+    /// What building did.
+    pub report: BuildReport,
+    /// Seconds to build (precomputation included).
+    pub build_seconds: f64,
+}
+
+impl SceneArgs {
+    /// Loads the scene and applies the edits and overrides.
+    pub fn load(&self) -> Result<Scene> {
+        let mut scene = Scene::load(&self.scene)?;
+        self.edits.apply(&mut scene)?;
+        let mut over = self.params.clone();
+        if let Some(c) = &over.cache {
+            // A cache given on the command line is relative to the working directory.
+            over.cache = Some(std::path::absolute(c).with_context(|| format!("cache folder {}", c.display()))?);
+        }
+        scene.file.precompute = scene.file.precompute.merged(&over);
+        // Check the overrides as the scene's own values are checked.
+        scene.precompute_params().validate()?;
+        Ok(scene)
+    }
+
+    /// Loads and builds the scene, merging and shading once.
+    pub fn build(&self) -> Result<Built> {
+        let scene = self.load()?;
+        self.build_scene(scene)
+    }
+
+    /// Builds a loaded scene.
+    pub fn build_scene(&self, scene: Scene) -> Result<Built> {
+        let t = Instant::now();
+        let opts = BuildOptions {
+            backend: self.backend.unwrap_or_else(Backend::best),
+            progress: !self.quiet,
+            method: self.method.unwrap_or_default(),
+            force: self.force,
+        };
+        let (mut engine, report) = build_engine(&scene, &opts).with_context(|| format!("building {}", scene.path.display()))?;
+        let build_seconds = t.elapsed().as_secs_f64();
+        for w in &report.warnings {
+            eprintln!("warning: {w}");
+        }
+        if let Some(d) = self.node_directions {
+            engine.set_node_directions(d);
+        }
+        engine.set_skip_inside(self.skip_inside_points);
+        let camera = scene_camera(&scene, &engine);
+        engine.update(camera.position);
+        Ok(Built { scene, engine, camera, report, build_seconds })
+    }
+}

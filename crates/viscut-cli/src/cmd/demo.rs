@@ -1,0 +1,183 @@
+//! `viscut demo`: the embedded default scene — the Newell teapot and a sphere on a
+//! ground plane under the built-in sky — precomputed, rendered, edited (a move, a
+//! material, the lighting), checked against the brute-force reference, with timings.
+//! Needs no input file.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use glam::Vec3;
+use viscut_core::brdf::ParamValue;
+use viscut_render::compare::{error_stats, heat, relative_errors};
+use viscut_render::image_io::write_image;
+use viscut_render::reference::reference_colors;
+use viscut_render::scene::{Scene, Tonemap};
+use viscut_trace::Backend;
+
+use super::common::SceneArgs;
+
+/// The embedded scene. Its precomputation is lighter than the paper's (N = 2^14, fields
+/// of 16 spheres × 6 × 16 × 16) so that the whole demo takes about a minute on two
+/// cores without Embree.
+pub const DEMO_SCENE: &str = r#"
+[camera]
+position = [2.3, 1.45, 2.7]
+target = [0.05, 0.33, 0.05]
+fov = 36
+
+[image]
+width = 960
+height = 540
+exposure = -0.5
+
+[environment]
+sky = { sun_elevation = 38.0, sun_azimuth = 35.0 }
+
+[precompute]
+log2_n = 14
+spheres = 16
+grid = 16
+
+[[object]]
+name = "teapot"
+primitive = "teapot"
+resolution = 8
+fit = 1.0
+translation = [-0.3, 0.0, -0.1]
+material = { model = "blinn-phong", diffuse = [0.55, 0.26, 0.12], specular = [0.35, 0.3, 0.25], exponent = 40.0 }
+
+[[object]]
+name = "sphere"
+primitive = "sphere"
+size = 0.5
+resolution = 4
+translation = [0.55, 0.0, 0.45]
+material = { model = "ggx", diffuse = [0.08, 0.18, 0.5], f0 = [0.04, 0.04, 0.04], roughness = 0.35 }
+
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 4.0
+resolution = 65
+material = { model = "lambert", albedo = [0.55, 0.55, 0.52] }
+"#;
+
+/// Arguments of `viscut demo`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Folder for the images and the data cache.
+    #[arg(short, long, default_value = "viscut-demo")]
+    pub out: PathBuf,
+    /// Ray tracing back end: bvh or embree (default: the fastest compiled in).
+    #[arg(long)]
+    pub backend: Option<Backend>,
+    /// Write the embedded scene file there too, for `viscut render` or `viscut view`.
+    #[arg(long)]
+    pub write_scene: bool,
+    /// No progress output.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The embedded scene with its cache in `out`.
+pub fn demo_scene(out: &std::path::Path) -> Result<Scene> {
+    let mut s = Scene::parse(DEMO_SCENE, std::path::Path::new("<demo>"), out)?;
+    s.file.precompute.cache = Some(std::path::absolute(out.join("cache"))?);
+    Ok(s)
+}
+
+/// Runs `viscut demo`.
+pub fn run(a: Args) -> Result<()> {
+    let t_all = Instant::now();
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let scene = demo_scene(&a.out)?;
+    if a.write_scene {
+        let p = a.out.join("demo.toml");
+        std::fs::write(&p, scene.to_toml()).with_context(|| format!("writing {}", p.display()))?;
+    }
+    let args = SceneArgs { quiet: a.quiet, backend: a.backend, ..Default::default() };
+    let backend = a.backend.unwrap_or_else(Backend::best);
+    let t = Instant::now();
+    let mut b = args.build_scene(scene)?;
+    let build = t.elapsed().as_secs_f64();
+    let first = b.engine.last_times();
+    let im = b.scene.file.image.clone();
+    let say = |s: String| {
+        if !a.quiet {
+            println!("{s}");
+        }
+    };
+    say(format!(
+        "demo: {} objects, {} vertices, N = {} directions, back end {}",
+        b.engine.objects().len(),
+        b.engine.vertex_count(),
+        b.engine.tree().leaf_count(),
+        backend.name()
+    ));
+    for r in &b.report.precomputed {
+        say(format!(
+            "  precomputed {} vertices + {} field points in {:.1} s (SVC {:.1} s, VCF {:.1} s)",
+            r.vertices, r.points, r.total_seconds, r.svc_seconds, r.vcf_seconds
+        ));
+    }
+    say(format!("  build {build:.1} s; first merge {:.3} s, shade {:.3} s; mean merged cut {:.0} nodes", first.merge, first.shade, b.engine.mean_cut_size()));
+    let t = Instant::now();
+    let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
+    let draw = t.elapsed().as_secs_f64();
+    write_image(&a.out.join("demo.png"), &img, im.exposure, im.tonemap)?;
+    say(format!("  draw {draw:.3} s → {}", a.out.join("demo.png").display()));
+
+    // The reference, then the errors.
+    let offset = b.scene.precompute_params().ray_offset;
+    let (ref_colors, rep) = reference_colors(&b.engine, b.camera.position, backend, offset, false)?;
+    let ours: Vec<Vec3> = (0..b.engine.objects().len()).flat_map(|i| b.engine.colors(i).to_vec()).collect();
+    let theirs: Vec<Vec3> = ref_colors.iter().flatten().copied().collect();
+    let err = error_stats(&ours, &theirs);
+    let ref_img = b.engine.draw_colors(&b.camera, &ref_colors, im.width, im.height, im.samples);
+    write_image(&a.out.join("demo-reference.png"), &ref_img, im.exposure, im.tonemap)?;
+    let e = relative_errors(&ours, &theirs);
+    let mut at = 0;
+    let heat_colors: Vec<Vec<Vec3>> = b
+        .engine
+        .objects()
+        .iter()
+        .map(|o| {
+            let c = e[at..at + o.mesh.positions.len()].iter().map(|x| heat(x / 0.1)).collect();
+            at += o.mesh.positions.len();
+            c
+        })
+        .collect();
+    let heat_img = b.engine.draw_colors(&b.camera, &heat_colors, im.width, im.height, 1);
+    write_image(&a.out.join("demo-error.png"), &heat_img, 0.0, Tonemap::Clamp)?;
+    say(format!(
+        "  reference: {:.0} Mrays in {:.1} s; error against it: relative RMS {:.2}%, max {:.3} × RMS",
+        rep.rays as f64 / 1e6,
+        rep.seconds,
+        100.0 * err.rel_rms,
+        err.max_rel
+    ));
+
+    // Interactive edits, as a designer makes them.
+    let eye = b.camera.position;
+    let mut brdf = b.engine.objects()[0].brdf.clone();
+    brdf.set("exponent", ParamValue::Scalar(120.0))?;
+    b.engine.set_brdf(0, brdf);
+    let t = b.engine.update(eye);
+    say(format!("  BRDF edit (teapot exponent 40 → 120): shade {:.3} s", t.shade));
+    b.engine.set_rotation(60f32.to_radians())?;
+    let t = b.engine.update(eye);
+    say(format!("  lighting rotation by 60°: light tree {:.3} s, shade {:.3} s", t.light, t.shade));
+    let start = b.engine.objects()[1].translation;
+    let mut moves = Vec::new();
+    for k in 1..=4 {
+        b.engine.move_object(1, start + Vec3::new(-0.12 * k as f32, 0.0, 0.05 * k as f32));
+        let t = b.engine.update(eye);
+        moves.push(t.merge + t.shade);
+        say(format!("  move {k} of the sphere: {} vertices merged in {:.3} s, shaded in {:.3} s", t.merged, t.merge, t.shade));
+    }
+    let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
+    write_image(&a.out.join("demo-edited.png"), &img, im.exposure, im.tonemap)?;
+    say(format!("done in {:.1} s; images in {}", t_all.elapsed().as_secs_f64(), a.out.display()));
+    Ok(())
+}

@@ -1,0 +1,108 @@
+//! Scene edits from the command line: move objects, set material parameters, turn the
+//! lighting; applied to the scene before it is built.
+
+use anyhow::{Context, Result, anyhow, bail};
+use viscut_core::brdf::ParamValue;
+use viscut_render::scene::Scene;
+
+/// Edits of a scene.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Edits {
+    /// Move an object: NAME=X,Y,Z (its translation; NAME or its index).
+    #[arg(long = "move", value_name = "NAME=X,Y,Z")]
+    pub moves: Vec<String>,
+    /// Set a material parameter: NAME.PARAM=VALUE (VALUE a number or R,G,B;
+    /// NAME.model=blinn-phong switches the model).
+    #[arg(long = "set", value_name = "NAME.PARAM=VALUE")]
+    pub sets: Vec<String>,
+    /// Rotate the environment about the vertical axis, degrees (replaces the scene's).
+    #[arg(long, value_name = "DEGREES")]
+    pub rotate: Option<f32>,
+    /// Scale the environment's radiance (replaces the scene's).
+    #[arg(long)]
+    pub intensity: Option<f32>,
+    /// Image width (replaces the scene's).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height (replaces the scene's).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Exposure in EV stops (replaces the scene's).
+    #[arg(long)]
+    pub exposure: Option<f32>,
+}
+
+fn floats(s: &str) -> Result<Vec<f32>> {
+    s.split(',').map(|x| x.trim().parse::<f32>().with_context(|| format!("{x:?} is not a number"))).collect()
+}
+
+/// The index of the object called `name` (or numbered so).
+pub fn find_object(scene: &Scene, name: &str) -> Result<usize> {
+    if let Some(i) = (0..scene.file.objects.len()).find(|&i| scene.object_name(i) == name) {
+        return Ok(i);
+    }
+    if let Ok(i) = name.parse::<usize>() {
+        if i < scene.file.objects.len() {
+            return Ok(i);
+        }
+    }
+    let names: Vec<String> = (0..scene.file.objects.len()).map(|i| scene.object_name(i)).collect();
+    Err(anyhow!("no object {name:?} in the scene (it has {})", names.join(", ")))
+}
+
+impl Edits {
+    /// Applies the edits to the scene.
+    pub fn apply(&self, scene: &mut Scene) -> Result<()> {
+        for m in &self.moves {
+            let (name, xyz) = m.split_once('=').ok_or_else(|| anyhow!("--move {m:?}: expected NAME=X,Y,Z"))?;
+            let v = floats(xyz).with_context(|| format!("--move {m:?}"))?;
+            if v.len() != 3 || v.iter().any(|c| !c.is_finite()) {
+                bail!("--move {m:?}: expected three finite numbers");
+            }
+            let i = find_object(scene, name)?;
+            scene.file.objects[i].translation = [v[0], v[1], v[2]];
+        }
+        for s in &self.sets {
+            let (lhs, value) = s.split_once('=').ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
+            let (name, param) = lhs.rsplit_once('.').ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
+            let i = find_object(scene, name)?;
+            let material = &mut scene.file.objects[i].material;
+            if param == "model" {
+                *material = material.with_model(value.trim())?;
+                continue;
+            }
+            let v = floats(value).with_context(|| format!("--set {s:?}"))?;
+            let pv = match v.as_slice() {
+                [x] => ParamValue::Scalar(*x),
+                [r, g, b] => ParamValue::Color([*r, *g, *b]),
+                _ => bail!("--set {s:?}: a value is one number or R,G,B"),
+            };
+            material.set(param, pv).with_context(|| format!("--set {s:?}"))?;
+        }
+        let env = &mut scene.file.environment;
+        if let Some(r) = self.rotate {
+            env.rotation = r;
+        }
+        if let Some(k) = self.intensity {
+            if !(k >= 0.0 && k.is_finite()) {
+                bail!("--intensity must be ≥ 0");
+            }
+            env.intensity = k;
+        }
+        let im = &mut scene.file.image;
+        if let Some(w) = self.width {
+            im.width = w;
+        }
+        if let Some(h) = self.height {
+            im.height = h;
+        }
+        if let Some(e) = self.exposure {
+            im.exposure = e;
+        }
+        if !(1..=16384).contains(&im.width) || !(1..=16384).contains(&im.height) {
+            bail!("image sizes must be within 1..=16384");
+        }
+        Ok(())
+    }
+}
+

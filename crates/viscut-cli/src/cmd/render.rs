@@ -1,0 +1,84 @@
+//! `viscut render`: render a scene to PNG or EXR, precomputing what is missing.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use viscut_render::compare::VertexColors;
+use viscut_render::image_io::write_image;
+
+use super::common::SceneArgs;
+
+/// Arguments of `viscut render`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Output image (.png tone-mapped sRGB, .exr linear).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write the vertex colours (.vcol), for `viscut compare`.
+    #[arg(long, value_name = "FILE")]
+    pub vertex_colors: Option<PathBuf>,
+    /// Print timings as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(serde::Serialize)]
+struct Timings {
+    build: f64,
+    merge: f64,
+    shade: f64,
+    draw: f64,
+    write: f64,
+    vertices: usize,
+    mean_cut_size: f64,
+}
+
+/// Runs `viscut render`.
+pub fn run(a: Args) -> Result<()> {
+    let b = a.scene.build()?;
+    let first = b.engine.last_times();
+    let im = &b.scene.file.image;
+    let t = Instant::now();
+    let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
+    let draw = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    write_image(&a.output, &img, im.exposure, im.tonemap)?;
+    if let Some(p) = &a.vertex_colors {
+        vertex_colors(&b.engine).write(p)?;
+    }
+    let write = t.elapsed().as_secs_f64();
+    let tm = Timings {
+        build: b.build_seconds,
+        merge: first.merge,
+        shade: first.shade,
+        draw,
+        write,
+        vertices: b.engine.vertex_count(),
+        mean_cut_size: b.engine.mean_cut_size(),
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&tm)?);
+    } else if !a.scene.quiet {
+        println!(
+            "{}: {} vertices, mean merged cut {:.0} nodes; build {:.2} s, merge {:.3} s, shade {:.3} s, draw {:.3} s",
+            a.output.display(),
+            tm.vertices,
+            tm.mean_cut_size,
+            tm.build,
+            tm.merge,
+            tm.shade,
+            tm.draw
+        );
+    }
+    Ok(())
+}
+
+/// The engine's vertex colours by object.
+pub fn vertex_colors(e: &viscut_render::engine::Engine) -> VertexColors {
+    VertexColors {
+        objects: e.objects().iter().enumerate().map(|(i, o)| (o.name.clone(), e.colors(i).to_vec())).collect(),
+    }
+}

@@ -1,0 +1,159 @@
+//! The engine against closed forms and against itself: a sun on an open plane, a
+//! moving shadow, the cache against full recomputes, the three merge traversals.
+
+use std::path::Path;
+
+use glam::Vec3;
+use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
+use viscut_render::build::{BuildOptions, build_engine};
+use viscut_render::engine::{Engine, MergeMethod};
+use viscut_render::scene::Scene;
+
+fn scene(cache: &Path, extra: &str) -> Scene {
+    let text = format!(
+        r#"
+[precompute]
+log2_n = 12
+spheres = 8
+grid = 6
+outer = 4.0
+cache = "{}"
+
+[environment]
+sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 8.0, sun_radiance = 100.0, sun_color = [1.0, 1.0, 1.0], zenith = [0.0, 0.0, 0.0], horizon = [0.0, 0.0, 0.0], ground = [0.0, 0.0, 0.0], width = 512 }}
+
+[[object]]
+name = "ball"
+primitive = "sphere"
+size = 0.6
+resolution = 3
+translation = [0.0, 0.15, 0.0]
+material = {{ model = "lambert", albedo = [0.8, 0.8, 0.8] }}
+
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 4.0
+resolution = 41
+material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
+{extra}
+"#,
+        cache.display()
+    );
+    Scene::parse(&text, Path::new("engine-test.toml"), Path::new(".")).unwrap()
+}
+
+fn engine(s: &Scene, method: MergeMethod) -> Engine {
+    let (mut e, _) = build_engine(s, &BuildOptions { method, ..BuildOptions::default() }).unwrap();
+    e.update(Vec3::new(3.0, 3.0, 3.0));
+    e
+}
+
+#[test]
+fn a_sun_on_an_open_plane_gives_the_analytic_irradiance() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scene(d.path(), "");
+    let e = engine(&s, MergeMethod::Counter);
+    let sky = &s.file.environment.sky;
+    // Lambert: B = ρ/π · π L sin²δ cos θ.
+    let want = 0.5 / std::f32::consts::PI * sky.sun_irradiance(Vec3::Y);
+    let g = &e.objects()[1];
+    let sun = sky.sun_direction();
+    let mut checked = 0;
+    for (v, p) in g.mesh.positions.iter().enumerate() {
+        // Far from the ball's shadow: on the sun's side.
+        if p.dot(Vec3::new(sun.x, 0.0, sun.z).normalize()) > 0.8 {
+            let got = e.colors(1)[v].x;
+            assert!((got - want).abs() / want < 0.02, "vertex {v} at {p}: {got} vs {want}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+}
+
+fn shadow_centroid(e: &Engine, lit: f32) -> Vec3 {
+    let g = &e.objects()[1];
+    let (mut acc, mut w) = (Vec3::ZERO, 0.0);
+    for (v, p) in g.mesh.positions.iter().enumerate() {
+        let dark = (lit - e.colors(1)[v].x).max(0.0);
+        acc += (*p + g.translation) * dark;
+        w += dark;
+    }
+    assert!(w > 0.0, "there is a shadow");
+    acc / w
+}
+
+#[test]
+fn a_shadow_on_the_ground_moves_with_the_object() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scene(d.path(), "");
+    let mut e = engine(&s, MergeMethod::Counter);
+    let lit = 0.5 / std::f32::consts::PI * s.file.environment.sky.sun_irradiance(Vec3::Y);
+    let before = shadow_centroid(&e, lit);
+    // The sun is up and to the +x+z side: the shadow lies to −x−z of the ball.
+    let sun = s.file.environment.sky.sun_direction();
+    assert!(before.dot(Vec3::new(sun.x, 0.0, sun.z)) < 0.0, "{before}");
+    let shift = Vec3::new(0.5, 0.0, -0.3);
+    e.move_object(0, Vec3::new(0.0, 0.15, 0.0) + shift);
+    let t = e.update(Vec3::new(3.0, 3.0, 3.0));
+    assert!(t.merged < e.vertex_count(), "only what the move touches is merged again");
+    let after = shadow_centroid(&e, lit);
+    let moved = after - before;
+    assert!((moved - shift).length() < 0.06, "shadow moved by {moved}, the ball by {shift}");
+}
+
+#[test]
+fn the_cache_equals_a_full_recompute_after_moves_and_edits() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scene(d.path(), "");
+    let mut e = engine(&s, MergeMethod::Counter);
+    let eye = Vec3::new(2.0, 2.5, 3.5);
+    let steps: Vec<Box<dyn Fn(&mut Engine)>> = vec![
+        Box::new(|e| e.move_object(0, Vec3::new(0.4, 0.15, 0.1))),
+        Box::new(|e| e.set_brdf(0, Brdf::BlinnPhong(BlinnPhong { exponent: 70.0, ..Default::default() }))),
+        Box::new(|e| e.move_object(1, Vec3::new(0.0, -0.1, 0.0))),
+        Box::new(|e| e.set_rotation(1.1).unwrap()),
+        Box::new(|e| e.move_object(0, Vec3::new(-1.2, 0.05, 0.7))),
+        Box::new(|e| e.set_brdf(1, Brdf::Lambert(Lambert { albedo: [0.2, 0.4, 0.6] }))),
+        Box::new(|e| e.set_intensity(2.5).unwrap()),
+        Box::new(|e| e.move_object(0, Vec3::new(-1.1, 0.05, 0.65))),
+    ];
+    for step in &steps {
+        step(&mut e);
+        e.update(eye);
+    }
+    // A fresh engine in the final state.
+    let mut fresh_scene = s.clone();
+    fresh_scene.file.objects[0].translation = [-1.1, 0.05, 0.65];
+    fresh_scene.file.objects[1].translation = [0.0, -0.1, 0.0];
+    fresh_scene.file.objects[0].material = Brdf::BlinnPhong(BlinnPhong { exponent: 70.0, ..Default::default() });
+    fresh_scene.file.objects[1].material = Brdf::Lambert(Lambert { albedo: [0.2, 0.4, 0.6] });
+    fresh_scene.file.environment.rotation = 1.1f32.to_degrees();
+    fresh_scene.file.environment.intensity = 2.5;
+    let (mut f, _) = build_engine(&fresh_scene, &BuildOptions::default()).unwrap();
+    f.set_rotation(1.1).unwrap();
+    f.update(eye);
+    for i in 0..2 {
+        for v in 0..e.objects()[i].mesh.positions.len() {
+            assert_eq!(e.merged_cut(i, v), f.merged_cut(i, v), "object {i} vertex {v}");
+            assert_eq!(e.colors(i)[v], f.colors(i)[v], "object {i} vertex {v}");
+        }
+    }
+}
+
+#[test]
+fn the_three_merges_shade_alike() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scene(d.path(), "");
+    let a = engine(&s, MergeMethod::Counter);
+    let b = engine(&s, MergeMethod::CounterLiteral);
+    let c = engine(&s, MergeMethod::Overlap);
+    for i in 0..2 {
+        for v in 0..a.objects()[i].mesh.positions.len() {
+            let (x, y, z) = (a.colors(i)[v], b.colors(i)[v], c.colors(i)[v]);
+            assert!((x - y).abs().max_element() <= 1e-5 * (1.0 + x.max_element()), "{x} vs {y}");
+            assert_eq!(y, z, "the literal and the overlap merge give the same bits");
+            assert_eq!(b.merged_cut(i, v), c.merged_cut(i, v));
+        }
+    }
+}
