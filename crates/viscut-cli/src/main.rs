@@ -29,6 +29,8 @@ enum Command {
     Compare(cmd::compare::Args),
     /// The embedded default scene: precompute, render, edit, compare, with timings.
     Demo(cmd::demo::Args),
+    /// Reproduce the paper's Table 1 and figures: baseline and method side by side.
+    Bench(cmd::bench::Args),
 }
 
 fn main() {
@@ -41,6 +43,7 @@ fn main() {
         Command::Reference(a) => cmd::reference::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Demo(a) => cmd::demo::run(a),
+        Command::Bench(a) => cmd::bench::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

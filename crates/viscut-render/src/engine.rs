@@ -154,8 +154,10 @@ pub struct Environment {
 /// Times of the last update, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct UpdateTimes {
-    /// Merging stale vertices.
+    /// Merging stale vertices (wall clock, field lookups and ground cuts included).
     pub merge: f64,
+    /// The merge traversal alone: its summed time over threads ÷ threads.
+    pub traversal: f64,
     /// Shading.
     pub shade: f64,
     /// Rebuilding the light tree.
@@ -430,7 +432,7 @@ impl Engine {
     pub fn update(&mut self, eye: Vec3) -> UpdateTimes {
         let light = self.last.light;
         let t0 = Instant::now();
-        let merged = self.merge_stale();
+        let (merged, traversal) = self.merge_stale();
         let t1 = Instant::now();
         if self.view != Some(eye) {
             self.shade_all = true;
@@ -440,6 +442,7 @@ impl Engine {
         let t2 = Instant::now();
         self.last = UpdateTimes {
             merge: (t1 - t0).as_secs_f64(),
+            traversal,
             shade: (t2 - t1).as_secs_f64(),
             light,
             merged,
@@ -448,7 +451,11 @@ impl Engine {
         self.last
     }
 
-    fn merge_stale(&mut self) -> usize {
+    /// Re-merges the stale vertices; returns how many, and the time spent in the merge
+    /// traversal proper (summed over threads, divided by the thread count: its share of
+    /// the wall-clock time, without field lookups and ground cuts, which every method
+    /// shares).
+    fn merge_stale(&mut self) -> (usize, f64) {
         let mut work: Vec<(usize, usize, MergedCut)> = Vec::new();
         for (i, st) in self.stale.iter_mut().enumerate() {
             for (v, s) in st.iter_mut().enumerate() {
@@ -459,18 +466,22 @@ impl Engine {
         }
         let count = work.len();
         let this = &*self;
+        let nanos = std::sync::atomic::AtomicU64::new(0);
         work.par_iter_mut().for_each_init(Scratch::default, |scratch, (i, v, out)| {
-            this.merge_vertex(*i, *v, scratch, out);
+            let t = this.merge_vertex(*i, *v, scratch, out);
+            nanos.fetch_add(t, std::sync::atomic::Ordering::Relaxed);
         });
         for (i, v, m) in work {
             self.merged[i][v] = m;
             self.needs_shade[i][v] = true;
         }
-        count
+        let threads = rayon::current_num_threads().max(1) as f64;
+        (count, nanos.into_inner() as f64 * 1e-9 / threads)
     }
 
-    /// Merges the cut of vertex v of object i into `out` (what the cache holds).
-    fn merge_vertex(&self, i: usize, v: usize, scratch: &mut Scratch, out: &mut MergedCut) {
+    /// Merges the cut of vertex v of object i into `out` (what the cache holds); returns
+    /// the nanoseconds spent in the merge traversal itself.
+    fn merge_vertex(&self, i: usize, v: usize, scratch: &mut Scratch, out: &mut MergedCut) -> u64 {
         let big_h = self.tree.height();
         let obj = &self.objects[i];
         let x = obj.mesh.positions[v] + obj.translation;
@@ -543,6 +554,7 @@ impl Engine {
             inputs.push(g.view().cut(0));
             op.push_group(&[1.0]);
         }
+        let t = Instant::now();
         match self.method {
             MergeMethod::Counter | MergeMethod::CounterLiteral => {
                 let h: Vec<HeightCutRef<'_>> = inputs
@@ -569,6 +581,7 @@ impl Engine {
                 overlap_merge(big_h, &x, op, out);
             }
         }
+        t.elapsed().as_nanos() as u64
     }
 
     fn shade(&mut self, eye: Vec3) -> usize {

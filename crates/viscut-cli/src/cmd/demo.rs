@@ -18,12 +18,12 @@ use viscut_trace::Backend;
 use super::common::SceneArgs;
 
 /// The embedded scene. Its precomputation is lighter than the paper's (N = 2^14, fields
-/// of 16 spheres × 6 × 16 × 16) so that the whole demo takes about a minute on two
-/// cores without Embree.
+/// of 24 spheres × 6 × 24 × 24) so that the whole demo takes about a minute and a half
+/// on two cores without Embree.
 pub const DEMO_SCENE: &str = r#"
 [camera]
-position = [2.3, 1.45, 2.7]
-target = [0.05, 0.33, 0.05]
+position = [2.4, 0.95, 2.6]
+target = [0.05, 0.4, 0.05]
 fov = 36
 
 [image]
@@ -36,8 +36,8 @@ sky = { sun_elevation = 38.0, sun_azimuth = 35.0 }
 
 [precompute]
 log2_n = 14
-spheres = 16
-grid = 16
+spheres = 24
+grid = 24
 
 [[object]]
 name = "teapot"

@@ -1,5 +1,6 @@
 //! The subcommands.
 
+pub mod bench;
 pub mod common;
 pub mod compare;
 pub mod convert;

@@ -1,0 +1,85 @@
+//! `viscut bench`: the paper's Table 1, Figs. 8 and 9, and plots, measured here.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use viscut_bench::{BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots};
+use viscut_trace::Backend;
+
+/// Arguments of `viscut bench`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// teapot, bunny or all.
+    #[arg(long, default_value = "all")]
+    pub scene: String,
+    /// Runs per method (medians are reported; at least 5 for the record).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+    /// The small version (N = 2^10, fields of 4 × 6 × 4 × 4): a test of the bench itself.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder: data cache, figures, plots, report.
+    #[arg(short, long, default_value = "bench-out")]
+    pub out: PathBuf,
+    /// Folder of the scene files (default: the repository's scenes/).
+    #[arg(long)]
+    pub scenes_dir: Option<PathBuf>,
+    /// Write the JSON report here (default <out>/report.json).
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Render Figs. 8 and 9 with their references.
+    #[arg(long)]
+    pub figures: bool,
+    /// Sweep SVC thresholds on the bunny (error against data size).
+    #[arg(long)]
+    pub sweep: bool,
+    /// Ray tracing back end (default: the fastest compiled in).
+    #[arg(long)]
+    pub backend: Option<Backend>,
+    /// No progress output.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Runs `viscut bench`.
+pub fn run(a: Args) -> Result<()> {
+    let scenes = match a.scene.as_str() {
+        "all" => vec![BenchScene::Teapot, BenchScene::Bunny],
+        s => vec![s.parse::<BenchScene>().map_err(anyhow::Error::msg)?],
+    };
+    if a.runs == 0 {
+        bail!("--runs must be at least 1");
+    }
+    let scenes_dir = a.scenes_dir.clone().unwrap_or_else(|| {
+        let here = PathBuf::from("scenes");
+        if here.join("teapot.toml").exists() { here } else { PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes") }
+    });
+    let opts = BenchOptions {
+        scenes,
+        runs: a.runs,
+        quick: a.quick,
+        out: a.out.clone(),
+        scenes_dir,
+        backend: a.backend.unwrap_or_else(Backend::best),
+        figures: a.figures,
+        sweep: a.sweep,
+        progress: !a.quiet,
+    };
+    let report = run_bench(&opts)?;
+    let json = a.json.clone().unwrap_or_else(|| a.out.join("report.json"));
+    write_json(&json, &report)?;
+    let plots = write_plots(&report, &a.out.join("plots"))?;
+    let md = markdown(&report);
+    std::fs::write(a.out.join("report.md"), &md)?;
+    println!("{md}");
+    if a.figures {
+        for f in write_figures(&opts)? {
+            println!("{}: {} (error against the reference: {:.3}%)", f.caption, f.ours.display(), 100.0 * f.error.rel_rms);
+        }
+    }
+    for p in plots {
+        println!("plot: {}", p.display());
+    }
+    println!("report: {}", json.display());
+    Ok(())
+}
