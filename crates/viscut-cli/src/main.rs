@@ -31,6 +31,11 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Reproduce the paper's Table 1 and figures: baseline and method side by side.
     Bench(cmd::bench::Args),
+    /// The interactive viewer (the demo scene when no file is given).
+    #[cfg(feature = "viewer")]
+    View(cmd::view::Args),
+    /// Fail when an image is blank (for CI's screenshot check).
+    CheckImage(cmd::check_image::Args),
 }
 
 fn main() {
@@ -44,6 +49,9 @@ fn main() {
         Command::Compare(a) => cmd::compare::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Bench(a) => cmd::bench::run(a),
+        #[cfg(feature = "viewer")]
+        Command::View(a) => cmd::view::run(a),
+        Command::CheckImage(a) => cmd::check_image::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -190,7 +190,7 @@ pub fn spherical_direction(theta: f32, phi: f32) -> Vec3 {
 /// | `sun_color` | (1, 0.95, 0.85) | sun tint |
 /// | `zenith` | (0.25, 0.45, 0.95) | sky radiance straight up |
 /// | `horizon` | (0.85, 0.9, 1.0) | sky radiance at the horizon |
-/// | `ground` | (0.18, 0.16, 0.14) | radiance from below the horizon |
+/// | `ground` | (0.12, 0.12, 0.12) | radiance from below the horizon |
 /// | `width` | 1024 | map width (height is half) |
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -225,7 +225,7 @@ impl Default for SkyParams {
             sun_color: [1.0, 0.95, 0.85],
             zenith: [0.25, 0.45, 0.95],
             horizon: [0.85, 0.9, 1.0],
-            ground: [0.18, 0.16, 0.14],
+            ground: [0.12, 0.12, 0.12],
             width: 1024,
         }
     }

@@ -109,6 +109,16 @@ impl PlanarOccluder {
 
     /// The visibility cut (1 visible, 0 blocked) of the polygon seen from x.
     pub fn cut(&self, tree: &DirectionTree, x: Vec3, out: &mut Cut) {
+        self.cut_above(tree, x, None, out)
+    }
+
+    /// The same cut where it matters for a surface point with normal n: directions
+    /// below x's tangent plane (n·ω ≤ 0), where every SVC is 0 and the product is 0
+    /// whatever the occluder does, are given the value 1 without being looked at. The
+    /// cut is exact wherever n·ω > 0, and a merge with the SVC gives what the full cut
+    /// gives; but only the polygon's outline above the tangent plane is walked, and a
+    /// polygon wholly below it costs one node.
+    pub fn cut_above(&self, tree: &DirectionTree, x: Vec3, normal: Option<Vec3>, out: &mut Cut) {
         let big_h = tree.height();
         let dist = self.distance(x);
         if dist.abs() <= ON_PLANE {
@@ -128,6 +138,14 @@ impl PlanarOccluder {
         let dirs = tree.node_dirs();
         let cones = tree.node_cone_cos();
         let leaves = tree.leaf_dirs();
+        // Whether the polygon can be seen above the tangent plane at all.
+        if let Some(n) = normal {
+            if q.iter().all(|d| n.dot(*d) <= 0.0) {
+                out.clear();
+                out.push(big_h as u8, 1.0);
+                return;
+            }
+        }
         classifier_cut(
             big_h,
             |i| {
@@ -137,6 +155,11 @@ impl PlanarOccluder {
                     return NodeClass::Mixed;
                 }
                 let sin_b = (1.0 - c * c).max(0.0).sqrt();
+                if let Some(n) = normal {
+                    if n.dot(a) <= -sin_b - 1e-6 {
+                        return NodeClass::Uniform(1.0);
+                    }
+                }
                 let mut all_in = true;
                 for m in &edges {
                     let d = m.dot(a);
@@ -149,7 +172,10 @@ impl PlanarOccluder {
                 }
                 if all_in { NodeClass::Uniform(0.0) } else { NodeClass::Mixed }
             },
-            |s| if self.blocks(x, leaves[s as usize]) { 0.0 } else { 1.0 },
+            |s| {
+                let w = leaves[s as usize];
+                if normal.is_some_and(|n| n.dot(w) <= 0.0) || !self.blocks(x, w) { 1.0 } else { 0.0 }
+            },
             out,
         );
     }
@@ -176,6 +202,22 @@ mod tests {
             g.cut(&t, x, &mut got);
             assert_eq!(got, want, "at {x}");
             assert!(got.len() < 2048);
+        }
+        // Above a tangent plane the cut is exact; below it, 1.
+        for (x, n) in [(Vec3::new(0.1, 0.3, 0.2), Vec3::new(1.0, 0.2, 0.0).normalize()), (Vec3::new(0.5, 0.1, -0.4), -Vec3::Y), (Vec3::new(0.0, 0.2, 0.0), Vec3::Y)] {
+            let mut full = Cut::default();
+            let mut above = Cut::default();
+            g.cut(&t, x, &mut full);
+            g.cut_above(&t, x, Some(n), &mut above);
+            let (f, a) = (full.expand(12), above.expand(12));
+            for (s, w) in t.leaf_dirs().iter().enumerate() {
+                if n.dot(*w) > 0.0 {
+                    assert_eq!(f[s], a[s], "leaf {s} above the tangent plane");
+                } else {
+                    assert_eq!(a[s], 1.0);
+                }
+            }
+            assert!(above.len() <= full.len());
         }
         // A point just above an infinite-looking ground sees the lower hemisphere blocked.
         let big = PlanarOccluder::ground(0.0, 0.0, 0.0, 1e4, 1e4);

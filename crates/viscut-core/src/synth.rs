@@ -50,8 +50,18 @@ impl<'t> Synth<'t> {
         }
     }
 
-    /// An SVC-like cut under `params`, with a random normal and 0..=3 occluding caps.
+    /// An SVC-like cut of V·cos under `params`, with a random normal and 0..=3
+    /// occluding caps.
     pub fn svc(&mut self, params: &SelectParams) -> Cut {
+        self.svc_of(params, true)
+    }
+
+    /// The same of visibility alone (0 below the tangent plane).
+    pub fn svc_visibility(&mut self, params: &SelectParams) -> Cut {
+        self.svc_of(params, false)
+    }
+
+    fn svc_of(&mut self, params: &SelectParams, cosine: bool) -> Cut {
         let n = random_unit(&mut self.rng);
         let caps: Vec<(Vec3, f32)> = (0..self.rng.random_range(0..=3))
             .map(|_| {
@@ -65,7 +75,8 @@ impl<'t> Synth<'t> {
             })
             .collect();
         for (v, d) in self.f.iter_mut().zip(self.tree.leaf_dirs()) {
-            let cos = n.dot(*d).max(0.0);
+            let c = n.dot(*d);
+            let cos = if cosine { c.max(0.0) } else { f32::from(c > 0.0) };
             *v = if caps.iter().any(|(c, cr)| c.dot(*d) > *cr) { 0.0 } else { cos };
         }
         self.selector.select(&self.f, params)

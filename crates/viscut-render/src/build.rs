@@ -168,7 +168,13 @@ pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, Build
                 occluder: PlanarOccluder::ground(0.0, (lo.x + hi.x) / 2.0, (lo.z + hi.z) / 2.0, (hi.x - lo.x) / 2.0, (hi.z - lo.z) / 2.0),
             }
         } else {
-            let path = data_path(&cache, &name, &mesh, &params);
+            // Named after the source, not the object: instances of one mesh share a file.
+            let source = match (&spec.mesh, spec.primitive) {
+                (Some(m), _) => m.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| name.clone()),
+                (None, Some(p)) => format!("{p:?}").to_lowercase(),
+                (None, None) => name.clone(),
+            };
+            let path = data_path(&cache, &source, &mesh, &params);
             let data = match files.get(&path) {
                 Some(d) => d.clone(),
                 None => {

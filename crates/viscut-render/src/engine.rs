@@ -466,9 +466,20 @@ impl Engine {
         }
         let count = work.len();
         let this = &*self;
+        // The grounds where they are now, once for all vertices.
+        let grounds: Vec<(usize, PlanarOccluder)> = self
+            .objects
+            .iter()
+            .enumerate()
+            .filter_map(|(j, o)| match &o.kind {
+                ObjectKind::Ground { occluder } => Some((j, occluder.translated(o.translation))),
+                ObjectKind::Mesh { .. } => None,
+            })
+            .collect();
+        let grounds = &grounds;
         let nanos = std::sync::atomic::AtomicU64::new(0);
         work.par_iter_mut().for_each_init(Scratch::default, |scratch, (i, v, out)| {
-            let t = this.merge_vertex(*i, *v, scratch, out);
+            let t = this.merge_vertex(*i, *v, grounds, scratch, out);
             nanos.fetch_add(t, std::sync::atomic::Ordering::Relaxed);
         });
         for (i, v, m) in work {
@@ -481,7 +492,7 @@ impl Engine {
 
     /// Merges the cut of vertex v of object i into `out` (what the cache holds); returns
     /// the nanoseconds spent in the merge traversal itself.
-    fn merge_vertex(&self, i: usize, v: usize, scratch: &mut Scratch, out: &mut MergedCut) -> u64 {
+    fn merge_vertex(&self, i: usize, v: usize, grounds: &[(usize, PlanarOccluder)], scratch: &mut Scratch, out: &mut MergedCut) -> u64 {
         let big_h = self.tree.height();
         let obj = &self.objects[i];
         let x = obj.mesh.positions[v] + obj.translation;
@@ -490,18 +501,21 @@ impl Engine {
         op.set_zero_skip(true);
         op.set_drop_zeros(true);
         op.push_group(&[1.0]);
-        // Ground cuts first (they must outlive the input list).
+        // Ground cuts first (they must outlive the input list). Only the part above the
+        // vertex's tangent plane matters: the SVC is 0 below it.
         scratch.ground.clear();
-        for (j, oj) in self.objects.iter().enumerate() {
-            if j == i {
+        let normal = match obj.kind {
+            ObjectKind::Mesh { .. } => Some(obj.mesh.normals[v]),
+            ObjectKind::Ground { .. } => Some(Vec3::Y),
+        };
+        for (j, occluder) in grounds {
+            if *j == i {
                 continue;
             }
-            if let ObjectKind::Ground { occluder } = &oj.kind {
-                occluder.translated(oj.translation).cut(&self.tree, x, &mut scratch.ground_cut);
-                let c = &scratch.ground_cut;
-                if !(c.len() == 1 && c.values()[0] == 1.0) {
-                    scratch.ground.push(CutStreams::pack(big_h, self.method.coding(), ValueCoding::F32, [c]));
-                }
+            occluder.cut_above(&self.tree, x, normal, &mut scratch.ground_cut);
+            let c = &scratch.ground_cut;
+            if !(c.len() == 1 && c.values()[0] == 1.0) {
+                scratch.ground.push(CutStreams::pack(big_h, self.method.coding(), ValueCoding::F32, [c]));
             }
         }
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());

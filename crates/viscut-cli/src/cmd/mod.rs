@@ -1,6 +1,7 @@
 //! The subcommands.
 
 pub mod bench;
+pub mod check_image;
 pub mod common;
 pub mod compare;
 pub mod convert;
@@ -10,3 +11,5 @@ pub mod inspect;
 pub mod precompute;
 pub mod reference;
 pub mod render;
+#[cfg(feature = "viewer")]
+pub mod view;

@@ -1,0 +1,62 @@
+//! `viscut view`: the interactive viewer; with `--screenshot`, one frame to a PNG.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, anyhow};
+use viscut_render::build::BuildOptions;
+use viscut_render::scene::Scene;
+use viscut_trace::Backend;
+
+use super::demo::demo_scene;
+
+/// Arguments of `viscut view`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scene (default: the embedded demo scene).
+    pub scene: Option<PathBuf>,
+    /// Render one frame of the viewer, save it as PNG and exit.
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+    /// Lighter precomputation (N = 2^12, fields of 8 × 6 × 8 × 8), for a quick look.
+    #[arg(long)]
+    pub quick: bool,
+    /// Folder for the demo scene's data (default viscut-demo).
+    #[arg(long, default_value = "viscut-demo")]
+    pub demo_dir: PathBuf,
+    /// Ray tracing back end for precomputation.
+    #[arg(long)]
+    pub backend: Option<Backend>,
+    /// Window size in points, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x800")]
+    pub size: String,
+}
+
+/// Runs `viscut view`.
+pub fn run(a: Args) -> Result<()> {
+    let mut scene = match &a.scene {
+        Some(p) => Scene::load(p)?,
+        None => {
+            std::fs::create_dir_all(&a.demo_dir)?;
+            demo_scene(&a.demo_dir)?
+        }
+    };
+    if a.quick {
+        let p = &mut scene.file.precompute;
+        p.log2_n = Some(12);
+        p.spheres = Some(8);
+        p.grid = Some(8);
+    }
+    let (w, h) = a.size.split_once('x').ok_or_else(|| anyhow!("--size wants WIDTHxHEIGHT, got {:?}", a.size))?;
+    let size = [w.trim().parse::<f32>()?, h.trim().parse::<f32>()?];
+    let opts = viscut_view::ViewOptions {
+        scene,
+        scene_path: a.scene.clone(),
+        build: BuildOptions { backend: a.backend.unwrap_or_else(Backend::best), progress: true, ..Default::default() },
+        screenshot: a.screenshot.clone(),
+        size,
+    };
+    if let Some(p) = viscut_view::run(opts).map_err(anyhow::Error::msg)? {
+        println!("screenshot saved to {}", p.display());
+    }
+    Ok(())
+}

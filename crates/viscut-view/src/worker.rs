@@ -1,0 +1,257 @@
+//! The engine on its own thread, so the interface never waits for it.
+//!
+//! The interface sends [`Command`]s; the worker builds the engine (precomputing what is
+//! missing), then loops: block for a command, take every other command already queued,
+//! apply them all, update once, publish the colours. A drag that sends a move every frame
+//! therefore costs one update per update's duration, not one per frame: moves that were
+//! overtaken while the engine was busy are folded into the next update (only the stale
+//! sets of all of them are merged, at the latest positions), and the interface keeps
+//! showing the last complete result until the new one is ready.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::thread::JoinHandle;
+
+use glam::Vec3;
+use viscut_core::brdf::Brdf;
+use viscut_core::light::EnvMap;
+use viscut_mesh::Mesh;
+use viscut_render::build::{BuildOptions, build_engine, scene_camera};
+use viscut_render::camera::Camera;
+use viscut_render::engine::{Engine, ObjectKind, UpdateTimes};
+use viscut_render::envmap::load_envmap;
+use viscut_render::scene::Scene;
+
+/// What the interface asks of the engine.
+#[derive(Clone, Debug)]
+pub enum Command {
+    /// Move object i to a translation.
+    Move(usize, Vec3),
+    /// Set object i's material.
+    Brdf(usize, Brdf),
+    /// Rotate the environment (radians).
+    Rotation(f32),
+    /// Scale the environment.
+    Intensity(f32),
+    /// Show or hide the background.
+    Background(bool),
+    /// Load another environment map.
+    Map(PathBuf),
+    /// The viewer moved.
+    Eye(Vec3),
+}
+
+/// An object as the interface needs it.
+#[derive(Clone, Debug)]
+pub struct ObjectInfo {
+    /// Name.
+    pub name: String,
+    /// Geometry (object frame).
+    pub mesh: Arc<Mesh>,
+    /// Translation at load.
+    pub translation: Vec3,
+    /// Material at load.
+    pub brdf: Brdf,
+    /// Whether it is a ground (not draggable).
+    pub is_ground: bool,
+}
+
+/// The scene as built.
+#[derive(Clone, Debug)]
+pub struct SceneInfo {
+    /// Objects.
+    pub objects: Vec<ObjectInfo>,
+    /// The scene's camera.
+    pub camera: Camera,
+    /// The environment map.
+    pub map: Arc<EnvMap>,
+    /// Its name.
+    pub map_name: String,
+    /// Rotation (radians), intensity, background shown.
+    pub rotation: f32,
+    /// Intensity.
+    pub intensity: f32,
+    /// Background shown.
+    pub background: bool,
+    /// Centre and radius around the objects.
+    pub bounds: (Vec3, f32),
+    /// Vertices in all.
+    pub vertices: usize,
+}
+
+/// One complete result.
+#[derive(Clone, Debug)]
+pub struct Shaded {
+    /// Increases with every result.
+    pub version: u64,
+    /// Vertex colours per object.
+    pub colors: Vec<Vec<Vec3>>,
+    /// The translations they were computed for.
+    pub translations: Vec<Vec3>,
+    /// Times of the update.
+    pub times: UpdateTimes,
+    /// Mean merged cut size.
+    pub mean_cut: f64,
+}
+
+/// What the worker reports.
+#[derive(Clone, Debug)]
+pub enum Event {
+    /// The engine is built.
+    Ready(Box<SceneInfo>),
+    /// A new result.
+    Shaded(Arc<Shaded>),
+    /// A new environment map is in use.
+    Map(Arc<EnvMap>, String),
+    /// Something failed; the message is for the user.
+    Error(String),
+}
+
+/// The worker thread and its channels.
+pub struct Worker {
+    tx: Sender<Command>,
+    rx: Receiver<Event>,
+    handle: Option<JoinHandle<()>>,
+}
+
+fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
+    Arc::new(Shaded {
+        version,
+        colors: (0..e.objects().len()).map(|i| e.colors(i).to_vec()).collect(),
+        translations: e.objects().iter().map(|o| o.translation).collect(),
+        times: t,
+        mean_cut: e.mean_cut_size(),
+    })
+}
+
+impl Worker {
+    /// Starts the worker on `scene`; `wake` is called whenever an event is ready.
+    pub fn spawn(scene: Scene, opts: BuildOptions, wake: impl Fn() + Send + 'static) -> Self {
+        let (tx, crx) = channel::<Command>();
+        let (etx, rx) = channel::<Event>();
+        let handle = std::thread::Builder::new()
+            .name("viscut-engine".into())
+            .spawn(move || {
+                let send = |e: Event| {
+                    let _ = etx.send(e);
+                    wake();
+                };
+                let mut engine = match build_engine(&scene, &opts) {
+                    Ok((e, report)) => {
+                        for w in report.warnings {
+                            send(Event::Error(format!("warning: {w}")));
+                        }
+                        e
+                    }
+                    Err(e) => {
+                        let mut msg = e.to_string();
+                        let mut src = std::error::Error::source(&e);
+                        while let Some(s) = src {
+                            msg += &format!(": {s}");
+                            src = s.source();
+                        }
+                        send(Event::Error(msg));
+                        return;
+                    }
+                };
+                let camera = scene_camera(&scene, &engine);
+                let env = engine.environment();
+                send(Event::Ready(Box::new(SceneInfo {
+                    objects: engine
+                        .objects()
+                        .iter()
+                        .map(|o| ObjectInfo {
+                            name: o.name.clone(),
+                            mesh: o.mesh.clone(),
+                            translation: o.translation,
+                            brdf: o.brdf.clone(),
+                            is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
+                        })
+                        .collect(),
+                    camera,
+                    map: env.map.clone(),
+                    map_name: env.name.clone(),
+                    rotation: env.rotation,
+                    intensity: env.intensity,
+                    background: env.background,
+                    bounds: engine.bounds(),
+                    vertices: engine.vertex_count(),
+                })));
+                let mut eye = camera.position;
+                let mut version = 1;
+                let t = engine.update(eye);
+                send(Event::Shaded(publish(&engine, version, t)));
+                loop {
+                    let Ok(first) = crx.recv() else { return };
+                    let mut cmds = vec![first];
+                    loop {
+                        match crx.try_recv() {
+                            Ok(c) => cmds.push(c),
+                            Err(TryRecvError::Empty) => break,
+                            Err(TryRecvError::Disconnected) => return,
+                        }
+                    }
+                    for c in cmds {
+                        let r = match c {
+                            Command::Move(i, t) => {
+                                engine.move_object(i, t);
+                                Ok(())
+                            }
+                            Command::Brdf(i, b) => {
+                                engine.set_brdf(i, b);
+                                Ok(())
+                            }
+                            Command::Rotation(r) => engine.set_rotation(r).map_err(|e| e.to_string()),
+                            Command::Intensity(k) => engine.set_intensity(k).map_err(|e| e.to_string()),
+                            Command::Background(b) => {
+                                engine.set_background(b);
+                                Ok(())
+                            }
+                            Command::Map(p) => match load_envmap(&p) {
+                                Ok(l) => {
+                                    let map = Arc::new(l.map);
+                                    let name = p.display().to_string();
+                                    let r = engine.set_map(map.clone(), name.clone()).map_err(|e| e.to_string());
+                                    if r.is_ok() {
+                                        send(Event::Map(map, name));
+                                    }
+                                    r
+                                }
+                                Err(e) => Err(e.to_string()),
+                            },
+                            Command::Eye(e) => {
+                                eye = e;
+                                Ok(())
+                            }
+                        };
+                        if let Err(m) = r {
+                            send(Event::Error(m));
+                        }
+                    }
+                    version += 1;
+                    let t = engine.update(eye);
+                    send(Event::Shaded(publish(&engine, version, t)));
+                }
+            })
+            .expect("the engine thread starts");
+        Self { tx, rx, handle: Some(handle) }
+    }
+
+    /// Sends a command (ignored once the worker has stopped).
+    pub fn send(&self, c: Command) {
+        let _ = self.tx.send(c);
+    }
+
+    /// Events that arrived since the last call.
+    pub fn poll(&self) -> Vec<Event> {
+        self.rx.try_iter().collect()
+    }
+}
+
+impl Worker {
+    /// Whether the worker thread has stopped (after a build error).
+    pub fn stopped(&self) -> bool {
+        self.handle.as_ref().is_none_or(|h| h.is_finished())
+    }
+}

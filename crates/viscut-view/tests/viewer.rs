@@ -1,0 +1,177 @@
+//! The viewer driven headless (egui_kittest on wgpu; lavapipe where there is no GPU): a
+//! BRDF slider, a drag of an object, a lighting rotation, the state after each, and
+//! snapshots against stored images.
+
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use eframe::egui;
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::{Harness, SnapshotOptions};
+use glam::Vec3;
+use viscut_core::brdf::Brdf;
+use viscut_render::build::BuildOptions;
+use viscut_render::scene::Scene;
+use viscut_trace::Backend;
+use viscut_view::{ViewOptions, ViewerApp};
+
+fn scene(cache: &Path) -> Scene {
+    let text = format!(
+        r#"
+[camera]
+position = [1.6, 1.1, 2.0]
+target = [0.0, 0.25, 0.0]
+fov = 40
+[image]
+exposure = -0.5
+[environment]
+sky = {{ sun_elevation = 40.0, sun_azimuth = 40.0, width = 256 }}
+[precompute]
+log2_n = 10
+spheres = 4
+grid = 4
+cache = "{}"
+[[object]]
+name = "ball"
+primitive = "sphere"
+size = 0.5
+resolution = 3
+translation = [0.0, 0.05, 0.0]
+material = {{ model = "blinn-phong", diffuse = [0.6, 0.2, 0.1], specular = [0.3, 0.3, 0.3], exponent = 15.0 }}
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 3.0
+resolution = 17
+material = {{ model = "lambert", albedo = [0.6, 0.6, 0.6] }}
+"#,
+        cache.display()
+    );
+    Scene::parse(&text, Path::new("viewer-test.toml"), Path::new(".")).unwrap()
+}
+
+/// Whether wgpu finds an adapter here (a GPU or lavapipe).
+fn have_adapter() -> bool {
+    let instance = eframe::egui_wgpu::wgpu::Instance::default();
+    let ok = pollster_block(instance.request_adapter(&Default::default())).is_ok();
+    if !ok {
+        eprintln!("skipped: no wgpu adapter (install mesa-vulkan-drivers for lavapipe)");
+    }
+    ok
+}
+
+fn pollster_block<F: std::future::Future>(f: F) -> F::Output {
+    // A minimal executor: wgpu's request_adapter completes without a real reactor.
+    let waker = std::task::Waker::noop();
+    let mut cx = std::task::Context::from_waker(waker);
+    let mut f = std::pin::pin!(f);
+    loop {
+        if let std::task::Poll::Ready(v) = f.as_mut().poll(&mut cx) {
+            return v;
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
+}
+
+fn wait_for(h: &mut Harness<'_, ViewerApp>, what: &str, mut done: impl FnMut(&ViewerApp) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(300), "timed out waiting for {what}; messages: {:?}", h.state().messages().collect::<Vec<_>>());
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+    h.run_steps(3);
+}
+
+fn exponent(b: &Brdf) -> f32 {
+    match b {
+        Brdf::BlinnPhong(m) => m.exponent,
+        _ => panic!("the ball is Blinn-Phong"),
+    }
+}
+
+#[test]
+fn slider_drag_and_rotation_update_the_view() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let opts = ViewOptions { scene: scene(d.path()), scene_path: None, build: BuildOptions { backend: Backend::Bvh, ..Default::default() }, screenshot: None, size: [900.0, 560.0] };
+    let outcome = Arc::new(Mutex::new(None));
+    let mut h = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
+    wait_for(&mut h, "the first result", |a| a.ready());
+    let snap = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    h.snapshot_options("viewer-initial", &snap);
+
+    // 1. Drag the exponent slider to the right.
+    let before = exponent(&h.state().brdfs()[0]);
+    let colours0 = h.state().shaded().unwrap().colors[0].clone();
+    let results = h.state().results;
+    let r = h.get_by_role_and_label(Role::Slider, "exponent").rect();
+    h.drag_at(egui::pos2(r.left() + 0.3 * r.width(), r.center().y));
+    h.step();
+    h.hover_at(egui::pos2(r.left() + 0.8 * r.width(), r.center().y));
+    h.step();
+    h.drop_at(egui::pos2(r.left() + 0.8 * r.width(), r.center().y));
+    h.run_steps(2);
+    let after = exponent(&h.state().brdfs()[0]);
+    assert!(after > before, "exponent {before} → {after}");
+    wait_for(&mut h, "re-shading after the slider", |a| a.results > results);
+    assert_ne!(h.state().shaded().unwrap().colors[0], colours0, "the ball re-shaded");
+
+    // 2. Drag the ball along the ground.
+    let t0 = h.state().translations()[0];
+    let centre = h.state().project(t0 + Vec3::new(0.0, 0.25, 0.0)).expect("the ball is in view");
+    let results = h.state().results;
+    h.drag_at(centre);
+    h.step();
+    for k in 1..=6 {
+        h.hover_at(centre + egui::vec2(12.0 * k as f32, 4.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(centre + egui::vec2(72.0, 24.0));
+    h.run_steps(2);
+    let t1 = h.state().translations()[0];
+    assert!((t1 - t0).length() > 0.05 && (t1.y - t0.y).abs() < 1e-6, "ball moved along the ground: {t0} → {t1}");
+    wait_for(&mut h, "the move's result", |a| a.results > results && a.shaded().unwrap().translations[0] == t1);
+
+    // 3. Rotate the lighting.
+    let rot0 = h.state().rotation();
+    let colours1 = h.state().shaded().unwrap().colors[1].clone();
+    let results = h.state().results;
+    let r = h.get_by_role_and_label(Role::Slider, "rotation").rect();
+    h.drag_at(egui::pos2(r.center().x, r.center().y));
+    h.step();
+    h.hover_at(egui::pos2(r.left() + 0.85 * r.width(), r.center().y));
+    h.step();
+    h.drop_at(egui::pos2(r.left() + 0.85 * r.width(), r.center().y));
+    h.run_steps(2);
+    assert!(h.state().rotation() > rot0 + 10.0, "rotation {rot0} → {}", h.state().rotation());
+    wait_for(&mut h, "re-lighting", |a| a.results > results);
+    assert_ne!(h.state().shaded().unwrap().colors[1], colours1, "the ground's shading follows the sun");
+    h.remove_cursor();
+    h.run_steps(2);
+    h.snapshot_options("viewer-edited", &snap);
+}
+
+#[test]
+fn a_bad_map_is_a_message_not_a_crash() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let bad = d.path().join("broken.hdr");
+    std::fs::write(&bad, b"not a map").unwrap();
+    let s = scene(d.path());
+    let opts = ViewOptions { scene: s, scene_path: None, build: BuildOptions { backend: Backend::Bvh, ..Default::default() }, screenshot: None, size: [900.0, 560.0] };
+    let outcome = Arc::new(Mutex::new(None));
+    let mut h = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
+    wait_for(&mut h, "the first result", |a| a.ready());
+    // Put the broken path in the map field and press Load.
+    h.state_mut().set_map_path(&bad.display().to_string());
+    h.get_by_label("Load").click();
+    wait_for(&mut h, "the error message", |a| a.messages().any(|m| m.contains("broken.hdr")));
+    assert!(h.state().ready(), "the viewer still has its last result");
+}
