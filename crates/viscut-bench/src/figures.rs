@@ -32,25 +32,62 @@ pub struct FigureImage {
     pub error: ErrorStats,
 }
 
-fn shoot(scene: &Scene, e: &mut Engine, opts: &BenchOptions, dir: &Path, name: &str, caption: String) -> Result<FigureImage, BenchError> {
+fn shoot(
+    scene: &Scene,
+    e: &mut Engine,
+    opts: &BenchOptions,
+    dir: &Path,
+    name: &str,
+    caption: String,
+) -> Result<FigureImage, BenchError> {
     let cam = scene_camera(scene, e);
     e.update(cam.position);
     let im = &scene.file.image;
     let ours = dir.join(format!("{name}.png"));
-    write_image(&ours, &e.draw(&cam, im.width, im.height, im.samples), im.exposure, im.tonemap).map_err(RenderError::from)?;
-    let (r, _) = reference_colors(e, cam.position, opts.backend, scene.precompute_params().ray_offset, false)?;
+    write_image(
+        &ours,
+        &e.draw(&cam, im.width, im.height, im.samples),
+        im.exposure,
+        im.tonemap,
+    )
+    .map_err(RenderError::from)?;
+    let (r, _) = reference_colors(
+        e,
+        cam.position,
+        opts.backend,
+        scene.precompute_params().ray_offset,
+        false,
+    )?;
     let reference = dir.join(format!("{name}-reference.png"));
-    write_image(&reference, &e.draw_colors(&cam, &r, im.width, im.height, im.samples), im.exposure, im.tonemap).map_err(RenderError::from)?;
-    let mine: Vec<Vec3> = (0..e.objects().len()).flat_map(|i| e.colors(i).to_vec()).collect();
+    write_image(
+        &reference,
+        &e.draw_colors(&cam, &r, im.width, im.height, im.samples),
+        im.exposure,
+        im.tonemap,
+    )
+    .map_err(RenderError::from)?;
+    let mine: Vec<Vec3> = (0..e.objects().len())
+        .flat_map(|i| e.colors(i).to_vec())
+        .collect();
     let theirs: Vec<Vec3> = r.into_iter().flatten().collect();
-    Ok(FigureImage { ours, reference, caption, error: error_stats(&mine, &theirs) })
+    Ok(FigureImage {
+        ours,
+        reference,
+        caption,
+        error: error_stats(&mine, &theirs),
+    })
 }
 
 /// Renders Figs. 8 and 9 (and references) into `<out>/figures`.
 pub fn write_figures(opts: &BenchOptions) -> Result<Vec<FigureImage>, BenchError> {
     let dir = opts.out.join("figures");
     std::fs::create_dir_all(&dir).map_err(|e| BenchError::Io(dir.clone(), e))?;
-    let build = BuildOptions { backend: opts.backend, progress: opts.progress, method: MergeMethod::Counter, force: false };
+    let build = BuildOptions {
+        backend: opts.backend,
+        progress: opts.progress,
+        method: MergeMethod::Counter,
+        force: false,
+    };
     let mut out = Vec::new();
     if opts.scenes.contains(&BenchScene::Teapot) {
         let s = load_scene(BenchScene::Teapot, opts)?;
@@ -59,7 +96,20 @@ pub fn write_figures(opts: &BenchOptions) -> Result<Vec<FigureImage>, BenchError
         for k in 0..4 {
             let t = start + Vec3::new(-0.22 * k as f32, 0.0, 0.28 * k as f32);
             e.move_object(1, t);
-            out.push(shoot(&s, &mut e, opts, &dir, &format!("fig8-{}", k + 1), format!("Fig. 8 ({}): right teapot at ({:.2}, {:.2}, {:.2})", k + 1, t.x, t.y, t.z))?);
+            out.push(shoot(
+                &s,
+                &mut e,
+                opts,
+                &dir,
+                &format!("fig8-{}", k + 1),
+                format!(
+                    "Fig. 8 ({}): right teapot at ({:.2}, {:.2}, {:.2})",
+                    k + 1,
+                    t.x,
+                    t.y,
+                    t.z
+                ),
+            )?);
         }
     }
     if opts.scenes.contains(&BenchScene::Bunny) {
@@ -67,9 +117,29 @@ pub fn write_figures(opts: &BenchOptions) -> Result<Vec<FigureImage>, BenchError
         let (mut e, _) = build_engine(&s, &build)?;
         let base = e.objects()[0].brdf.diffuse();
         let looks = [
-            ("fig9-a", "Fig. 9 (a): diffuse only".to_string(), Brdf::Lambert(Lambert { albedo: base })),
-            ("fig9-b", "Fig. 9 (b): Blinn-Phong α = 15".to_string(), Brdf::BlinnPhong(BlinnPhong { diffuse: base, specular: [0.25; 3], exponent: 15.0 })),
-            ("fig9-c", "Fig. 9 (c): Blinn-Phong α = 70".to_string(), Brdf::BlinnPhong(BlinnPhong { diffuse: base, specular: [0.25; 3], exponent: 70.0 })),
+            (
+                "fig9-a",
+                "Fig. 9 (a): diffuse only".to_string(),
+                Brdf::Lambert(Lambert { albedo: base }),
+            ),
+            (
+                "fig9-b",
+                "Fig. 9 (b): Blinn-Phong α = 15".to_string(),
+                Brdf::BlinnPhong(BlinnPhong {
+                    diffuse: base,
+                    specular: [0.25; 3],
+                    exponent: 15.0,
+                }),
+            ),
+            (
+                "fig9-c",
+                "Fig. 9 (c): Blinn-Phong α = 70".to_string(),
+                Brdf::BlinnPhong(BlinnPhong {
+                    diffuse: base,
+                    specular: [0.25; 3],
+                    exponent: 70.0,
+                }),
+            ),
         ];
         for (name, caption, brdf) in looks {
             e.set_brdf(0, brdf);

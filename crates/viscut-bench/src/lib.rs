@@ -83,8 +83,26 @@ impl BenchScene {
     /// (edit, move, s), data of the paper's method (MB), its times (edit, move, s).
     pub fn paper(self) -> PaperRow {
         match self {
-            BenchScene::Teapot => PaperRow { vertices: 11_565, objects: 3, base_mb: 266.0, base_edit: 0.13, base_move: 2.03, paper_mb: 97.0, paper_edit: 0.13, paper_move: 1.79 },
-            BenchScene::Bunny => PaperRow { vertices: 40_172, objects: 2, base_mb: 251.0, base_edit: 0.50, base_move: 3.41, paper_mb: 117.0, paper_edit: 0.50, paper_move: 3.36 },
+            BenchScene::Teapot => PaperRow {
+                vertices: 11_565,
+                objects: 3,
+                base_mb: 266.0,
+                base_edit: 0.13,
+                base_move: 2.03,
+                paper_mb: 97.0,
+                paper_edit: 0.13,
+                paper_move: 1.79,
+            },
+            BenchScene::Bunny => PaperRow {
+                vertices: 40_172,
+                objects: 2,
+                base_mb: 251.0,
+                base_edit: 0.50,
+                base_move: 3.41,
+                paper_mb: 117.0,
+                paper_edit: 0.50,
+                paper_move: 3.36,
+            },
         }
     }
 
@@ -110,7 +128,9 @@ impl std::str::FromStr for BenchScene {
         match s {
             "teapot" => Ok(BenchScene::Teapot),
             "bunny" => Ok(BenchScene::Bunny),
-            _ => Err(format!("unknown bench scene {s:?} (expected teapot, bunny or all)")),
+            _ => Err(format!(
+                "unknown bench scene {s:?} (expected teapot, bunny or all)"
+            )),
         }
     }
 }
@@ -240,13 +260,21 @@ pub struct SceneResult {
 
 impl SceneResult {
     fn get(&self, name: &str) -> &MethodResult {
-        self.methods.iter().find(|m| m.method == name).expect("every method is measured")
+        self.methods
+            .iter()
+            .find(|m| m.method == name)
+            .expect("every method is measured")
     }
 
     /// Ours over the baseline: (data, move time, merge time, traversal time).
     pub fn ratios(&self) -> (f64, f64, f64, f64) {
         let (b, o) = (self.get(BASELINE), self.get(OURS));
-        (o.data_bytes as f64 / b.data_bytes as f64, o.object_move / b.object_move, o.merge / b.merge, o.traversal / b.traversal)
+        (
+            o.data_bytes as f64 / b.data_bytes as f64,
+            o.object_move / b.object_move,
+            o.merge / b.merge,
+            o.traversal / b.traversal,
+        )
     }
 }
 
@@ -295,9 +323,16 @@ pub const OURS: &str = "ours";
 pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|c| c.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string()))
+        .and_then(|c| {
+            c.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     format!("{cpu}, {cores} cores")
 }
 
@@ -308,14 +343,22 @@ fn median(v: &[f64]) -> f64 {
     let mut s = v.to_vec();
     s.sort_by(f64::total_cmp);
     let m = s.len() / 2;
-    if s.len() % 2 == 1 { s[m] } else { 0.5 * (s[m - 1] + s[m]) }
+    if s.len() % 2 == 1 {
+        s[m]
+    } else {
+        0.5 * (s[m - 1] + s[m])
+    }
 }
 
 /// Loads a bench scene, made small for `quick`, with its cache under `out`.
 pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, BenchError> {
     let path = opts.scenes_dir.join(format!("{}.toml", which.name()));
     let mut s = Scene::load(&path).map_err(RenderError::from)?;
-    let cache = opts.out.join(format!("cache-{}{}", which.name(), if opts.quick { "-quick" } else { "" }));
+    let cache = opts.out.join(format!(
+        "cache-{}{}",
+        which.name(),
+        if opts.quick { "-quick" } else { "" }
+    ));
     let cache = std::path::absolute(&cache).map_err(|e| BenchError::Io(cache.clone(), e))?;
     s.file.precompute.cache = Some(cache);
     if opts.quick {
@@ -330,7 +373,11 @@ pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, Bench
     // Table 1 and Fig. 9 time Blinn-Phong edits: mesh objects start at α = 15.
     for o in &mut s.file.objects {
         if o.primitive.is_none() && !matches!(o.material, Brdf::BlinnPhong(_)) {
-            o.material = Brdf::BlinnPhong(BlinnPhong { diffuse: o.material.diffuse().map(|c| c * 0.85), specular: [0.25; 3], exponent: 15.0 });
+            o.material = Brdf::BlinnPhong(BlinnPhong {
+                diffuse: o.material.diffuse().map(|c| c * 0.85),
+                specular: [0.25; 3],
+                exponent: 15.0,
+            });
         }
     }
     Ok(s)
@@ -340,14 +387,20 @@ pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, Bench
 /// reusing a current one.
 fn baseline_data(d: &DataFile) -> Result<Arc<DataFile>, BenchError> {
     let path = d.path().with_extension("index-f32.vcut");
-    if let Ok(f) = DataFile::open(&path, Some(&d.params().source_hash)) {
-        if f.params().coding == CutCoding::Index && f.params().svc_values == ValueCoding::F32 {
-            return Ok(Arc::new(f));
-        }
+    if let Ok(f) = DataFile::open(&path, Some(&d.params().source_hash))
+        && f.params().coding == CutCoding::Index
+        && f.params().svc_values == ValueCoding::F32
+    {
+        return Ok(Arc::new(f));
     }
     let mut p = d.params().clone();
-    let svc = d.svc_streams().reencode(CutCoding::Index, ValueCoding::F32)?;
-    let vcf = d.vcf_streams().map(|v| v.reencode(CutCoding::Index, ValueCoding::F32)).transpose()?;
+    let svc = d
+        .svc_streams()
+        .reencode(CutCoding::Index, ValueCoding::F32)?;
+    let vcf = d
+        .vcf_streams()
+        .map(|v| v.reencode(CutCoding::Index, ValueCoding::F32))
+        .transpose()?;
     p.coding = CutCoding::Index;
     p.svc_values = ValueCoding::F32;
     p.vcf_values = ValueCoding::F32;
@@ -359,24 +412,26 @@ fn data_bytes(e: &Engine) -> (u64, u64) {
     let mut seen = std::collections::HashSet::new();
     let (mut s, mut v) = (0u64, 0u64);
     for o in e.objects() {
-        if let ObjectKind::Mesh { data, .. } = &o.kind {
-            if seen.insert(data.path().to_path_buf()) {
-                let st = data.stats();
-                let p = data.params();
-                let bytes = |x: &viscut_core::format::SectionStats| match p.coding {
-                    CutCoding::Height => x.height_bytes,
-                    CutCoding::Index => x.index_bytes,
-                } as u64;
-                s += bytes(&st.svc);
-                v += st.vcf.as_ref().map_or(0, bytes);
-            }
+        if let ObjectKind::Mesh { data, .. } = &o.kind
+            && seen.insert(data.path().to_path_buf())
+        {
+            let st = data.stats();
+            let p = data.params();
+            let bytes = |x: &viscut_core::format::SectionStats| match p.coding {
+                CutCoding::Height => x.height_bytes,
+                CutCoding::Index => x.index_bytes,
+            } as u64;
+            s += bytes(&st.svc);
+            v += st.vcf.as_ref().map_or(0, bytes);
         }
     }
     (s, v)
 }
 
 fn colors(e: &Engine) -> Vec<Vec3> {
-    (0..e.objects().len()).flat_map(|i| e.colors(i).to_vec()).collect()
+    (0..e.objects().len())
+        .flat_map(|i| e.colors(i).to_vec())
+        .collect()
 }
 
 struct Contender {
@@ -390,7 +445,15 @@ struct Contender {
 pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult, BenchError> {
     let scene = load_scene(which, opts)?;
     let t = Instant::now();
-    let (ours, _) = build_engine(&scene, &BuildOptions { backend: opts.backend, progress: opts.progress, method: MergeMethod::Counter, force: false })?;
+    let (ours, _) = build_engine(
+        &scene,
+        &BuildOptions {
+            backend: opts.backend,
+            progress: opts.progress,
+            method: MergeMethod::Counter,
+            force: false,
+        },
+    )?;
     let build_seconds = t.elapsed().as_secs_f64();
     let params = scene.precompute_params();
     let camera = scene_camera(&scene, &ours);
@@ -402,21 +465,49 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
             *data = baseline_data(data)?;
         }
     }
-    let base = Engine::new(ours.tree().clone(), base_objects, ours.environment().clone(), MergeMethod::Overlap, params.svc, params.svc_function)?;
-    let paper = Engine::new(ours.tree().clone(), ours.objects().to_vec(), ours.environment().clone(), MergeMethod::CounterLiteral, params.svc, params.svc_function)?;
+    let base = Engine::new(
+        ours.tree().clone(),
+        base_objects,
+        ours.environment().clone(),
+        MergeMethod::Overlap,
+        params.svc,
+        params.svc_function,
+    )?;
+    let paper = Engine::new(
+        ours.tree().clone(),
+        ours.objects().to_vec(),
+        ours.environment().clone(),
+        MergeMethod::CounterLiteral,
+        params.svc,
+        params.svc_function,
+    )?;
     let mut cs: Vec<Contender> = [(BASELINE, base), (PAPER, paper), (OURS, ours)]
         .into_iter()
-        .map(|(name, engine)| Contender { name, engine, samples: Samples::default(), full_merge: 0.0 })
+        .map(|(name, engine)| Contender {
+            name,
+            engine,
+            samples: Samples::default(),
+            full_merge: 0.0,
+        })
         .collect();
     for c in &mut cs {
         c.full_merge = c.engine.update(eye).merge;
     }
     // The reference at the starting state, and each method's error.
     let t = Instant::now();
-    let (refc, _) = reference_colors(&cs[2].engine, eye, opts.backend, params.ray_offset, opts.progress)?;
+    let (refc, _) = reference_colors(
+        &cs[2].engine,
+        eye,
+        opts.backend,
+        params.ray_offset,
+        opts.progress,
+    )?;
     let reference_seconds = t.elapsed().as_secs_f64();
     let refc: Vec<Vec3> = refc.into_iter().flatten().collect();
-    let errors: Vec<ErrorStats> = cs.iter().map(|c| error_stats(&colors(&c.engine), &refc)).collect();
+    let errors: Vec<ErrorStats> = cs
+        .iter()
+        .map(|c| error_stats(&colors(&c.engine), &refc))
+        .collect();
     let ref_rms = errors[2].reference_rms.max(1e-30);
     let mut max_diff = 0.0f64;
     for a in 0..cs.len() {
@@ -428,14 +519,22 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         }
     }
     let (mover, path) = which.moves(&scene);
-    let edit_obj = (0..scene.file.objects.len()).find(|&i| scene.file.objects[i].primitive.is_none()).unwrap_or(0);
+    let edit_obj = (0..scene.file.objects.len())
+        .find(|&i| scene.file.objects[i].primitive.is_none())
+        .unwrap_or(0);
     for run in 0..opts.runs {
         let order: Vec<usize> = (0..cs.len()).map(|k| (k + run) % cs.len()).collect();
         for &ci in &order {
             let c = &mut cs[ci];
             let e = &mut c.engine;
             if opts.progress {
-                eprint!("\r{}: run {}/{} {:<20}", which.name(), run + 1, opts.runs, c.name);
+                eprint!(
+                    "\r{}: run {}/{} {:<20}",
+                    which.name(),
+                    run + 1,
+                    opts.runs,
+                    c.name
+                );
             }
             // A BRDF edit: the Blinn-Phong exponent.
             let mut brdf = e.objects()[edit_obj].brdf.clone();
@@ -488,7 +587,11 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
             let (svc, vcf) = data_bytes(&c.engine);
             let enc = match c.engine.method() {
                 MergeMethod::Overlap => "index, f32 values".to_string(),
-                _ => format!("height, {} / {} values", params.svc_values.name(), params.vcf_values.name()),
+                _ => format!(
+                    "height, {} / {} values",
+                    params.svc_values.name(),
+                    params.vcf_values.name()
+                ),
             };
             let s = &c.samples;
             MethodResult {
@@ -511,7 +614,17 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
             }
         })
         .collect();
-    Ok(SceneResult { scene: which, vertices, objects, directions, build_seconds, reference_seconds, methods, max_method_difference: max_diff, paper: which.paper() })
+    Ok(SceneResult {
+        scene: which,
+        vertices,
+        objects,
+        directions,
+        build_seconds,
+        reference_seconds,
+        methods,
+        max_method_difference: max_diff,
+        paper: which.paper(),
+    })
 }
 
 /// The SVC threshold sweep on the bunny: data size and error for the visibility SVCs
@@ -537,15 +650,33 @@ pub fn sweep(opts: &BenchOptions) -> Result<Vec<SweepPoint>, BenchError> {
         p.svc_function = Some(function.parse()?);
         p.svc_error = Some(err);
         p.svc_solid_angle = Some(sa);
-        p.svc_values = Some(if function == "visibility" { ValueCoding::Bit } else { ValueCoding::U8 });
+        p.svc_values = Some(if function == "visibility" {
+            ValueCoding::Bit
+        } else {
+            ValueCoding::U8
+        });
         if opts.progress {
             eprintln!("sweep: {function}, error {err}, solid angle {sa}");
         }
-        let (mut e, _) = build_engine(&s, &BuildOptions { backend: opts.backend, progress: opts.progress, method: MergeMethod::Counter, force: false })?;
+        let (mut e, _) = build_engine(
+            &s,
+            &BuildOptions {
+                backend: opts.backend,
+                progress: opts.progress,
+                method: MergeMethod::Counter,
+                force: false,
+            },
+        )?;
         let cam = scene_camera(&s, &e);
         e.update(cam.position);
         if reference.is_none() {
-            let (r, _) = reference_colors(&e, cam.position, opts.backend, s.precompute_params().ray_offset, opts.progress)?;
+            let (r, _) = reference_colors(
+                &e,
+                cam.position,
+                opts.backend,
+                s.precompute_params().ray_offset,
+                opts.progress,
+            )?;
             reference = Some(r.into_iter().flatten().collect());
         }
         let error = error_stats(&colors(&e), reference.as_ref().expect("computed above"));
@@ -553,13 +684,20 @@ pub fn sweep(opts: &BenchOptions) -> Result<Vec<SweepPoint>, BenchError> {
         let mut baseline = 0u64;
         let mut seen = std::collections::HashSet::new();
         for o in e.objects() {
-            if let ObjectKind::Mesh { data, .. } = &o.kind {
-                if seen.insert(data.path().to_path_buf()) {
-                    baseline += data.stats().baseline_bytes() as u64;
-                }
+            if let ObjectKind::Mesh { data, .. } = &o.kind
+                && seen.insert(data.path().to_path_buf())
+            {
+                baseline += data.stats().baseline_bytes() as u64;
             }
         }
-        points.push(SweepPoint { function: function.into(), svc_error: err, svc_solid_angle: sa, data_bytes: svc + vcf, baseline_bytes: baseline, error });
+        points.push(SweepPoint {
+            function: function.into(),
+            svc_error: err,
+            svc_solid_angle: sa,
+            data_bytes: svc + vcf,
+            baseline_bytes: baseline,
+            error,
+        });
     }
     Ok(points)
 }
@@ -572,7 +710,14 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, BenchError> {
         scenes.push(bench_scene(*s, opts)?);
     }
     let sweep = if opts.sweep { sweep(opts)? } else { Vec::new() };
-    Ok(BenchReport { machine: machine(), runs: opts.runs, quick: opts.quick, backend: opts.backend.name().into(), scenes, sweep })
+    Ok(BenchReport {
+        machine: machine(),
+        runs: opts.runs,
+        quick: opts.quick,
+        backend: opts.backend.name().into(),
+        scenes,
+        sweep,
+    })
 }
 
 /// The report as Markdown: a table laid out like the paper's Table 1 with the paper's
@@ -580,7 +725,17 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, BenchError> {
 pub fn markdown(r: &BenchReport) -> String {
     let mb = |b: u64| b as f64 / 1e6;
     let mut s = String::new();
-    s += &format!("Machine: {}; ray tracing back end: {}; {} runs per method, medians{}.\n\n", r.machine, r.backend, r.runs, if r.quick { " (quick version: N = 2^10, small fields)" } else { "" });
+    s += &format!(
+        "Machine: {}; ray tracing back end: {}; {} runs per method, medians{}.\n\n",
+        r.machine,
+        r.backend,
+        r.runs,
+        if r.quick {
+            " (quick version: N = 2^10, small fields)"
+        } else {
+            ""
+        }
+    );
     s += "| scene | vertices | objects | data [2]+[6] | time [2]+[6] | data, paper's method | time, paper's method | data, ours | time, ours |\n";
     s += "|---|---|---|---|---|---|---|---|---|\n";
     for sc in &r.scenes {
@@ -645,12 +800,29 @@ pub fn markdown(r: &BenchReport) -> String {
     for sc in &r.scenes {
         let (d, mv, mg, tr) = sc.ratios();
         let pt = sc.get(PAPER).traversal / sc.get(BASELINE).traversal;
-        s += &format!("| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2e} × reference RMS |\n", sc.scene.name(), d, mv, mg, tr, pt, sc.max_method_difference);
+        s += &format!(
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2e} × reference RMS |\n",
+            sc.scene.name(),
+            d,
+            mv,
+            mg,
+            tr,
+            pt,
+            sc.max_method_difference
+        );
     }
     if !r.sweep.is_empty() {
         s += "\n| SVC | error threshold | solid-angle threshold (sr) | data (height-coded) MB | data [2]+[6] MB | rel. RMS error |\n|---|---|---|---|---|---|\n";
         for p in &r.sweep {
-            s += &format!("| {} | {} | {} | {:.1} | {:.1} | {:.3}% |\n", p.function, p.svc_error, p.svc_solid_angle, mb(p.data_bytes), mb(p.baseline_bytes), 100.0 * p.error.rel_rms);
+            s += &format!(
+                "| {} | {} | {} | {:.1} | {:.1} | {:.3}% |\n",
+                p.function,
+                p.svc_error,
+                p.svc_solid_angle,
+                mb(p.data_bytes),
+                mb(p.baseline_bytes),
+                100.0 * p.error.rel_rms
+            );
         }
     }
     s

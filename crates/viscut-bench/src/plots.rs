@@ -7,19 +7,34 @@ use plotters::prelude::*;
 
 use crate::{BenchError, BenchReport};
 
-const COLORS: [RGBColor; 3] = [RGBColor(120, 120, 120), RGBColor(60, 110, 200), RGBColor(220, 90, 40)];
+const COLORS: [RGBColor; 3] = [
+    RGBColor(120, 120, 120),
+    RGBColor(60, 110, 200),
+    RGBColor(220, 90, 40),
+];
 
 fn err(p: &Path) -> impl Fn(String) -> BenchError + '_ {
     move |m| BenchError::Plot(p.to_path_buf(), m)
 }
 
 /// A grouped bar chart: one group per scene, one bar per method.
-fn bars(path: &Path, title: &str, unit: &str, r: &BenchReport, value: impl Fn(&crate::MethodResult) -> f64) -> Result<(), BenchError> {
+fn bars(
+    path: &Path,
+    title: &str,
+    unit: &str,
+    r: &BenchReport,
+    value: impl Fn(&crate::MethodResult) -> f64,
+) -> Result<(), BenchError> {
     let e = err(path);
     let root = SVGBackend::new(path, (720, 420)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
     let groups = r.scenes.len().max(1);
-    let max = r.scenes.iter().flat_map(|s| s.methods.iter().map(&value)).fold(0.0f64, f64::max) * 1.15;
+    let max = r
+        .scenes
+        .iter()
+        .flat_map(|s| s.methods.iter().map(&value))
+        .fold(0.0f64, f64::max)
+        * 1.15;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
@@ -34,12 +49,20 @@ fn bars(path: &Path, title: &str, unit: &str, r: &BenchReport, value: impl Fn(&c
         .x_labels(groups * 2 + 1)
         .x_label_formatter(&|x| {
             let g = x.floor() as usize;
-            if (x - g as f64 - 0.5).abs() < 0.26 { names.get(g).map(|s| s.to_string()).unwrap_or_default() } else { String::new() }
+            if (x - g as f64 - 0.5).abs() < 0.26 {
+                names.get(g).map(|s| s.to_string()).unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
         .y_desc(unit)
         .draw()
         .map_err(|x| e(x.to_string()))?;
-    let methods: Vec<String> = r.scenes.first().map(|s| s.methods.iter().map(|m| m.method.clone()).collect()).unwrap_or_default();
+    let methods: Vec<String> = r
+        .scenes
+        .first()
+        .map(|s| s.methods.iter().map(|m| m.method.clone()).collect())
+        .unwrap_or_default();
     for (k, name) in methods.iter().enumerate() {
         let c = COLORS[k % COLORS.len()];
         chart
@@ -52,7 +75,12 @@ fn bars(path: &Path, title: &str, unit: &str, r: &BenchReport, value: impl Fn(&c
             .label(name.clone())
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], c.filled()));
     }
-    chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(|x| e(x.to_string()))?;
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()
+        .map_err(|x| e(x.to_string()))?;
     root.present().map_err(|x| e(x.to_string()))?;
     Ok(())
 }
@@ -63,13 +91,27 @@ pub fn write_plots(r: &BenchReport, dir: &Path) -> Result<Vec<PathBuf>, BenchErr
     std::fs::create_dir_all(dir).map_err(|x| BenchError::Io(dir.to_path_buf(), x))?;
     let mut out = Vec::new();
     let p = dir.join("data.svg");
-    bars(&p, "Data (SVC + VCF)", "MB", r, |m| m.data_bytes as f64 / 1e6)?;
+    bars(&p, "Data (SVC + VCF)", "MB", r, |m| {
+        m.data_bytes as f64 / 1e6
+    })?;
     out.push(p);
     let p = dir.join("brdf-edit.svg");
-    bars(&p, "BRDF edit: re-shade from the cache", "seconds", r, |m| m.brdf_edit)?;
+    bars(
+        &p,
+        "BRDF edit: re-shade from the cache",
+        "seconds",
+        r,
+        |m| m.brdf_edit,
+    )?;
     out.push(p);
     let p = dir.join("move.svg");
-    bars(&p, "Object move: merge and shade what changed", "seconds", r, |m| m.object_move)?;
+    bars(
+        &p,
+        "Object move: merge and shade what changed",
+        "seconds",
+        r,
+        |m| m.object_move,
+    )?;
     out.push(p);
     let p = dir.join("merge.svg");
     bars(&p, "Merge time of a move", "seconds", r, |m| m.merge)?;
@@ -79,24 +121,64 @@ pub fn write_plots(r: &BenchReport, dir: &Path) -> Result<Vec<PathBuf>, BenchErr
         let e = err(&p);
         let root = SVGBackend::new(&p, (720, 460)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-        let xmax = r.sweep.iter().map(|s| s.data_bytes as f64 / 1e6).fold(0.0, f64::max) * 1.1;
-        let ymax = r.sweep.iter().map(|s| 100.0 * s.error.rel_rms).fold(0.0, f64::max) * 1.15;
+        let xmax = r
+            .sweep
+            .iter()
+            .map(|s| s.data_bytes as f64 / 1e6)
+            .fold(0.0, f64::max)
+            * 1.1;
+        let ymax = r
+            .sweep
+            .iter()
+            .map(|s| 100.0 * s.error.rel_rms)
+            .fold(0.0, f64::max)
+            * 1.15;
         let mut chart = ChartBuilder::on(&root)
-            .caption("Bunny: error against data size as SVC thresholds vary", ("sans-serif", 18))
+            .caption(
+                "Bunny: error against data size as SVC thresholds vary",
+                ("sans-serif", 18),
+            )
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..xmax.max(1.0), 0.0..ymax.max(0.1))
             .map_err(|x| e(x.to_string()))?;
-        chart.configure_mesh().x_desc("data, height-coded (MB)").y_desc("relative RMS error (%)").draw().map_err(|x| e(x.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("data, height-coded (MB)")
+            .y_desc("relative RMS error (%)")
+            .draw()
+            .map_err(|x| e(x.to_string()))?;
         for (k, f) in ["visibility", "visibility-cosine"].iter().enumerate() {
-            let pts: Vec<(f64, f64)> = r.sweep.iter().filter(|s| s.function == *f).map(|s| (s.data_bytes as f64 / 1e6, 100.0 * s.error.rel_rms)).collect();
+            let pts: Vec<(f64, f64)> = r
+                .sweep
+                .iter()
+                .filter(|s| s.function == *f)
+                .map(|s| (s.data_bytes as f64 / 1e6, 100.0 * s.error.rel_rms))
+                .collect();
             let c = COLORS[(k + 1) % COLORS.len()];
-            let label = if k == 0 { "visibility SVCs (ours)" } else { "V·cos SVCs (paper)" };
-            chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(2))).map_err(|x| e(x.to_string()))?.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
-            chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled()))).map_err(|x| e(x.to_string()))?;
+            let label = if k == 0 {
+                "visibility SVCs (ours)"
+            } else {
+                "V·cos SVCs (paper)"
+            };
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                .map_err(|x| e(x.to_string()))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled())))
+                .map_err(|x| e(x.to_string()))?;
         }
-        chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(|x| e(x.to_string()))?;
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()
+            .map_err(|x| e(x.to_string()))?;
         root.present().map_err(|x| e(x.to_string()))?;
         drop(chart);
         drop(root);

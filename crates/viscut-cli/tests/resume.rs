@@ -25,12 +25,32 @@ fn write_mesh(dir: &Path) -> PathBuf {
     p
 }
 
-const ARGS: &[&str] = &["--log2-n", "12", "--spheres", "12", "--grid", "6", "--chunk-vertices", "32", "--chunk-points", "48", "--backend", "bvh", "--quiet"];
+const ARGS: &[&str] = &[
+    "--log2-n",
+    "12",
+    "--spheres",
+    "12",
+    "--grid",
+    "6",
+    "--chunk-vertices",
+    "32",
+    "--chunk-points",
+    "48",
+    "--backend",
+    "bvh",
+    "--quiet",
+];
 
 fn chunks(out: &Path) -> usize {
     let mut partial = out.as_os_str().to_owned();
     partial.push(".partial");
-    std::fs::read_dir(PathBuf::from(partial)).map(|d| d.flatten().filter(|e| e.path().extension().is_some_and(|x| x == "chunk")).count()).unwrap_or(0)
+    std::fs::read_dir(PathBuf::from(partial))
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.path().extension().is_some_and(|x| x == "chunk"))
+                .count()
+        })
+        .unwrap_or(0)
 }
 
 #[test]
@@ -38,14 +58,30 @@ fn killed_runs_resume_to_the_same_bytes() {
     let d = tempfile::tempdir().unwrap();
     let mesh = write_mesh(d.path());
     let clean = d.path().join("clean.vcut");
-    let st = viscut().arg("precompute").arg(&mesh).arg("-o").arg(&clean).args(ARGS).status().unwrap();
+    let st = viscut()
+        .arg("precompute")
+        .arg(&mesh)
+        .arg("-o")
+        .arg(&clean)
+        .args(ARGS)
+        .status()
+        .unwrap();
     assert!(st.success());
     let want = std::fs::read(&clean).unwrap();
 
     let out = d.path().join("resumed.vcut");
     // Kill after a few chunks, then after more (in the VCF part), then finish.
     for target in [3usize, 25, 40] {
-        let mut child = viscut().arg("precompute").arg(&mesh).arg("-o").arg(&out).args(ARGS).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        let mut child = viscut()
+            .arg("precompute")
+            .arg(&mesh)
+            .arg("-o")
+            .arg(&out)
+            .args(ARGS)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
         let t0 = Instant::now();
         while chunks(&out) < target && t0.elapsed() < Duration::from_secs(120) {
             if child.try_wait().unwrap().is_some() {
@@ -55,13 +91,32 @@ fn killed_runs_resume_to_the_same_bytes() {
         }
         let _ = child.kill();
         let _ = child.wait();
-        assert!(!out.exists() || chunks(&out) == 0, "a killed run leaves no finished file");
+        assert!(
+            !out.exists() || chunks(&out) == 0,
+            "a killed run leaves no finished file"
+        );
     }
-    let st = viscut().arg("precompute").arg(&mesh).arg("-o").arg(&out).args(ARGS).arg("--json").output().unwrap();
-    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let st = viscut()
+        .arg("precompute")
+        .arg(&mesh)
+        .arg("-o")
+        .arg(&out)
+        .args(ARGS)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&st.stdout).unwrap();
     assert!(report["chunks_resumed"].as_u64().unwrap() > 0, "{report}");
-    assert_eq!(std::fs::read(&out).unwrap(), want, "resumed file differs from the clean run");
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        want,
+        "resumed file differs from the clean run"
+    );
 }
 
 #[test]
@@ -70,16 +125,36 @@ fn bad_input_fails_cleanly_without_output() {
     let bad = d.path().join("bad.obj");
     std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
     let out = d.path().join("x.vcut");
-    let o = viscut().arg("precompute").arg(&bad).arg("-o").arg(&out).args(ARGS).output().unwrap();
+    let o = viscut()
+        .arg("precompute")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&out)
+        .args(ARGS)
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bad.obj") && (err.contains("vertex 8") || err.contains("out of bounds")), "{err}");
+    assert!(
+        err.contains("bad.obj") && (err.contains("vertex 8") || err.contains("out of bounds")),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out.exists());
     // A corrupted data file is refused by inspect with a clear message.
     let mesh = write_mesh(d.path());
     let good = d.path().join("good.vcut");
-    assert!(viscut().arg("precompute").arg(&mesh).arg("-o").arg(&good).args(ARGS).status().unwrap().success());
+    assert!(
+        viscut()
+            .arg("precompute")
+            .arg(&mesh)
+            .arg("-o")
+            .arg(&good)
+            .args(ARGS)
+            .status()
+            .unwrap()
+            .success()
+    );
     let mut bytes = std::fs::read(&good).unwrap();
     let n = bytes.len();
     bytes[n - 10] ^= 0xff;
@@ -87,5 +162,8 @@ fn bad_input_fails_cleanly_without_output() {
     let o = viscut().arg("inspect").arg(&good).output().unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("corrupted") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("corrupted") && !err.contains("panicked"),
+        "{err}"
+    );
 }

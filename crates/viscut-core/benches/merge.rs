@@ -47,7 +47,12 @@ fn pool() -> Pool {
     let stats = |c: &[Cut]| {
         let mut n: Vec<usize> = c.iter().map(|c| c.len()).collect();
         n.sort();
-        (n[0], n[n.len() / 2], n[n.len() - 1], n.iter().sum::<usize>() as f64 / n.len() as f64)
+        (
+            n[0],
+            n[n.len() / 2],
+            n[n.len() - 1],
+            n.iter().sum::<usize>() as f64 / n.len() as f64,
+        )
     };
     eprintln!("SVC sizes (min, median, max, mean): {:?}", stats(&svcs));
     eprintln!("VCF sizes (min, median, max, mean): {:?}", stats(&vcfs));
@@ -69,7 +74,13 @@ fn plan(j: usize, shape: Shape) -> (Option<usize>, Vec<usize>) {
     let g1 = (j * 7) % POOL;
     let g2 = (j * 13 + 5) % POOL;
     match shape {
-        Shape::Shading => (Some(j), (0..8).map(|k| g1 * 8 + k).chain((0..8).map(|k| g2 * 8 + k)).collect()),
+        Shape::Shading => (
+            Some(j),
+            (0..8)
+                .map(|k| g1 * 8 + k)
+                .chain((0..8).map(|k| g2 * 8 + k))
+                .collect(),
+        ),
         Shape::Product => (Some(j), vec![g1 * 8]),
         Shape::WeightedSum => (None, (0..8).map(|k| g1 * 8 + k).collect()),
     }
@@ -101,28 +112,56 @@ fn op(shape: Shape, zero_skip: bool) -> MergeOp {
     op
 }
 
-fn height_inputs<'a>(svc: &'a CutStreams, vcf: &'a CutStreams, j: usize, shape: Shape) -> Vec<HeightCutRef<'a>> {
+fn height_inputs<'a>(
+    svc: &'a CutStreams,
+    vcf: &'a CutStreams,
+    j: usize,
+    shape: Shape,
+) -> Vec<HeightCutRef<'a>> {
     let (s, v) = plan(j, shape);
-    s.map(|s| svc.height_cut(s)).into_iter().chain(v.into_iter().map(|k| vcf.height_cut(k))).collect()
+    s.map(|s| svc.height_cut(s))
+        .into_iter()
+        .chain(v.into_iter().map(|k| vcf.height_cut(k)))
+        .collect()
 }
 
-fn index_inputs<'a>(svc: &'a CutStreams, vcf: &'a CutStreams, j: usize, shape: Shape) -> Vec<IndexCutRef<'a>> {
+fn index_inputs<'a>(
+    svc: &'a CutStreams,
+    vcf: &'a CutStreams,
+    j: usize,
+    shape: Shape,
+) -> Vec<IndexCutRef<'a>> {
     let (s, v) = plan(j, shape);
-    s.map(|s| svc.index_cut(s)).into_iter().chain(v.into_iter().map(|k| vcf.index_cut(k))).collect()
+    s.map(|s| svc.index_cut(s))
+        .into_iter()
+        .chain(v.into_iter().map(|k| vcf.index_cut(k)))
+        .collect()
 }
 
 fn bench(c: &mut Criterion) {
     let p = pool();
-    for (shape, name) in [(Shape::Shading, "shading_1svc_2x8"), (Shape::Product, "product_svc_vcf"), (Shape::WeightedSum, "weighted_sum_8")] {
+    for (shape, name) in [
+        (Shape::Shading, "shading_1svc_2x8"),
+        (Shape::Product, "product_svc_vcf"),
+        (Shape::WeightedSum, "weighted_sum_8"),
+    ] {
         for zero_skip in [true, false] {
             if matches!(shape, Shape::WeightedSum) && !zero_skip {
                 continue;
             }
             let o = op(shape, zero_skip);
-            let hin: Vec<Vec<HeightCutRef<'_>>> = (0..POOL).map(|j| height_inputs(&p.svc_h8, &p.vcf_h1, j, shape)).collect();
-            let hin32: Vec<Vec<HeightCutRef<'_>>> = (0..POOL).map(|j| height_inputs(&p.svc_h32, &p.vcf_h32, j, shape)).collect();
-            let iin32: Vec<Vec<IndexCutRef<'_>>> = (0..POOL).map(|j| index_inputs(&p.svc_i32, &p.vcf_i32, j, shape)).collect();
-            let iin8: Vec<Vec<IndexCutRef<'_>>> = (0..POOL).map(|j| index_inputs(&p.svc_i8, &p.vcf_i1, j, shape)).collect();
+            let hin: Vec<Vec<HeightCutRef<'_>>> = (0..POOL)
+                .map(|j| height_inputs(&p.svc_h8, &p.vcf_h1, j, shape))
+                .collect();
+            let hin32: Vec<Vec<HeightCutRef<'_>>> = (0..POOL)
+                .map(|j| height_inputs(&p.svc_h32, &p.vcf_h32, j, shape))
+                .collect();
+            let iin32: Vec<Vec<IndexCutRef<'_>>> = (0..POOL)
+                .map(|j| index_inputs(&p.svc_i32, &p.vcf_i32, j, shape))
+                .collect();
+            let iin8: Vec<Vec<IndexCutRef<'_>>> = (0..POOL)
+                .map(|j| index_inputs(&p.svc_i8, &p.vcf_i1, j, shape))
+                .collect();
             let mut out = MergedCut::default();
             let nodes: usize = hin
                 .iter()
@@ -131,26 +170,63 @@ fn bench(c: &mut Criterion) {
                     out.len()
                 })
                 .sum();
-            eprintln!("{name} zero_skip={zero_skip}: {:.0} result nodes per merge", nodes as f64 / POOL as f64);
+            eprintln!(
+                "{name} zero_skip={zero_skip}: {:.0} result nodes per merge",
+                nodes as f64 / POOL as f64
+            );
             let group = format!("merge/{name}{}", if zero_skip { "" } else { "_noskip" });
             let mut g = c.benchmark_group(group);
-            g.sample_size(30).measurement_time(std::time::Duration::from_secs(3)).warm_up_time(std::time::Duration::from_secs(1));
+            g.sample_size(30)
+                .measurement_time(std::time::Duration::from_secs(3))
+                .warm_up_time(std::time::Duration::from_secs(1));
             g.throughput(Throughput::Elements(POOL as u64));
-            g.bench_function(BenchmarkId::from_parameter("counter_ours_height_u8bit"), |b| {
-                b.iter(|| hin.iter().for_each(|i| counter_merge(BIG_H, i, &o, &mut out)))
-            });
-            g.bench_function(BenchmarkId::from_parameter("counter_paper_height_u8bit"), |b| {
-                b.iter(|| hin.iter().for_each(|i| counter_merge_literal(BIG_H, i, &o, &mut out)))
-            });
-            g.bench_function(BenchmarkId::from_parameter("overlap_baseline_index_f32"), |b| {
-                b.iter(|| iin32.iter().for_each(|i| overlap_merge(BIG_H, i, &o, &mut out)))
-            });
-            g.bench_function(BenchmarkId::from_parameter("overlap_baseline_index_u8bit"), |b| {
-                b.iter(|| iin8.iter().for_each(|i| overlap_merge(BIG_H, i, &o, &mut out)))
-            });
-            g.bench_function(BenchmarkId::from_parameter("counter_ours_height_f32"), |b| {
-                b.iter(|| hin32.iter().for_each(|i| counter_merge(BIG_H, i, &o, &mut out)))
-            });
+            g.bench_function(
+                BenchmarkId::from_parameter("counter_ours_height_u8bit"),
+                |b| {
+                    b.iter(|| {
+                        hin.iter()
+                            .for_each(|i| counter_merge(BIG_H, i, &o, &mut out))
+                    })
+                },
+            );
+            g.bench_function(
+                BenchmarkId::from_parameter("counter_paper_height_u8bit"),
+                |b| {
+                    b.iter(|| {
+                        hin.iter()
+                            .for_each(|i| counter_merge_literal(BIG_H, i, &o, &mut out))
+                    })
+                },
+            );
+            g.bench_function(
+                BenchmarkId::from_parameter("overlap_baseline_index_f32"),
+                |b| {
+                    b.iter(|| {
+                        iin32
+                            .iter()
+                            .for_each(|i| overlap_merge(BIG_H, i, &o, &mut out))
+                    })
+                },
+            );
+            g.bench_function(
+                BenchmarkId::from_parameter("overlap_baseline_index_u8bit"),
+                |b| {
+                    b.iter(|| {
+                        iin8.iter()
+                            .for_each(|i| overlap_merge(BIG_H, i, &o, &mut out))
+                    })
+                },
+            );
+            g.bench_function(
+                BenchmarkId::from_parameter("counter_ours_height_f32"),
+                |b| {
+                    b.iter(|| {
+                        hin32
+                            .iter()
+                            .for_each(|i| counter_merge(BIG_H, i, &o, &mut out))
+                    })
+                },
+            );
             g.finish();
         }
     }

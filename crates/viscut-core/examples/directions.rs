@@ -23,6 +23,15 @@ fn main() {
     let u = uniformity(&d);
     println!(
         "N={} iterations={} generate={:.2}s nn_ratio={:.4} min_nn={:.5} mean_nn={:.5} area[min,max]=[{:.4},{:.4}] area_std={:.4} total={:.9}",
-        u.count, p.iterations, gen_s, u.nn_ratio, u.min_nn_angle, u.mean_nn_angle, u.area_min, u.area_max, u.area_std, u.area_total
+        u.count,
+        p.iterations,
+        gen_s,
+        u.nn_ratio,
+        u.min_nn_angle,
+        u.mean_nn_angle,
+        u.area_min,
+        u.area_max,
+        u.area_std,
+        u.area_total
     );
 }

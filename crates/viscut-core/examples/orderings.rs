@@ -13,8 +13,15 @@ fn main() {
     let samples: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
     let dirs = generate_directions(&RepulsionParams::with_log2_n(k)).expect("valid parameters");
     let n = (1u64 << k) as f32;
-    let svc = SelectParams { max_error: 0.0, max_solid_angle: 0.0125f32.max(4.0 * std::f32::consts::PI / n * 1.01), measure: ErrorMeasure::MeanAbsolute };
-    let svc_cos = SelectParams { max_error: 0.02, ..svc };
+    let svc = SelectParams {
+        max_error: 0.0,
+        max_solid_angle: 0.0125f32.max(4.0 * std::f32::consts::PI / n * 1.01),
+        measure: ErrorMeasure::MeanAbsolute,
+    };
+    let svc_cos = SelectParams {
+        max_error: 0.02,
+        ..svc
+    };
     for ordering in [LeafOrdering::MedianSplit, LeafOrdering::Hilbert] {
         let tree = DirectionTree::build(&dirs, ordering).expect("a tree");
         // The same seeds for both orderings: the functions are the same, only the

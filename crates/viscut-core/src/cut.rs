@@ -126,14 +126,11 @@ impl Cut {
     /// Iterates over (height, first leaf, value).
     pub fn iter(&self) -> impl Iterator<Item = (u32, u32, f32)> + '_ {
         let mut c = 0u32;
-        self.heights
-            .iter()
-            .zip(&self.values)
-            .map(move |(&h, &v)| {
-                let s = c;
-                c = c.wrapping_add(1u32 << h);
-                (h as u32, s, v)
-            })
+        self.heights.iter().zip(&self.values).map(move |(&h, &v)| {
+            let s = c;
+            c = c.wrapping_add(1u32 << h);
+            (h as u32, s, v)
+        })
     }
 
     /// Checks that the nodes tile the N = 2^big_h leaves exactly once.
@@ -160,7 +157,9 @@ impl Cut {
 
     /// Level-order indices of the nodes.
     pub fn indices(&self, big_h: u32) -> Vec<u32> {
-        self.iter().map(|(h, s, _)| node_index(big_h, h, s)).collect()
+        self.iter()
+            .map(|(h, s, _)| node_index(big_h, h, s))
+            .collect()
     }
 
     /// Converts index-coded nodes (in leaf order) back to a cut, checking validity.
@@ -169,11 +168,16 @@ impl Cut {
         if indices.iter().any(|&i| i as u64 > max) {
             return Err(CoreError::InvalidCut("node index beyond the tree".into()));
         }
-        let heights: Vec<u8> = indices.iter().map(|&i| index_height(big_h, i) as u8).collect();
+        let heights: Vec<u8> = indices
+            .iter()
+            .map(|&i| index_height(big_h, i) as u8)
+            .collect();
         let cut = Self::from_parts(big_h, heights, values.to_vec())?;
         for ((_, s, _), &i) in cut.iter().zip(indices) {
             if index_first_leaf(big_h, i) != s {
-                return Err(CoreError::InvalidCut("indices are not in leaf order".into()));
+                return Err(CoreError::InvalidCut(
+                    "indices are not in leaf order".into(),
+                ));
             }
         }
         Ok(cut)
@@ -202,7 +206,7 @@ pub fn validate_heights(
                 "node {j} lies beyond the last leaf"
             )));
         }
-        if c % (1u64 << h) != 0 {
+        if !c.is_multiple_of(1u64 << h) {
             return Err(CoreError::InvalidCut(format!(
                 "node {j} of height {h} starts at leaf {c}, not a tree node"
             )));
@@ -408,7 +412,7 @@ impl CutStreamWriter {
             match self.coding {
                 CutCoding::Height => {
                     let nib = if single { 0 } else { h as u8 };
-                    if j % 2 == 0 {
+                    if j.is_multiple_of(2) {
                         self.positions.push(nib);
                     } else {
                         *self.positions.last_mut().unwrap() |= nib << 4;
@@ -429,7 +433,7 @@ impl CutStreamWriter {
                     .value_bytes
                     .push((v.clamp(0.0, 1.0) * 255.0).round() as u8),
                 ValueCoding::Bit => {
-                    if j % 8 == 0 {
+                    if j.is_multiple_of(8) {
                         self.value_bytes.push(0);
                     }
                     if v >= 0.5 {
@@ -524,7 +528,13 @@ pub struct HeightCutRef<'a> {
 impl<'a> HeightCutRef<'a> {
     /// The cut of nodes [first, first + len) of the streams. The caller guarantees the
     /// nodes form a valid cut (data files check it when they are opened).
-    pub fn new(big_h: u32, heights: &'a [u8], values: ValuesRef<'a>, first: usize, len: usize) -> Self {
+    pub fn new(
+        big_h: u32,
+        heights: &'a [u8],
+        values: ValuesRef<'a>,
+        first: usize,
+        len: usize,
+    ) -> Self {
         Self {
             heights,
             values,
@@ -611,7 +621,13 @@ pub struct IndexCutRef<'a> {
 impl<'a> IndexCutRef<'a> {
     /// The cut of nodes [first, first + len) of the streams; `index_bytes` holds u16
     /// indices when [`index_width`] is 2, else u32. The caller guarantees validity.
-    pub fn new(big_h: u32, index_bytes: &'a [u8], values: ValuesRef<'a>, first: usize, len: usize) -> Self {
+    pub fn new(
+        big_h: u32,
+        index_bytes: &'a [u8],
+        values: ValuesRef<'a>,
+        first: usize,
+        len: usize,
+    ) -> Self {
         let indices = if index_width(big_h) == 2 {
             IndicesRef::U16(index_bytes)
         } else {
@@ -851,19 +867,41 @@ impl<'a> CutStreamsRef<'a> {
     /// Cut i, height-coded (panics if the streams are index-coded).
     pub fn height_cut(&self, i: usize) -> HeightCutRef<'a> {
         assert_eq!(self.coding, CutCoding::Height, "streams are index-coded");
-        let (a, b) = (self.offsets.get(i) as usize, self.offsets.get(i + 1) as usize);
-        HeightCutRef::new(self.big_h, self.positions, ValuesRef::new(self.value_coding, self.values), a, b - a)
+        let (a, b) = (
+            self.offsets.get(i) as usize,
+            self.offsets.get(i + 1) as usize,
+        );
+        HeightCutRef::new(
+            self.big_h,
+            self.positions,
+            ValuesRef::new(self.value_coding, self.values),
+            a,
+            b - a,
+        )
     }
 
     /// Cut i, index-coded (panics if the streams are height-coded).
     pub fn index_cut(&self, i: usize) -> IndexCutRef<'a> {
         assert_eq!(self.coding, CutCoding::Index, "streams are height-coded");
-        let (a, b) = (self.offsets.get(i) as usize, self.offsets.get(i + 1) as usize);
-        IndexCutRef::new(self.big_h, self.positions, ValuesRef::new(self.value_coding, self.values), a, b - a)
+        let (a, b) = (
+            self.offsets.get(i) as usize,
+            self.offsets.get(i + 1) as usize,
+        );
+        IndexCutRef::new(
+            self.big_h,
+            self.positions,
+            ValuesRef::new(self.value_coding, self.values),
+            a,
+            b - a,
+        )
     }
 
     /// Re-encodes every cut (lossless when the value coding does not narrow).
-    pub fn reencode(&self, coding: CutCoding, value_coding: ValueCoding) -> Result<CutStreams, CoreError> {
+    pub fn reencode(
+        &self,
+        coding: CutCoding,
+        value_coding: ValueCoding,
+    ) -> Result<CutStreams, CoreError> {
         let mut w = CutStreamWriter::new(self.big_h, coding, value_coding);
         for i in 0..self.len() {
             w.push(&self.cut(i).to_cut(self.big_h)?);
@@ -881,7 +919,9 @@ impl<'a> CutStreamsRef<'a> {
         }
         for i in 0..cuts {
             if self.offsets.get(i + 1) <= self.offsets.get(i) {
-                return Err(CoreError::InvalidCut(format!("cut {i} is empty or offsets decrease")));
+                return Err(CoreError::InvalidCut(format!(
+                    "cut {i} is empty or offsets decrease"
+                )));
             }
         }
         let nodes = self.nodes();
@@ -900,14 +940,23 @@ impl<'a> CutStreamsRef<'a> {
             for j in 0..nodes {
                 let v = ValuesRef::F32(self.values).get(j);
                 if !v.is_finite() {
-                    return Err(CoreError::InvalidCut(format!("node {j} has a non-finite value")));
+                    return Err(CoreError::InvalidCut(format!(
+                        "node {j} has a non-finite value"
+                    )));
                 }
             }
         }
-        (0..cuts).into_par_iter().try_for_each(|i| match self.cut(i) {
-            AnyCutRef::Height(c) => c.validate().map_err(|e| CoreError::InvalidCut(format!("cut {i}: {e}"))),
-            AnyCutRef::Index(c) => c.to_cut(self.big_h).map(|_| ()).map_err(|e| CoreError::InvalidCut(format!("cut {i}: {e}"))),
-        })
+        (0..cuts)
+            .into_par_iter()
+            .try_for_each(|i| match self.cut(i) {
+                AnyCutRef::Height(c) => c
+                    .validate()
+                    .map_err(|e| CoreError::InvalidCut(format!("cut {i}: {e}"))),
+                AnyCutRef::Index(c) => c
+                    .to_cut(self.big_h)
+                    .map(|_| ())
+                    .map_err(|e| CoreError::InvalidCut(format!("cut {i}: {e}"))),
+            })
     }
 }
 

@@ -20,7 +20,9 @@ pub fn shared_file(relative: &str) -> Option<PathBuf> {
     match shared_data() {
         Some(d) if d.join(relative).is_file() => Some(d.join(relative)),
         _ => {
-            eprintln!("skipped: shared data file {relative} is absent (set VISCUT_DATA or provide ../shared/data)");
+            eprintln!(
+                "skipped: shared data file {relative} is absent (set VISCUT_DATA or provide ../shared/data)"
+            );
             None
         }
     }

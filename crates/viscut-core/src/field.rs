@@ -40,7 +40,9 @@ use glam::Vec3;
 use crate::error::CoreError;
 
 /// How the field's sphere radii are spaced.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum RadiusSpacing {
     /// Evenly spaced radii.
@@ -169,7 +171,7 @@ impl FieldGeometry {
     /// The field around a bounding sphere (centre, radius) in the object's frame.
     pub fn new(params: FieldParams, centre: Vec3, radius: f32) -> Result<Self, CoreError> {
         params.validate()?;
-        if !(radius > 0.0 && radius.is_finite()) || !centre.is_finite() {
+        if !(radius > 0.0 && radius.is_finite() && centre.is_finite()) {
             return Err(CoreError::InvalidParameter(format!(
                 "a field needs a finite bounding sphere, got centre {centre} radius {radius}"
             )));
@@ -244,7 +246,11 @@ impl FieldGeometry {
         let (s0, t) = if d <= self.radii[0] {
             (0, 0.0)
         } else {
-            let s = self.radii.partition_point(|&r| r <= d).clamp(1, self.radii.len() - 1) - 1;
+            let s = self
+                .radii
+                .partition_point(|&r| r <= d)
+                .clamp(1, self.radii.len() - 1)
+                - 1;
             let (ra, rb) = (self.radii[s], self.radii[s + 1]);
             (s, ((d - ra) / (rb - ra)).clamp(0.0, 1.0))
         };
@@ -270,7 +276,7 @@ impl FieldGeometry {
 /// Unnormalised point (±1, u_i, v_j) of face f's (possibly extended) grid.
 fn face_point_raw(f: usize, i: i64, j: i64, g: usize) -> Vec3 {
     let a = f / 2;
-    let sign = if f % 2 == 0 { 1.0 } else { -1.0 };
+    let sign = if f.is_multiple_of(2) { 1.0 } else { -1.0 };
     let u = -1.0 + (2 * i + 1) as f32 / g as f32;
     let v = -1.0 + (2 * j + 1) as f32 / g as f32;
     let mut p = [0.0f32; 3];
@@ -303,7 +309,8 @@ fn face_uv(d: Vec3) -> (usize, f32, f32) {
 /// Cell index within a sphere of the cell centre nearest to direction `d`.
 fn nearest_cell(d: Vec3, g: usize) -> u32 {
     let (f, u, v) = face_uv(d);
-    let to = |t: f32| ((((t + 1.0) * 0.5) * g as f32).floor() as i64).clamp(0, g as i64 - 1) as usize;
+    let to =
+        |t: f32| ((((t + 1.0) * 0.5) * g as f32).floor() as i64).clamp(0, g as i64 - 1) as usize;
     ((f * g + to(v)) * g + to(u)) as u32
 }
 
@@ -334,7 +341,16 @@ mod tests {
     use super::*;
 
     fn geo() -> FieldGeometry {
-        FieldGeometry::new(FieldParams { spheres: 4, grid: 8, ..Default::default() }, Vec3::new(1.0, 2.0, 3.0), 0.5).unwrap()
+        FieldGeometry::new(
+            FieldParams {
+                spheres: 4,
+                grid: 8,
+                ..Default::default()
+            },
+            Vec3::new(1.0, 2.0, 3.0),
+            0.5,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -343,7 +359,12 @@ mod tests {
         for idx in [0usize, 17, 100, 383, 384 + 200, g.point_count() - 1] {
             let p = g.point(idx);
             let l = g.lookup(p).unwrap();
-            let (k, w) = l.weights.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+            let (k, w) = l
+                .weights
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap();
             assert!(*w > 0.999, "point {idx}: {l:?}");
             assert_eq!(l.points[k] as usize, idx);
         }
@@ -354,7 +375,9 @@ mod tests {
         let g = geo();
         let mut rng = 12345u64;
         let mut next = || {
-            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((rng >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
         };
         for _ in 0..5000 {
@@ -380,10 +403,16 @@ mod tests {
         // Two points on either side of the +X/+Y edge get nearly the same field value
         // for a smooth function of the sample points.
         let f = |l: &FieldLookup| -> f32 {
-            (0..8).map(|k| l.weights[k] * (g.point(l.points[k] as usize) - g.centre()).normalize().z).sum()
+            (0..8)
+                .map(|k| l.weights[k] * (g.point(l.points[k] as usize) - g.centre()).normalize().z)
+                .sum()
         };
-        let a = g.lookup(g.centre() + Vec3::new(1.0, 0.999, 0.3).normalize() * 2.0).unwrap();
-        let b = g.lookup(g.centre() + Vec3::new(0.999, 1.0, 0.3).normalize() * 2.0).unwrap();
+        let a = g
+            .lookup(g.centre() + Vec3::new(1.0, 0.999, 0.3).normalize() * 2.0)
+            .unwrap();
+        let b = g
+            .lookup(g.centre() + Vec3::new(0.999, 1.0, 0.3).normalize() * 2.0)
+            .unwrap();
         assert!((f(&a) - f(&b)).abs() < 0.02, "{} vs {}", f(&a), f(&b));
     }
 
@@ -392,8 +421,27 @@ mod tests {
         let g = FieldGeometry::new(FieldParams::default(), Vec3::ZERO, 1.0).unwrap();
         assert!((g.radii()[0] - 0.2).abs() < 1e-6 && (g.range() - 10.0).abs() < 1e-5);
         assert_eq!(g.point_count(), 196_608);
-        let geo = FieldGeometry::new(FieldParams { spacing: RadiusSpacing::Geometric, ..Default::default() }, Vec3::ZERO, 1.0).unwrap();
+        let geo = FieldGeometry::new(
+            FieldParams {
+                spacing: RadiusSpacing::Geometric,
+                ..Default::default()
+            },
+            Vec3::ZERO,
+            1.0,
+        )
+        .unwrap();
         assert!((geo.radii()[1] / geo.radii()[0] - geo.radii()[31] / geo.radii()[30]).abs() < 1e-4);
-        assert!(FieldGeometry::new(FieldParams { inner: 2.0, outer: 1.0, ..Default::default() }, Vec3::ZERO, 1.0).is_err());
+        assert!(
+            FieldGeometry::new(
+                FieldParams {
+                    inner: 2.0,
+                    outer: 1.0,
+                    ..Default::default()
+                },
+                Vec3::ZERO,
+                1.0
+            )
+            .is_err()
+        );
     }
 }

@@ -28,7 +28,9 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::cut::{AnyCutRef, CutCoding, CutStreams, CutStreamsRef, OffsetsRef, ValueCoding, section_bytes};
+use crate::cut::{
+    AnyCutRef, CutCoding, CutStreams, CutStreamsRef, OffsetsRef, ValueCoding, section_bytes,
+};
 use crate::error::{CoreError, FormatError};
 use crate::field::{FieldGeometry, FieldParams, RadiusSpacing};
 use crate::select::{ErrorMeasure, SelectParams};
@@ -103,7 +105,9 @@ fn hex<S: serde::Serializer>(h: &[u8; 32], s: S) -> Result<S::Ok, S::Error> {
 /// plane, and shading applies the cosine at each node's direction
 /// ([`crate::shade::ShadeContext::cosine`]): the cut is then exact (binary, zero error
 /// threshold, 1-bit values) and only the solid-angle threshold limits node size.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum SvcFunction {
     /// V_s, with the cosine applied at shading.
@@ -293,12 +297,17 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
     let cutoff = g.f64()?;
     let step = g.f64()?;
     let coding = CutCoding::from_code(g.u8()?).ok_or_else(|| bad("unknown cut coding"))?;
-    let svc_values = ValueCoding::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC value coding"))?;
-    let vcf_values = ValueCoding::from_code(g.u8()?).ok_or_else(|| bad("unknown VCF value coding"))?;
-    let svc_measure = ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC error measure"))?;
-    let vcf_measure = ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown VCF error measure"))?;
+    let svc_values =
+        ValueCoding::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC value coding"))?;
+    let vcf_values =
+        ValueCoding::from_code(g.u8()?).ok_or_else(|| bad("unknown VCF value coding"))?;
+    let svc_measure =
+        ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC error measure"))?;
+    let vcf_measure =
+        ErrorMeasure::from_code(g.u8()?).ok_or_else(|| bad("unknown VCF error measure"))?;
     let has_field = g.u8()?;
-    let svc_function = SvcFunction::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC function"))?;
+    let svc_function =
+        SvcFunction::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC function"))?;
     let _ = g.u8()?;
     let svc = SelectParams {
         max_error: g.f32()?,
@@ -333,7 +342,8 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
                 centre,
                 radius,
             };
-            f.geometry().map_err(|e| FormatError::Inconsistent(format!("field: {e}")))?;
+            f.geometry()
+                .map_err(|e| FormatError::Inconsistent(format!("field: {e}")))?;
             Some(f)
         }
         _ => return Err(bad("bad field flag")),
@@ -367,14 +377,24 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
 ///
 /// `svc` holds one cut per vertex; `vcf` one per field point, present exactly when
 /// `params.field` is.
-pub fn write_data_file(path: &Path, params: &DataParams, svc: &CutStreams, vcf: Option<&CutStreams>) -> Result<(), CoreError> {
+pub fn write_data_file(
+    path: &Path,
+    params: &DataParams,
+    svc: &CutStreams,
+    vcf: Option<&CutStreams>,
+) -> Result<(), CoreError> {
     let io = |e: std::io::Error| CoreError::Io {
         path: path.to_path_buf(),
         source: e,
     };
     let check = |s: &CutStreams, values: ValueCoding, what: &str| -> Result<(), CoreError> {
-        if s.coding != params.coding || s.value_coding != values || s.big_h != params.directions.log2_n {
-            return Err(CoreError::InvalidParameter(format!("{what} streams do not match the parameters")));
+        if s.coding != params.coding
+            || s.value_coding != values
+            || s.big_h != params.directions.log2_n
+        {
+            return Err(CoreError::InvalidParameter(format!(
+                "{what} streams do not match the parameters"
+            )));
         }
         Ok(())
     };
@@ -386,11 +406,17 @@ pub fn write_data_file(path: &Path, params: &DataParams, svc: &CutStreams, vcf: 
         (Some(v), Some(f)) => {
             check(v, params.vcf_values, "VCF")?;
             if v.len() != f.params.point_count() {
-                return Err(CoreError::InvalidParameter("one VCF cut per field point".into()));
+                return Err(CoreError::InvalidParameter(
+                    "one VCF cut per field point".into(),
+                ));
             }
         }
         (None, None) => {}
-        _ => return Err(CoreError::InvalidParameter("VCF cuts go with a field".into())),
+        _ => {
+            return Err(CoreError::InvalidParameter(
+                "VCF cuts go with a field".into(),
+            ));
+        }
     }
     let offsets_bytes = |o: &[u64]| -> Vec<u8> { o.iter().flat_map(|x| x.to_le_bytes()).collect() };
     let mut bodies: Vec<(Section, Vec<u8>)> = vec![
@@ -428,7 +454,10 @@ pub fn write_data_file(path: &Path, params: &DataParams, svc: &CutStreams, vcf: 
     let crc = crc32fast::hash(&head.0);
     head.u32(crc);
 
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
     {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
@@ -516,8 +545,11 @@ impl DataFile {
             svc,
             vcf,
         };
-        let inconsistent = |what: &str, e: CoreError| fail(FormatError::Inconsistent(format!("{what}: {e}")));
-        f.svc_streams().validate().map_err(|e| inconsistent("SVC", e))?;
+        let inconsistent =
+            |what: &str, e: CoreError| fail(FormatError::Inconsistent(format!("{what}: {e}")));
+        f.svc_streams()
+            .validate()
+            .map_err(|e| inconsistent("SVC", e))?;
         if let Some(v) = f.vcf_streams() {
             v.validate().map_err(|e| inconsistent("VCF", e))?;
         }
@@ -528,32 +560,54 @@ impl DataFile {
     /// checked; sections not read): for finding a file among many.
     pub fn read_params(path: &Path) -> Result<DataParams, CoreError> {
         use std::io::Read;
-        let fail = |kind: FormatError| CoreError::Format { path: path.to_path_buf(), kind };
-        let mut f = std::fs::File::open(path).map_err(|e| CoreError::Io { path: path.to_path_buf(), source: e })?;
+        let fail = |kind: FormatError| CoreError::Format {
+            path: path.to_path_buf(),
+            kind,
+        };
+        let mut f = std::fs::File::open(path).map_err(|e| CoreError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
         let mut head = vec![0u8; 16];
-        f.read_exact(&mut head).map_err(|_| fail(FormatError::Truncated("shorter than any header".into())))?;
+        f.read_exact(&mut head)
+            .map_err(|_| fail(FormatError::Truncated("shorter than any header".into())))?;
         if head[..8] != MAGIC {
             return Err(fail(FormatError::BadMagic));
         }
         let version = u32::from_le_bytes(head[8..12].try_into().unwrap());
         if version != VERSION {
-            return Err(fail(FormatError::WrongVersion { found: version, expected: VERSION }));
+            return Err(fail(FormatError::WrongVersion {
+                found: version,
+                expected: VERSION,
+            }));
         }
         let size = u32::from_le_bytes(head[12..16].try_into().unwrap()) as usize;
         if !(20..=1 << 20).contains(&size) {
             return Err(fail(FormatError::Inconsistent("header size".into())));
         }
         head.resize(size, 0);
-        f.read_exact(&mut head[16..]).map_err(|_| fail(FormatError::Truncated("header".into())))?;
+        f.read_exact(&mut head[16..])
+            .map_err(|_| fail(FormatError::Truncated("header".into())))?;
         let stored = u32::from_le_bytes(head[size - 4..].try_into().unwrap());
         let found = crc32fast::hash(&head[..size - 4]);
         if stored != found {
-            return Err(fail(FormatError::Corrupted { section: "header", found, expected: stored }));
+            return Err(fail(FormatError::Corrupted {
+                section: "header",
+                found,
+                expected: stored,
+            }));
         }
-        get_params(&mut Get { b: &head[..size - 4], at: 16 }).map_err(fail)
+        get_params(&mut Get {
+            b: &head[..size - 4],
+            at: 16,
+        })
+        .map_err(fail)
     }
 
-    fn parse(b: &[u8], expect_hash: Option<&[u8; 32]>) -> Result<(DataParams, CutSet, Option<CutSet>), FormatError> {
+    fn parse(
+        b: &[u8],
+        expect_hash: Option<&[u8; 32]>,
+    ) -> Result<(DataParams, CutSet, Option<CutSet>), FormatError> {
         if b.len() < 16 {
             return Err(if b.len() >= 8 && b[..8] != MAGIC {
                 FormatError::BadMagic
@@ -613,17 +667,23 @@ impl DataFile {
                 .copied()
                 .find(|s| *s as u32 == kind)
                 .ok_or_else(|| FormatError::Inconsistent(format!("unknown section kind {kind}")))?;
-            let end = at.checked_add(len).filter(|e| *e <= b.len() as u64).ok_or_else(|| {
-                FormatError::Truncated(format!(
-                    "section {} ends at byte {} but the file has {}",
-                    sec.name(),
-                    at.saturating_add(len),
-                    b.len()
-                ))
-            })?;
+            let end = at
+                .checked_add(len)
+                .filter(|e| *e <= b.len() as u64)
+                .ok_or_else(|| {
+                    FormatError::Truncated(format!(
+                        "section {} ends at byte {} but the file has {}",
+                        sec.name(),
+                        at.saturating_add(len),
+                        b.len()
+                    ))
+                })?;
             let (at, end) = (at as usize, end as usize);
             if at < header_size {
-                return Err(FormatError::Inconsistent(format!("section {} overlaps the header", sec.name())));
+                return Err(FormatError::Inconsistent(format!(
+                    "section {} overlaps the header",
+                    sec.name()
+                )));
             }
             let found = crc32fast::hash(&b[at..end]);
             if found != crc {
@@ -633,14 +693,20 @@ impl DataFile {
                     expected: crc,
                 });
             }
-            if spans[kind as usize].replace(Span { at, len: end - at }).is_some() {
-                return Err(FormatError::Inconsistent(format!("section {} appears twice", sec.name())));
+            if spans[kind as usize]
+                .replace(Span { at, len: end - at })
+                .is_some()
+            {
+                return Err(FormatError::Inconsistent(format!(
+                    "section {} appears twice",
+                    sec.name()
+                )));
             }
         }
-        if let Some(h) = expect_hash {
-            if *h != params.source_hash {
-                return Err(FormatError::Stale("source hash differs".into()));
-            }
+        if let Some(h) = expect_hash
+            && *h != params.source_hash
+        {
+            return Err(FormatError::Stale("source hash differs".into()));
         }
         let set = |a: Section, p: Section, v: Section| -> Result<Option<CutSet>, FormatError> {
             match (spans[a as usize], spans[p as usize], spans[v as usize]) {
@@ -650,12 +716,23 @@ impl DataFile {
                     values,
                 })),
                 (None, None, None) => Ok(None),
-                _ => Err(FormatError::Inconsistent(format!("{} without its other sections", a.name()))),
+                _ => Err(FormatError::Inconsistent(format!(
+                    "{} without its other sections",
+                    a.name()
+                ))),
             }
         };
-        let svc = set(Section::SvcOffsets, Section::SvcPositions, Section::SvcValues)?
-            .ok_or_else(|| FormatError::Inconsistent("no SVC sections".into()))?;
-        let vcf = set(Section::VcfOffsets, Section::VcfPositions, Section::VcfValues)?;
+        let svc = set(
+            Section::SvcOffsets,
+            Section::SvcPositions,
+            Section::SvcValues,
+        )?
+        .ok_or_else(|| FormatError::Inconsistent("no SVC sections".into()))?;
+        let vcf = set(
+            Section::VcfOffsets,
+            Section::VcfPositions,
+            Section::VcfValues,
+        )?;
         if svc.offsets.len != 8 * (params.vertex_count as usize + 1) {
             return Err(FormatError::Inconsistent(format!(
                 "{} vertices need {} offset bytes, found {}",
@@ -667,11 +744,17 @@ impl DataFile {
         match (&vcf, &params.field) {
             (Some(v), Some(f)) => {
                 if v.offsets.len != 8 * (f.params.point_count() + 1) {
-                    return Err(FormatError::Inconsistent("VCF offsets do not match the field".into()));
+                    return Err(FormatError::Inconsistent(
+                        "VCF offsets do not match the field".into(),
+                    ));
                 }
             }
             (None, None) => {}
-            _ => return Err(FormatError::Inconsistent("VCF sections and field header disagree".into())),
+            _ => {
+                return Err(FormatError::Inconsistent(
+                    "VCF sections and field header disagree".into(),
+                ));
+            }
         }
         Ok((params, svc, vcf))
     }
@@ -710,7 +793,9 @@ impl DataFile {
 
     /// The VCF cuts, one per field point.
     pub fn vcf_streams(&self) -> Option<CutStreamsRef<'_>> {
-        self.vcf.as_ref().map(|v| self.streams(v, self.params.vcf_values))
+        self.vcf
+            .as_ref()
+            .map(|v| self.streams(v, self.params.vcf_values))
     }
 
     /// SVC of vertex i.
@@ -730,7 +815,11 @@ impl DataFile {
             let mut sizes: Vec<u32> = (0..s.len()).map(|i| s.cut_len(i) as u32).collect();
             sizes.sort_unstable();
             let nodes = s.nodes();
-            SectionStats::new(&sizes, |c, v| section_bytes(c, v, big_h, s.len(), nodes), values)
+            SectionStats::new(
+                &sizes,
+                |c, v| section_bytes(c, v, big_h, s.len(), nodes),
+                values,
+            )
         };
         DataStats {
             svc: sec(self.svc_streams(), self.params.svc_values),
@@ -768,9 +857,18 @@ pub struct SectionStats {
 }
 
 impl SectionStats {
-    fn new(sorted: &[u32], bytes: impl Fn(CutCoding, ValueCoding) -> usize, values: ValueCoding) -> Self {
+    fn new(
+        sorted: &[u32],
+        bytes: impl Fn(CutCoding, ValueCoding) -> usize,
+        values: ValueCoding,
+    ) -> Self {
         let cuts = sorted.len();
-        let pick = |q: f64| sorted.get(((cuts as f64 - 1.0) * q).round() as usize).copied().unwrap_or(0);
+        let pick = |q: f64| {
+            sorted
+                .get(((cuts as f64 - 1.0) * q).round() as usize)
+                .copied()
+                .unwrap_or(0)
+        };
         let nodes: usize = sorted.iter().map(|&s| s as usize).sum();
         let mut histogram = vec![0usize; 18];
         for &s in sorted {
@@ -784,7 +882,11 @@ impl SectionStats {
             nodes,
             min: sorted.first().copied().unwrap_or(0),
             median: pick(0.5),
-            mean: if cuts > 0 { nodes as f64 / cuts as f64 } else { 0.0 },
+            mean: if cuts > 0 {
+                nodes as f64 / cuts as f64
+            } else {
+                0.0
+            },
             p95: pick(0.95),
             max: sorted.last().copied().unwrap_or(0),
             histogram,
@@ -856,7 +958,15 @@ mod tests {
         let a = Cut::from_parts(6, vec![5, 4, 3, 3], vec![0.0, 0.5, 1.0, 0.2]).unwrap();
         let b = Cut::root(6, 0.7);
         let svc = CutStreams::pack(6, coding, ValueCoding::U8, [&a, &b, &a]);
-        let vcf_cuts: Vec<Cut> = (0..12).map(|i| if i % 2 == 0 { Cut::root(6, 1.0) } else { Cut::from_parts(6, vec![5, 5], vec![0.0, 1.0]).unwrap() }).collect();
+        let vcf_cuts: Vec<Cut> = (0..12)
+            .map(|i| {
+                if i % 2 == 0 {
+                    Cut::root(6, 1.0)
+                } else {
+                    Cut::from_parts(6, vec![5, 5], vec![0.0, 1.0]).unwrap()
+                }
+            })
+            .collect();
         let vcf = CutStreams::pack(6, coding, ValueCoding::Bit, &vcf_cuts);
         (params, svc, vcf)
     }
@@ -870,7 +980,10 @@ mod tests {
             write_data_file(&path, &params, &svc, Some(&vcf)).unwrap();
             let f = DataFile::open(&path, Some(&[7; 32])).unwrap();
             assert_eq!(f.params(), &params);
-            assert_eq!(f.svc(0).to_cut(6).unwrap(), svc.view().cut(0).to_cut(6).unwrap());
+            assert_eq!(
+                f.svc(0).to_cut(6).unwrap(),
+                svc.view().cut(0).to_cut(6).unwrap()
+            );
             assert_eq!(f.vcf_streams().unwrap().len(), 12);
             let st = f.stats();
             assert_eq!(st.svc.nodes, 9);
@@ -896,7 +1009,10 @@ mod tests {
         let bad = dir.path().join("b.vcut");
 
         // Stale.
-        assert!(matches!(expect_err(&path, Some(&[8; 32])), FormatError::Stale(_)));
+        assert!(matches!(
+            expect_err(&path, Some(&[8; 32])),
+            FormatError::Stale(_)
+        ));
         // Not ours.
         std::fs::write(&bad, b"P6\n3 3\n255\n....................").unwrap();
         assert_eq!(expect_err(&bad, None), FormatError::BadMagic);
@@ -904,12 +1020,18 @@ mod tests {
         let mut v = good.clone();
         v[8] = 9;
         std::fs::write(&bad, &v).unwrap();
-        assert!(matches!(expect_err(&bad, None), FormatError::WrongVersion { found: 9, .. }));
+        assert!(matches!(
+            expect_err(&bad, None),
+            FormatError::WrongVersion { found: 9, .. }
+        ));
         // Truncated at every length.
         for cut in [0, 5, 12, 40, good.len() / 2, good.len() - 1] {
             std::fs::write(&bad, &good[..cut]).unwrap();
             let e = expect_err(&bad, None);
-            assert!(matches!(e, FormatError::Truncated(_) | FormatError::Corrupted { .. }), "cut at {cut}: {e:?}");
+            assert!(
+                matches!(e, FormatError::Truncated(_) | FormatError::Corrupted { .. }),
+                "cut at {cut}: {e:?}"
+            );
         }
         // A flipped bit anywhere is caught.
         for at in (16..good.len()).step_by(7) {
@@ -934,6 +1056,9 @@ mod tests {
         svc.positions[0] = 5 | (5 << 4);
         let path = dir.path().join("a.vcut");
         write_data_file(&path, &params, &svc, Some(&vcf)).unwrap();
-        assert!(matches!(expect_err(&path, None), FormatError::Inconsistent(_)));
+        assert!(matches!(
+            expect_err(&path, None),
+            FormatError::Inconsistent(_)
+        ));
     }
 }

@@ -54,7 +54,11 @@ pub struct EnvMap {
 impl EnvMap {
     /// A map from row-major texels. Non-finite texels are refused; negative ones (lossy
     /// compression ringing) are clamped to 0 and counted in the returned number.
-    pub fn new(width: usize, height: usize, mut texels: Vec<Rgb>) -> Result<(Self, usize), CoreError> {
+    pub fn new(
+        width: usize,
+        height: usize,
+        mut texels: Vec<Rgb>,
+    ) -> Result<(Self, usize), CoreError> {
         if width < 2 || height < 1 || texels.len() != width * height {
             return Err(CoreError::InvalidEnvironment(format!(
                 "{width} × {height} map with {} texels",
@@ -256,13 +260,13 @@ impl SkyParams {
     /// Renders the sky into a map. Texels on the sun's rim are supersampled 8 × 8, so
     /// the disc's energy is right to a fraction of a percent.
     pub fn render(&self) -> Result<EnvMap, CoreError> {
-        if !(self.width >= 8 && self.width <= 16384 && self.width % 2 == 0) {
+        if !(self.width >= 8 && self.width <= 16384 && self.width.is_multiple_of(2)) {
             return Err(CoreError::InvalidEnvironment(format!(
                 "sky width must be even and within 8..=16384, got {}",
                 self.width
             )));
         }
-        if !(self.sun_radius > 0.0 && self.sun_radius < 45.0) || !self.sun_radiance.is_finite() {
+        if !(self.sun_radius > 0.0 && self.sun_radius < 45.0 && self.sun_radiance.is_finite()) {
             return Err(CoreError::InvalidEnvironment(
                 "sun radius must be within (0°, 45°) and its radiance finite".into(),
             ));
@@ -287,8 +291,12 @@ impl SkyParams {
                     let ss = 8;
                     for a in 0..ss {
                         for b in 0..ss {
-                            let ph = std::f32::consts::TAU * (c as f32 + (b as f32 + 0.5) / ss as f32) / w as f32;
-                            let th = std::f32::consts::PI * (r as f32 + (a as f32 + 0.5) / ss as f32) / h as f32;
+                            let ph = std::f32::consts::TAU
+                                * (c as f32 + (b as f32 + 0.5) / ss as f32)
+                                / w as f32;
+                            let th = std::f32::consts::PI
+                                * (r as f32 + (a as f32 + 0.5) / ss as f32)
+                                / h as f32;
                             if spherical_direction(th, ph).dot(sun) >= cos_r {
                                 inside += 1;
                             }
@@ -352,7 +360,12 @@ impl EnvProjector {
     pub const DEFAULT_SUBSAMPLES: usize = 4;
 
     /// The assignment for maps of `width` × `height` with `sub` × `sub` sub-texels.
-    pub fn new(tree: &DirectionTree, width: usize, height: usize, sub: usize) -> Result<Self, CoreError> {
+    pub fn new(
+        tree: &DirectionTree,
+        width: usize,
+        height: usize,
+        sub: usize,
+    ) -> Result<Self, CoreError> {
         if width < 2 || height < 1 || !(1..=16).contains(&sub) {
             return Err(CoreError::InvalidEnvironment(format!(
                 "cannot project a {width} × {height} map with {sub} subsamples"
@@ -443,7 +456,11 @@ impl EnvProjector {
                         let band = self.band[sr];
                         for ri in a..b {
                             let run = self.runs[ri];
-                            let end = if ri + 1 < b { self.runs[ri + 1].start as i64 } else { sw };
+                            let end = if ri + 1 < b {
+                                self.runs[ri + 1].start as i64
+                            } else {
+                                sw
+                            };
                             // World sub-column j shows map sub-column j − shift.
                             let s0 = (run.start as i64 - shift).rem_euclid(sw) as usize;
                             let len = (end - run.start as i64) as usize;
@@ -535,7 +552,10 @@ impl LightTree {
             .collect();
         Self {
             big_h,
-            nodes: sums.iter().map(|s| [s[0] as f32, s[1] as f32, s[2] as f32]).collect(),
+            nodes: sums
+                .iter()
+                .map(|s| [s[0] as f32, s[1] as f32, s[2] as f32])
+                .collect(),
             dirs,
         }
     }

@@ -103,8 +103,14 @@ impl MergeOp {
     pub fn push_group(&mut self, weights: &[f32]) {
         assert!(!weights.is_empty(), "a group has at least one input");
         self.weights.extend_from_slice(weights);
-        assert!(self.weights.len() <= MAX_INPUTS, "at most {MAX_INPUTS} inputs");
-        assert!(self.group_ends.len() < MAX_GROUPS, "at most {MAX_GROUPS} groups");
+        assert!(
+            self.weights.len() <= MAX_INPUTS,
+            "at most {MAX_INPUTS} inputs"
+        );
+        assert!(
+            self.group_ends.len() < MAX_GROUPS,
+            "at most {MAX_GROUPS} groups"
+        );
         self.group_ends.push(self.weights.len() as u8);
     }
 
@@ -163,7 +169,10 @@ impl MergeOp {
         assert_eq!(inputs, self.weights.len(), "one weight per input");
         assert!(inputs > 0, "a merge needs an input");
         if self.zero_skip {
-            assert_eq!(self.group_ends[0], 1, "zero skip needs input 0 alone in group 0");
+            assert_eq!(
+                self.group_ends[0], 1,
+                "zero skip needs input 0 alone in group 0"
+            );
         }
     }
 }
@@ -337,7 +346,12 @@ fn min_end<const K: usize>(end: &[u32; K]) -> u32 {
     m
 }
 
-fn counter_impl<const K: usize>(big_h: u32, inputs: &[HeightCutRef<'_>], op: &MergeOp, out: &mut MergedCut) {
+fn counter_impl<const K: usize>(
+    big_h: u32,
+    inputs: &[HeightCutRef<'_>],
+    op: &MergeOp,
+    out: &mut MergedCut,
+) {
     let n_in = inputs.len();
     let n = 1u32 << big_h;
     let mut end = [u32::MAX; K];
@@ -477,7 +491,12 @@ pub fn counter_merge_literal(
     dispatch!(inputs.len(), literal_impl, big_h, inputs, op, out)
 }
 
-fn literal_impl<const K: usize>(big_h: u32, inputs: &[HeightCutRef<'_>], op: &MergeOp, out: &mut MergedCut) {
+fn literal_impl<const K: usize>(
+    big_h: u32,
+    inputs: &[HeightCutRef<'_>],
+    op: &MergeOp,
+    out: &mut MergedCut,
+) {
     let n_in = inputs.len();
     let n = 1u32 << big_h;
     // 1. A global counter C and a counter c_k for every input cut, all 0.
@@ -564,7 +583,12 @@ pub fn overlap_merge(big_h: u32, inputs: &[IndexCutRef<'_>], op: &MergeOp, out: 
     dispatch!(inputs.len(), overlap_impl, big_h, inputs, op, out)
 }
 
-fn overlap_impl<const K: usize>(big_h: u32, inputs: &[IndexCutRef<'_>], op: &MergeOp, out: &mut MergedCut) {
+fn overlap_impl<const K: usize>(
+    big_h: u32,
+    inputs: &[IndexCutRef<'_>],
+    op: &MergeOp,
+    out: &mut MergedCut,
+) {
     let n_in = inputs.len();
     let n = 1u32 << big_h;
     let mut idx = [u32::MAX; K];
@@ -595,7 +619,9 @@ fn overlap_impl<const K: usize>(big_h: u32, inputs: &[IndexCutRef<'_>], op: &Mer
         comb.set(k, inputs[k].value(p));
     }
     for k in 0..n_in {
-        load(big_h, inputs, k, 0, &mut idx, &mut start, &mut end, &mut comb);
+        load(
+            big_h, inputs, k, 0, &mut idx, &mut start, &mut end, &mut comb,
+        );
     }
     loop {
         // Overlap search: every node must contain the frontier (the latest start);
@@ -607,7 +633,9 @@ fn overlap_impl<const K: usize>(big_h: u32, inputs: &[IndexCutRef<'_>], op: &Mer
         for k in 0..n_in {
             while end[k] <= frontier {
                 pos[k] += 1;
-                load(big_h, inputs, k, pos[k], &mut idx, &mut start, &mut end, &mut comb);
+                load(
+                    big_h, inputs, k, pos[k], &mut idx, &mut start, &mut end, &mut comb,
+                );
             }
         }
         comb.refresh();
@@ -616,7 +644,9 @@ fn overlap_impl<const K: usize>(big_h: u32, inputs: &[IndexCutRef<'_>], op: &Mer
                 return;
             }
             pos[0] += 1;
-            load(big_h, inputs, 0, pos[0], &mut idx, &mut start, &mut end, &mut comb);
+            load(
+                big_h, inputs, 0, pos[0], &mut idx, &mut start, &mut end, &mut comb,
+            );
             continue;
         }
         // The deepest current node is the next result node.
@@ -634,7 +664,9 @@ fn overlap_impl<const K: usize>(big_h: u32, inputs: &[IndexCutRef<'_>], op: &Mer
         for k in 0..n_in {
             if idx[k] == emitted {
                 pos[k] += 1;
-                load(big_h, inputs, k, pos[k], &mut idx, &mut start, &mut end, &mut comb);
+                load(
+                    big_h, inputs, k, pos[k], &mut idx, &mut start, &mut end, &mut comb,
+                );
             }
         }
     }

@@ -28,7 +28,9 @@ use crate::cut::Cut;
 use crate::error::CoreError;
 
 /// How the error of a cluster is measured.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum ErrorMeasure {
     /// (1/Ω_k) ∫ |v_k − f| dω: the mean absolute deviation.
@@ -163,11 +165,11 @@ impl CutSelector {
                         ErrorMeasure::Integrated => sa,
                     };
                     let thr = params.max_error as f64;
-                    if hi <= lo {
-                        false
-                    } else if scale * 2.0 * (mean - lo) * (hi - mean) / (hi - lo) <= thr {
-                        false
-                    } else {
+                    // Uniform nodes, and nodes whose deviation bound is within the
+                    // threshold, stay; only the rest are scanned.
+                    let bound_ok =
+                        hi <= lo || scale * 2.0 * (mean - lo) * (hi - mean) / (hi - lo) <= thr;
+                    !bound_ok && {
                         let s = ((i + 1) as usize - (1usize << depth)) << h;
                         let mad = f[s..s + count]
                             .iter()
@@ -247,7 +249,10 @@ fn visit(
     if out.len() == before + 2 {
         let hs = out.heights();
         let vs = out.values();
-        if hs[before] as u32 == h - 1 && hs[before + 1] as u32 == h - 1 && vs[before] == vs[before + 1] {
+        if hs[before] as u32 == h - 1
+            && hs[before + 1] as u32 == h - 1
+            && vs[before] == vs[before + 1]
+        {
             let v = vs[before];
             out.truncate(before);
             out.push(h as u8, v);
@@ -290,7 +295,9 @@ mod tests {
     #[test]
     fn classifier_cut_equals_zero_threshold_selection() {
         let big_h = 8;
-        let f: Vec<f32> = (0..256).map(|s| if (40..170).contains(&s) { 0.0 } else { 1.0 }).collect();
+        let f: Vec<f32> = (0..256)
+            .map(|s| if (40..170).contains(&s) { 0.0 } else { 1.0 })
+            .collect();
         let p = SelectParams {
             max_error: 0.0,
             max_solid_angle: f32::INFINITY,

@@ -56,7 +56,13 @@ impl ShadeContext<'_> {
         })
     }
 
-    fn shade_cosine<P: PreparedBrdf>(&self, p: &P, n: Vec3, indices: &[u32], values: &[f32]) -> Vec3 {
+    fn shade_cosine<P: PreparedBrdf>(
+        &self,
+        p: &P,
+        n: Vec3,
+        indices: &[u32],
+        values: &[f32],
+    ) -> Vec3 {
         let light = self.light.nodes();
         let mut s = Vec3::ZERO;
         if let Some(c) = p.constant() {
@@ -125,21 +131,50 @@ mod tests {
     fn full_leaf_cut_equals_leaf_shading() {
         let d = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
         let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
-        let leaves: Vec<[f64; 3]> = t.leaf_dirs().iter().map(|d| [1.0 + d.y as f64, 0.5, 2.0 * d.x.abs() as f64]).collect();
+        let leaves: Vec<[f64; 3]> = t
+            .leaf_dirs()
+            .iter()
+            .map(|d| [1.0 + d.y as f64, 0.5, 2.0 * d.x.abs() as f64])
+            .collect();
         let lt = LightTree::from_leaves(10, &leaves, t.leaf_dirs());
-        let ctx = ShadeContext { light: &lt, node_dirs: t.node_dirs(), cosine: false };
+        let ctx = ShadeContext {
+            light: &lt,
+            node_dirs: t.node_dirs(),
+            cosine: false,
+        };
         let n = Vec3::new(0.3, 0.9, 0.1).normalize();
         let f: Vec<f32> = t.leaf_dirs().iter().map(|d| n.dot(*d).max(0.0)).collect();
-        let cut = CutSelector::new(10).select(&f, &SelectParams { max_error: 0.0, max_solid_angle: 1e-6, measure: ErrorMeasure::MeanAbsolute });
+        let cut = CutSelector::new(10).select(
+            &f,
+            &SelectParams {
+                max_error: 0.0,
+                max_solid_angle: 1e-6,
+                measure: ErrorMeasure::MeanAbsolute,
+            },
+        );
         assert_eq!(cut.len(), 1024);
         let packed = CutStreams::pack(10, CutCoding::Height, ValueCoding::F32, [&cut]);
         let mut m = MergedCut::default();
-        counter_merge(10, &[packed.height_cut(0)], &MergeOp::product(1).with_zero_skip(true), &mut m);
-        for brdf in [Brdf::Lambert(Lambert::default()), Brdf::BlinnPhong(BlinnPhong { exponent: 70.0, ..Default::default() })] {
+        counter_merge(
+            10,
+            &[packed.height_cut(0)],
+            &MergeOp::product(1).with_zero_skip(true),
+            &mut m,
+        );
+        for brdf in [
+            Brdf::Lambert(Lambert::default()),
+            Brdf::BlinnPhong(BlinnPhong {
+                exponent: 70.0,
+                ..Default::default()
+            }),
+        ] {
             let wo = Vec3::new(-0.2, 0.8, 0.4).normalize();
             let a = ctx.shade(&m.indices, &m.values, &brdf, n, wo);
             let b = ctx.shade_leaves(&f, &brdf, n, wo);
-            assert!((a - b).abs().max_element() < 1e-4 * b.max_element(), "{a} vs {b}");
+            assert!(
+                (a - b).abs().max_element() < 1e-4 * b.max_element(),
+                "{a} vs {b}"
+            );
         }
         let _ = Cut::default();
     }

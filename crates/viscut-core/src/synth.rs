@@ -76,8 +76,16 @@ impl<'t> Synth<'t> {
             .collect();
         for (v, d) in self.f.iter_mut().zip(self.tree.leaf_dirs()) {
             let c = n.dot(*d);
-            let cos = if cosine { c.max(0.0) } else { f32::from(c > 0.0) };
-            *v = if caps.iter().any(|(c, cr)| c.dot(*d) > *cr) { 0.0 } else { cos };
+            let cos = if cosine {
+                c.max(0.0)
+            } else {
+                f32::from(c > 0.0)
+            };
+            *v = if caps.iter().any(|(c, cr)| c.dot(*d) > *cr) {
+                0.0
+            } else {
+                cos
+            };
         }
         self.selector.select(&self.f, params)
     }
@@ -89,7 +97,11 @@ impl<'t> Synth<'t> {
         let radius = self.rng.random_range(0.08f32..0.7);
         let wobble = self.rng.random_range(0.0f32..0.25);
         let lobes = self.rng.random_range(2..8) as f32;
-        let helper = if centre.x.abs() < 0.9 { Vec3::X } else { Vec3::Y };
+        let helper = if centre.x.abs() < 0.9 {
+            Vec3::X
+        } else {
+            Vec3::Y
+        };
         let t1 = centre.cross(helper).normalize();
         let t2 = centre.cross(t1);
         let params = SelectParams {
@@ -107,7 +119,11 @@ impl<'t> Synth<'t> {
             for (v, d) in self.f.iter_mut().zip(self.tree.leaf_dirs()) {
                 let ang = c.dot(*d).clamp(-1.0, 1.0).acos();
                 let phi = d.dot(t2).atan2(d.dot(t1));
-                *v = if ang < r * (1.0 + wobble * (lobes * phi).sin()) { 0.0 } else { 1.0 };
+                *v = if ang < r * (1.0 + wobble * (lobes * phi).sin()) {
+                    0.0
+                } else {
+                    1.0
+                };
             }
             self.selector.select(&self.f, &params)
         })

@@ -39,7 +39,9 @@ use rayon::prelude::*;
 use crate::error::CoreError;
 
 /// How the leaves of the direction tree are ordered.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum LeafOrdering {
     /// Recursive balanced median splits along the widest extent.
@@ -375,6 +377,16 @@ fn hilbert_d(side: u32, mut x: u32, mut y: u32) -> u64 {
     d
 }
 
+/// Generates the directions and builds the tree over them: what precomputation and
+/// rendering share. Deterministic, about a second at N = 65,536.
+pub fn build_direction_tree(
+    params: &crate::sphere::RepulsionParams,
+    ordering: LeafOrdering,
+) -> Result<DirectionTree, CoreError> {
+    let dirs = crate::sphere::generate_directions(params)?;
+    DirectionTree::build(&dirs, ordering)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -421,7 +433,11 @@ mod tests {
         // A node of 64 leaves covers 64·4π/N; a round cap of that area has radius
         // acos(1 − 64·2/N) ≈ 0.25 rad. Median splits stay close to it.
         let ideal = (1.0 - 64.0 * 2.0 / 4096.0f64).acos();
-        assert!(m.mean_cone_angle(6) < 1.6 * ideal, "{}", m.mean_cone_angle(6));
+        assert!(
+            m.mean_cone_angle(6) < 1.6 * ideal,
+            "{}",
+            m.mean_cone_angle(6)
+        );
         assert!(m.mean_cone_angle(6) <= h.mean_cone_angle(6) * 1.05);
     }
 
@@ -430,14 +446,4 @@ mod tests {
         assert!(DirectionTree::build(&[Vec3::X; 3], LeafOrdering::MedianSplit).is_err());
         assert!(DirectionTree::build(&[Vec3::ZERO; 4], LeafOrdering::MedianSplit).is_err());
     }
-}
-
-/// Generates the directions and builds the tree over them: what precomputation and
-/// rendering share. Deterministic, about a second at N = 65,536.
-pub fn build_direction_tree(
-    params: &crate::sphere::RepulsionParams,
-    ordering: LeafOrdering,
-) -> Result<DirectionTree, CoreError> {
-    let dirs = crate::sphere::generate_directions(params)?;
-    DirectionTree::build(&dirs, ordering)
 }

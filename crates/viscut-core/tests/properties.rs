@@ -21,8 +21,21 @@ type Rng = rand_pcg::Pcg64;
 
 /// A random refinement of the tree: split each node with a probability that depends
 /// on its height; values from `value(rng, first_leaf, height)`.
-fn random_cut(rng: &mut Rng, big_h: u32, split: f64, value: &mut impl FnMut(&mut Rng, u32, u32) -> f32) -> Cut {
-    fn go(rng: &mut Rng, big_h: u32, h: u32, s: u32, split: f64, value: &mut impl FnMut(&mut Rng, u32, u32) -> f32, out: &mut Cut) {
+fn random_cut(
+    rng: &mut Rng,
+    big_h: u32,
+    split: f64,
+    value: &mut impl FnMut(&mut Rng, u32, u32) -> f32,
+) -> Cut {
+    fn go(
+        rng: &mut Rng,
+        big_h: u32,
+        h: u32,
+        s: u32,
+        split: f64,
+        value: &mut impl FnMut(&mut Rng, u32, u32) -> f32,
+        out: &mut Cut,
+    ) {
         let p = if h == big_h { 0.95 } else { split };
         if h > 0 && rng.random::<f64>() < p {
             go(rng, big_h, h - 1, s, split, value, out);
@@ -55,9 +68,18 @@ fn random_merge(seed: u64, big_h: u32) -> (Vec<Cut>, MergeOp) {
     let mut cuts = Vec::new();
     // The SVC: fine, with zero spans (a "lower hemisphere" and random shadows).
     let half = 1u32 << (big_h - 1);
-    cuts.push(random_cut(&mut rng, big_h, 0.8, &mut |r: &mut Rng, s: u32, _h: u32| {
-        if s >= half || r.random::<f64>() < 0.2 { 0.0 } else { r.random::<f32>() }
-    }));
+    cuts.push(random_cut(
+        &mut rng,
+        big_h,
+        0.8,
+        &mut |r: &mut Rng, s: u32, _h: u32| {
+            if s >= half || r.random::<f64>() < 0.2 {
+                0.0
+            } else {
+                r.random::<f32>()
+            }
+        },
+    ));
     op.push_group(&[1.0]);
     for _ in 0..groups {
         let k = rng.random_range(1..=8usize);
@@ -65,9 +87,18 @@ fn random_merge(seed: u64, big_h: u32) -> (Vec<Cut>, MergeOp) {
         for _ in 0..k {
             let split = rng.random_range(0.3..0.75);
             let binary = rng.random::<bool>();
-            cuts.push(random_cut(&mut rng, big_h, split, &mut |r: &mut Rng, s, h| {
-                if binary { if r.random::<bool>() { 1.0 } else { 0.0 } } else { any_value(r, s, h) }
-            }));
+            cuts.push(random_cut(
+                &mut rng,
+                big_h,
+                split,
+                &mut |r: &mut Rng, s, h| {
+                    if binary {
+                        if r.random::<bool>() { 1.0 } else { 0.0 }
+                    } else {
+                        any_value(r, s, h)
+                    }
+                },
+            ));
         }
         op.push_group(&w);
     }
@@ -105,7 +136,11 @@ fn run_all(big_h: u32, cuts: &[Cut], op: &MergeOp, values: ValueCoding) -> Run {
     let i = CutStreams::pack(big_h, CutCoding::Index, values, cuts);
     let hr: Vec<_> = (0..cuts.len()).map(|k| h.height_cut(k)).collect();
     let ir: Vec<_> = (0..cuts.len()).map(|k| i.index_cut(k)).collect();
-    let mut r = Run { counter: MergedCut::default(), literal: MergedCut::default(), overlap: MergedCut::default() };
+    let mut r = Run {
+        counter: MergedCut::default(),
+        literal: MergedCut::default(),
+        overlap: MergedCut::default(),
+    };
     counter_merge(big_h, &hr, op, &mut r.counter);
     counter_merge_literal(big_h, &hr, op, &mut r.literal);
     overlap_merge(big_h, &ir, op, &mut r.overlap);
@@ -115,7 +150,10 @@ fn run_all(big_h: u32, cuts: &[Cut], op: &MergeOp, values: ValueCoding) -> Run {
 fn assert_close(a: &[f32], b: &[f32], tol: f32, what: &str) {
     assert_eq!(a.len(), b.len());
     for (k, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!((x - y).abs() <= tol * (1.0 + y.abs()), "{what}: leaf {k}: {x} vs {y}");
+        assert!(
+            (x - y).abs() <= tol * (1.0 + y.abs()),
+            "{what}: leaf {k}: {x} vs {y}"
+        );
     }
 }
 
@@ -267,4 +305,3 @@ fn random_merge_with_layout(seed: u64, big_h: u32) -> (Vec<Cut>, MergeOp, Vec<us
 fn layout_of(op: &MergeOp) -> (Vec<usize>, Vec<f32>) {
     (op.group_sizes(), op.weights().to_vec())
 }
-

@@ -14,7 +14,8 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
         other => MeshErrorKind::Parse(other.to_string()),
     })?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let buffers = gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone()).map_err(|e| MeshErrorKind::Parse(e.to_string()))?;
+    let buffers = gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone())
+        .map_err(|e| MeshErrorKind::Parse(e.to_string()))?;
     let mut raw = Raw::default();
     let mut normals: Vec<[f32; 3]> = Vec::new();
     let mut all_normals = true;
@@ -25,7 +26,9 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
                 continue;
             }
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-            let Some(pos) = reader.read_positions() else { continue };
+            let Some(pos) = reader.read_positions() else {
+                continue;
+            };
             let first = raw.positions.len() as u64;
             for p in pos {
                 let w = m.transform_point3(Vec3::from(p));
@@ -33,19 +36,28 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
             }
             let count = raw.positions.len() as u64 - first;
             match reader.read_normals() {
-                Some(ns) => normals.extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array())),
+                Some(ns) => {
+                    normals.extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array()))
+                }
                 None => all_normals = false,
             }
             let idx: Vec<u64> = match reader.read_indices() {
                 Some(i) => i.into_u32().map(|x| x as u64).collect(),
                 None => (0..count).collect(),
             };
-            if idx.len() % 3 != 0 {
-                return Err(MeshErrorKind::Parse(format!("mesh {:?} has {} indices, not a multiple of 3", mesh.name().unwrap_or(""), idx.len())));
+            if !idx.len().is_multiple_of(3) {
+                return Err(MeshErrorKind::Parse(format!(
+                    "mesh {:?} has {} indices, not a multiple of 3",
+                    mesh.name().unwrap_or(""),
+                    idx.len()
+                )));
             }
             for t in idx.chunks_exact(3) {
                 // Indices are local to the primitive; out-of-range ones stay out of range.
-                raw.triangles.push([first + t[0], first + t[1], first + t[2]].map(|i| if i - first >= count { u64::MAX } else { i }));
+                raw.triangles.push(
+                    [first + t[0], first + t[1], first + t[2]]
+                        .map(|i| if i - first >= count { u64::MAX } else { i }),
+                );
             }
         }
         Ok(())

@@ -152,20 +152,38 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
     if count > u32::MAX as usize {
         return Err(MeshErrorKind::TooLarge);
     }
-    if let Some(i) = raw.positions.iter().position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > 1e30)) {
+    if let Some(i) = raw
+        .positions
+        .iter()
+        .position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > 1e30))
+    {
         return Err(MeshErrorKind::NonFinite(i));
     }
     for (t, tri) in raw.triangles.iter().enumerate() {
         if let Some(&index) = tri.iter().find(|&&i| i >= count as u64) {
-            return Err(MeshErrorKind::IndexOutOfRange { triangle: t, index, count });
+            return Err(MeshErrorKind::IndexOutOfRange {
+                triangle: t,
+                index,
+                count,
+            });
         }
     }
     if raw.triangles.is_empty() {
         return Err(MeshErrorKind::NoTriangles(""));
     }
-    let mut positions: Vec<Vec3> = raw.positions.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
-    let mut triangles: Vec<[u32; 3]> = raw.triangles.iter().map(|t| [t[0] as u32, t[1] as u32, t[2] as u32]).collect();
-    let mut file_normals = raw.normals.filter(|n| n.len() == count && options.normals == NormalMode::File);
+    let mut positions: Vec<Vec3> = raw
+        .positions
+        .iter()
+        .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+        .collect();
+    let mut triangles: Vec<[u32; 3]> = raw
+        .triangles
+        .iter()
+        .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+        .collect();
+    let mut file_normals = raw
+        .normals
+        .filter(|n| n.len() == count && options.normals == NormalMode::File);
 
     if let Weld::Tolerance(tol) = options.weld {
         let (lo, hi) = bounds(&positions);
@@ -186,11 +204,18 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
 
     let before = triangles.len();
     triangles.retain(|t| {
-        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+        let (a, b, c) = (
+            positions[t[0] as usize],
+            positions[t[1] as usize],
+            positions[t[2] as usize],
+        );
         t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && (b - a).cross(c - a).length_squared() > 0.0
     });
     if triangles.len() < before {
-        warnings.push(format!("skipped {} degenerate triangles", before - triangles.len()));
+        warnings.push(format!(
+            "skipped {} degenerate triangles",
+            before - triangles.len()
+        ));
     }
     if triangles.is_empty() {
         return Err(MeshErrorKind::NoTriangles(" (all are degenerate)"));
@@ -203,9 +228,14 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
             used[i as usize] = true;
         }
     }
-    let order: Vec<u32> = (0..positions.len() as u32).filter(|&i| used[i as usize]).collect();
+    let order: Vec<u32> = (0..positions.len() as u32)
+        .filter(|&i| used[i as usize])
+        .collect();
     if order.len() < positions.len() {
-        warnings.push(format!("dropped {} unused vertices", positions.len() - order.len()));
+        warnings.push(format!(
+            "dropped {} unused vertices",
+            positions.len() - order.len()
+        ));
     }
     let mut remap = vec![u32::MAX; positions.len()];
     for (new, &old) in order.iter().enumerate() {
@@ -217,11 +247,15 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
         }
     }
     let positions: Vec<Vec3> = order.iter().map(|&o| positions[o as usize]).collect();
-    let file_normals = file_normals.map(|n| order.iter().map(|&o| n[o as usize]).collect::<Vec<_>>());
+    let file_normals =
+        file_normals.map(|n| order.iter().map(|&o| n[o as usize]).collect::<Vec<_>>());
 
     let normals = match (options.normals, file_normals) {
         (NormalMode::File, Some(n)) => {
-            let n: Vec<Vec3> = n.iter().map(|v| Vec3::from(*v).normalize_or_zero()).collect();
+            let n: Vec<Vec3> = n
+                .iter()
+                .map(|v| Vec3::from(*v).normalize_or_zero())
+                .collect();
             if n.iter().any(|v| *v == Vec3::ZERO || !v.is_finite()) {
                 warnings.push("file normals are degenerate; using angle-weighted normals".into());
                 normals::smooth(&positions, &triangles, NormalMode::Angle)
@@ -230,28 +264,45 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
             }
         }
         (NormalMode::File, None) => {
-            warnings.push("file has no normals for every vertex; using angle-weighted normals".into());
+            warnings
+                .push("file has no normals for every vertex; using angle-weighted normals".into());
             normals::smooth(&positions, &triangles, NormalMode::Angle)
         }
         (mode, _) => normals::smooth(&positions, &triangles, mode),
     };
     Ok(Loaded {
-        mesh: Mesh { positions, normals, triangles },
+        mesh: Mesh {
+            positions,
+            normals,
+            triangles,
+        },
         warnings,
     })
 }
 
 fn bounds(p: &[Vec3]) -> (Vec3, Vec3) {
-    p.iter().fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), v| (lo.min(*v), hi.max(*v)))
+    p.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    )
 }
 
 impl Mesh {
     /// A mesh from positions and triangles: checked, with angle-weighted normals.
-    pub fn from_triangles(positions: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<Self, MeshErrorKind> {
+    pub fn from_triangles(
+        positions: Vec<Vec3>,
+        triangles: Vec<[u32; 3]>,
+    ) -> Result<Self, MeshErrorKind> {
         let raw = Raw {
-            positions: positions.iter().map(|p| [p.x as f64, p.y as f64, p.z as f64]).collect(),
+            positions: positions
+                .iter()
+                .map(|p| [p.x as f64, p.y as f64, p.z as f64])
+                .collect(),
             normals: None,
-            triangles: triangles.iter().map(|t| [t[0] as u64, t[1] as u64, t[2] as u64]).collect(),
+            triangles: triangles
+                .iter()
+                .map(|t| [t[0] as u64, t[1] as u64, t[2] as u64])
+                .collect(),
         };
         Ok(build(raw, &LoadOptions::default())?.mesh)
     }
@@ -268,13 +319,25 @@ impl Mesh {
         let mut c = glam::DVec3::ZERO;
         let mut area = 0.0f64;
         for t in &self.triangles {
-            let (a, b, d) = (self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]);
+            let (a, b, d) = (
+                self.positions[t[0] as usize],
+                self.positions[t[1] as usize],
+                self.positions[t[2] as usize],
+            );
             let w = (b - a).cross(d - a).length() as f64;
             c += (a + b + d).as_dvec3() * (w / 3.0);
             area += w;
         }
-        let c = if area > 0.0 { (c / area).as_vec3() } else { Vec3::ZERO };
-        let r = self.positions.iter().map(|p| (*p - c).length()).fold(0.0, f32::max);
+        let c = if area > 0.0 {
+            (c / area).as_vec3()
+        } else {
+            Vec3::ZERO
+        };
+        let r = self
+            .positions
+            .iter()
+            .map(|p| (*p - c).length())
+            .fold(0.0, f32::max);
         (c, r)
     }
 
@@ -318,7 +381,11 @@ impl Mesh {
         self.triangles
             .iter()
             .map(|t| {
-                let (a, b, c) = (self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]);
+                let (a, b, c) = (
+                    self.positions[t[0] as usize],
+                    self.positions[t[1] as usize],
+                    self.positions[t[2] as usize],
+                );
                 0.5 * (b - a).cross(c - a).length()
             })
             .sum()

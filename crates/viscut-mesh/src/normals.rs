@@ -21,7 +21,9 @@ impl std::str::FromStr for NormalMode {
             "angle" => Ok(NormalMode::Angle),
             "area" => Ok(NormalMode::Area),
             "file" => Ok(NormalMode::File),
-            _ => Err(format!("unknown normal mode {s:?} (expected angle, area or file)")),
+            _ => Err(format!(
+                "unknown normal mode {s:?} (expected angle, area or file)"
+            )),
         }
     }
 }
@@ -42,7 +44,10 @@ pub(crate) fn smooth(p: &[Vec3], tris: &[[u32; 3]], mode: NormalMode) -> Vec<Vec
             let w = match mode {
                 NormalMode::Area => area,
                 _ => {
-                    let (e1, e2) = ((v[(k + 1) % 3] - v[k]).normalize_or_zero(), (v[(k + 2) % 3] - v[k]).normalize_or_zero());
+                    let (e1, e2) = (
+                        (v[(k + 1) % 3] - v[k]).normalize_or_zero(),
+                        (v[(k + 2) % 3] - v[k]).normalize_or_zero(),
+                    );
                     e1.dot(e2).clamp(-1.0, 1.0).acos()
                 }
             };
@@ -53,5 +58,8 @@ pub(crate) fn smooth(p: &[Vec3], tris: &[[u32; 3]], mode: NormalMode) -> Vec<Vec
             }
         }
     }
-    acc.iter().zip(&largest).map(|(a, l)| a.try_normalize().unwrap_or(l.1)).collect()
+    acc.iter()
+        .zip(&largest)
+        .map(|(a, l)| a.try_normalize().unwrap_or(l.1))
+        .collect()
 }

@@ -12,7 +12,10 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
         ignore_lines: true,
     };
     let (models, _) = tobj::load_obj(path, &opts).map_err(|e| match e {
-        tobj::LoadError::OpenFileFailed => MeshErrorKind::Io(std::io::Error::new(std::io::ErrorKind::NotFound, "cannot open the file")),
+        tobj::LoadError::OpenFileFailed => MeshErrorKind::Io(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            "cannot open the file",
+        )),
         other => MeshErrorKind::Parse(other.to_string()),
     })?;
     let mut raw = Raw::default();
@@ -30,7 +33,8 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
             all_normals = false;
         }
         for t in mesh.indices.chunks_exact(3) {
-            raw.triangles.push([base + t[0] as u64, base + t[1] as u64, base + t[2] as u64]);
+            raw.triangles
+                .push([base + t[0] as u64, base + t[1] as u64, base + t[2] as u64]);
         }
     }
     if all_normals {

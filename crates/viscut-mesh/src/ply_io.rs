@@ -48,9 +48,16 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
     let mut raw = Raw::default();
     let mut normals = Vec::with_capacity(verts.len());
     for (i, v) in verts.iter().enumerate() {
-        let c = |k: &str| scalar(v.get(k)).ok_or_else(|| MeshErrorKind::Parse(format!("vertex {i} has no scalar {k}")));
+        let c = |k: &str| {
+            scalar(v.get(k))
+                .ok_or_else(|| MeshErrorKind::Parse(format!("vertex {i} has no scalar {k}")))
+        };
         raw.positions.push([c("x")?, c("y")?, c("z")?]);
-        if let (Some(x), Some(y), Some(z)) = (scalar(v.get("nx")), scalar(v.get("ny")), scalar(v.get("nz"))) {
+        if let (Some(x), Some(y), Some(z)) = (
+            scalar(v.get("nx")),
+            scalar(v.get("ny")),
+            scalar(v.get("nz")),
+        ) {
             normals.push([x as f32, y as f32, z as f32]);
         }
     }
@@ -65,10 +72,15 @@ pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
             .and_then(list)
             .ok_or_else(|| MeshErrorKind::Parse(format!("face {fi} has no vertex_indices list")))?;
         if let Some(neg) = idx.iter().find(|i| **i < 0) {
-            return Err(MeshErrorKind::IndexOutOfRange { triangle: fi, index: *neg as u64, count: raw.positions.len() });
+            return Err(MeshErrorKind::IndexOutOfRange {
+                triangle: fi,
+                index: *neg as u64,
+                count: raw.positions.len(),
+            });
         }
         for k in 1..idx.len().saturating_sub(1) {
-            raw.triangles.push([idx[0] as u64, idx[k] as u64, idx[k + 1] as u64]);
+            raw.triangles
+                .push([idx[0] as u64, idx[k] as u64, idx[k + 1] as u64]);
         }
     }
     Ok(raw)

@@ -29,7 +29,8 @@ pub fn teapot(segments: u32) -> Mesh {
                 let mut p = Vec3::ZERO;
                 for r in 0..4 {
                     for c in 0..4 {
-                        p += Vec3::from(CONTROL_POINTS[patch[r * 4 + c] as usize]) * (bu[r] * bv[c]);
+                        p +=
+                            Vec3::from(CONTROL_POINTS[patch[r * 4 + c] as usize]) * (bu[r] * bv[c]);
                     }
                 }
                 // Z up → Y up: (x, y, z) ↦ (x, z, −y), a rotation.
@@ -39,8 +40,10 @@ pub fn teapot(segments: u32) -> Mesh {
         let at = |i: usize, j: usize| first + (i * (s + 1) + j) as u64;
         for i in 0..s {
             for j in 0..s {
-                raw.triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-                raw.triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+                raw.triangles
+                    .push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                raw.triangles
+                    .push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
             }
         }
     }
@@ -54,7 +57,11 @@ pub fn teapot(segments: u32) -> Mesh {
         .triangles
         .iter()
         .map(|t| {
-            let (a, b, c) = (mesh.positions[t[0] as usize], mesh.positions[t[1] as usize], mesh.positions[t[2] as usize]);
+            let (a, b, c) = (
+                mesh.positions[t[0] as usize],
+                mesh.positions[t[1] as usize],
+                mesh.positions[t[2] as usize],
+            );
             a.dot(b.cross(c))
         })
         .sum();
@@ -183,12 +190,21 @@ mod tests {
     #[test]
     fn teapot_is_welded_and_outward() {
         let m = teapot(8);
-        assert!(m.positions.len() > 1500 && m.positions.len() < 32 * 81, "{}", m.positions.len());
+        assert!(
+            m.positions.len() > 1500 && m.positions.len() < 32 * 81,
+            "{}",
+            m.positions.len()
+        );
         assert_eq!(consistent(&m), 0);
         let (lo, hi) = m.bounds();
         assert!(lo.y.abs() < 1e-4 && (hi.y - 3.15).abs() < 1e-3, "{lo} {hi}");
         // The side of the body faces away from the axis.
-        let (i, p) = m.positions.iter().enumerate().max_by(|a, b| a.1.z.total_cmp(&b.1.z)).unwrap();
+        let (i, p) = m
+            .positions
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.z.total_cmp(&b.1.z))
+            .unwrap();
         assert!(m.normals[i].z > 0.5, "{p} {}", m.normals[i]);
     }
 
@@ -196,7 +212,11 @@ mod tests {
     fn ground_faces_up() {
         let g = ground(4.0, 5);
         for t in &g.triangles {
-            let (a, b, c) = (g.positions[t[0] as usize], g.positions[t[1] as usize], g.positions[t[2] as usize]);
+            let (a, b, c) = (
+                g.positions[t[0] as usize],
+                g.positions[t[1] as usize],
+                g.positions[t[2] as usize],
+            );
             assert!((b - a).cross(c - a).y > 0.0);
         }
         assert_eq!(g.positions.len(), 25);

@@ -23,7 +23,13 @@ pub(crate) fn weld(p: &[Vec3], eps: f32) -> (Vec<u32>, Vec<u32>) {
         }
         return (map, kept);
     }
-    let cell = |v: Vec3| -> [i64; 3] { [(v.x / eps).floor() as i64, (v.y / eps).floor() as i64, (v.z / eps).floor() as i64] };
+    let cell = |v: Vec3| -> [i64; 3] {
+        [
+            (v.x / eps).floor() as i64,
+            (v.y / eps).floor() as i64,
+            (v.z / eps).floor() as i64,
+        ]
+    };
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     for (i, v) in p.iter().enumerate() {
         let c = cell(*v);
@@ -31,8 +37,14 @@ pub(crate) fn weld(p: &[Vec3], eps: f32) -> (Vec<u32>, Vec<u32>) {
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    for &k in grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]).into_iter().flatten() {
-                        if p[kept[k as usize] as usize].distance(*v) <= eps && found.is_none_or(|f| k < f) {
+                    for &k in grid
+                        .get(&[c[0] + dx, c[1] + dy, c[2] + dz])
+                        .into_iter()
+                        .flatten()
+                    {
+                        if p[kept[k as usize] as usize].distance(*v) <= eps
+                            && found.is_none_or(|f| k < f)
+                        {
                             found = Some(k);
                         }
                     }

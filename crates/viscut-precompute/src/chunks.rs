@@ -58,7 +58,13 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> PrecomputeError + '_ {
 }
 
 /// Writes a chunk atomically.
-pub fn write_chunk(path: &Path, hash: &[u8; 32], kind: ChunkKind, first: u64, s: &CutStreams) -> Result<(), PrecomputeError> {
+pub fn write_chunk(
+    path: &Path,
+    hash: &[u8; 32],
+    kind: ChunkKind,
+    first: u64,
+    s: &CutStreams,
+) -> Result<(), PrecomputeError> {
     let mut b = Vec::with_capacity(96 + s.positions.len() + s.values.len() + 8 * s.offsets.len());
     b.extend_from_slice(MAGIC);
     b.extend_from_slice(hash);
@@ -83,17 +89,32 @@ pub fn write_chunk(path: &Path, hash: &[u8; 32], kind: ChunkKind, first: u64, s:
     Ok(())
 }
 
-/// Reads a chunk back; `None` when it is absent or not exactly what is expected.
+/// How the cuts of a chunk are coded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChunkLayout {
+    /// Height of the tree.
+    pub big_h: u32,
+    /// Position coding.
+    pub coding: CutCoding,
+    /// Value coding.
+    pub values: ValueCoding,
+}
+
+/// Reads chunk `kind` of items [first, first + count) back; `None` when it is absent or
+/// not exactly what is expected.
 pub fn read_chunk(
     path: &Path,
     hash: &[u8; 32],
     kind: ChunkKind,
     first: u64,
     count: usize,
-    big_h: u32,
-    coding: CutCoding,
-    values: ValueCoding,
+    layout: ChunkLayout,
 ) -> Option<CutStreams> {
+    let ChunkLayout {
+        big_h,
+        coding,
+        values,
+    } = layout;
     let b = std::fs::read(path).ok()?;
     if b.len() < 84 || &b[..8] != MAGIC || &b[8..40] != hash || b[40] != kind.code() {
         return None;

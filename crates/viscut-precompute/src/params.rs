@@ -106,7 +106,9 @@ impl PrecomputeParams {
         self.svc.validate().map_err(core)?;
         self.vcf.validate().map_err(core)?;
         self.field.validate().map_err(core)?;
-        if !(viscut_core::sphere::MIN_LOG2_N..=viscut_core::sphere::MAX_LOG2_N).contains(&self.directions.log2_n) {
+        if !(viscut_core::sphere::MIN_LOG2_N..=viscut_core::sphere::MAX_LOG2_N)
+            .contains(&self.directions.log2_n)
+        {
             return Err(PrecomputeError::Params(format!(
                 "log2 of the direction count must be within {}..={}, got {}",
                 viscut_core::sphere::MIN_LOG2_N,
@@ -119,13 +121,18 @@ impl PrecomputeParams {
                 "1-bit VCF values need a zero VCF error threshold (interpolated values are not binary); use --vcf-values u8".into(),
             ));
         }
-        if self.svc_values == ValueCoding::Bit && (self.svc_function != SvcFunction::Visibility || self.svc.max_error > 0.0) {
+        if self.svc_values == ValueCoding::Bit
+            && (self.svc_function != SvcFunction::Visibility || self.svc.max_error > 0.0)
+        {
             return Err(PrecomputeError::Params(
                 "1-bit SVC values need visibility SVCs with a zero error threshold (V_s · cos and merged clusters are not binary); use --svc-values u8".into(),
             ));
         }
         if !(self.ray_offset >= 0.0 && self.ray_offset < 0.1) {
-            return Err(PrecomputeError::Params(format!("ray offset must be within [0, 0.1) bounding radii, got {}", self.ray_offset)));
+            return Err(PrecomputeError::Params(format!(
+                "ray offset must be within [0, 0.1) bounding radii, got {}",
+                self.ray_offset
+            )));
         }
         Ok(())
     }

@@ -13,7 +13,7 @@ use viscut_core::tree::{DirectionTree, build_direction_tree};
 use viscut_mesh::Mesh;
 use viscut_trace::{Backend, RayOffset};
 
-use crate::chunks::{ChunkKind, chunk_path, read_chunk, write_chunk};
+use crate::chunks::{ChunkKind, ChunkLayout, chunk_path, read_chunk, write_chunk};
 use crate::svc::SvcWorker;
 use crate::vcf::VcfWorker;
 use crate::{PrecomputeError, PrecomputeParams};
@@ -32,7 +32,11 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
         ..params.clone()
     };
     // serde_json writes fields in declaration order and floats exactly.
-    h.update(serde_json::to_string(&canonical).expect("parameters serialise").as_bytes());
+    h.update(
+        serde_json::to_string(&canonical)
+            .expect("parameters serialise")
+            .as_bytes(),
+    );
     *h.finalize().as_bytes()
 }
 
@@ -51,8 +55,17 @@ pub fn vcf_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
             h.update(&i.to_le_bytes());
         }
     }
-    let part = (&params.directions, &params.ordering, &params.field, &params.vcf);
-    h.update(serde_json::to_string(&part).expect("parameters serialise").as_bytes());
+    let part = (
+        &params.directions,
+        &params.ordering,
+        &params.field,
+        &params.vcf,
+    );
+    h.update(
+        serde_json::to_string(&part)
+            .expect("parameters serialise")
+            .as_bytes(),
+    );
     *h.finalize().as_bytes()
 }
 
@@ -65,10 +78,10 @@ pub fn find_vcf_donor(dir: &Path, hash: &[u8; 32], except: &Path) -> Option<Data
         if p == except || p.extension().and_then(|x| x.to_str()) != Some("vcut") {
             continue;
         }
-        if DataFile::read_params(&p).is_ok_and(|d| d.vcf_hash == *hash) {
-            if let Ok(f) = DataFile::open(&p, None) {
-                return Some(f);
-            }
+        if DataFile::read_params(&p).is_ok_and(|d| d.vcf_hash == *hash)
+            && let Ok(f) = DataFile::open(&p, None)
+        {
+            return Some(f);
         }
     }
     None
@@ -170,7 +183,9 @@ impl<'a> Precomputer<'a> {
         let t0 = Instant::now();
         self.params.validate()?;
         if self.chunk_vertices == 0 || self.chunk_points == Some(0) {
-            return Err(PrecomputeError::Params("chunk sizes must be positive".into()));
+            return Err(PrecomputeError::Params(
+                "chunk sizes must be positive".into(),
+            ));
         }
         let dp = self.data_params()?;
         let hash = dp.source_hash;
@@ -195,11 +210,16 @@ impl<'a> Precomputer<'a> {
 
         let verts = self.mesh.positions.len();
         let points = field.point_count();
-        let chunk_points = self.chunk_points.unwrap_or(field.params().points_per_sphere());
+        let chunk_points = self
+            .chunk_points
+            .unwrap_or(field.params().points_per_sphere());
         let svc_chunks = verts.div_ceil(self.chunk_vertices);
         let vcf_chunks = points.div_ceil(chunk_points);
         let bar = if self.progress {
-            ProgressBar::with_draw_target(Some((verts + points) as u64), ProgressDrawTarget::stderr_with_hz(4))
+            ProgressBar::with_draw_target(
+                Some((verts + points) as u64),
+                ProgressDrawTarget::stderr_with_hz(4),
+            )
         } else {
             ProgressBar::hidden()
         };
@@ -208,7 +228,8 @@ impl<'a> Precomputer<'a> {
                 .expect("a valid template")
                 .progress_chars("=> "),
         );
-        let occluder = viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
+        let occluder =
+            viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
         let (_, radius) = self.mesh.bounding_sphere();
         let offset = RayOffset {
             normal: self.params.ray_offset * radius,
@@ -223,15 +244,35 @@ impl<'a> Precomputer<'a> {
         let rays = AtomicU64::new(0);
         let culled = AtomicU64::new(0);
         let big_h = tree.height();
-        let (coding, sv, vv) = (self.params.coding, self.params.svc_values, self.params.vcf_values);
+        let (coding, sv, vv) = (
+            self.params.coding,
+            self.params.svc_values,
+            self.params.vcf_values,
+        );
 
         // SVCs.
         bar.set_message("SVC");
         let ts = Instant::now();
         for c in 0..svc_chunks {
-            let (a, b) = (c * self.chunk_vertices, ((c + 1) * self.chunk_vertices).min(verts));
+            let (a, b) = (
+                c * self.chunk_vertices,
+                ((c + 1) * self.chunk_vertices).min(verts),
+            );
             let path = chunk_path(&partial, ChunkKind::Svc, c);
-            if read_chunk(&path, &hash, ChunkKind::Svc, a as u64, b - a, big_h, coding, sv).is_some() {
+            if read_chunk(
+                &path,
+                &hash,
+                ChunkKind::Svc,
+                a as u64,
+                b - a,
+                ChunkLayout {
+                    big_h,
+                    coding,
+                    values: sv,
+                },
+            )
+            .is_some()
+            {
                 report.chunks_resumed += 1;
                 bar.inc((b - a) as u64);
                 continue;
@@ -242,14 +283,24 @@ impl<'a> Precomputer<'a> {
                     || SvcWorker::new(tree, occluder.as_ref(), offset, self.params.svc_function),
                     |w, v| {
                         let before = w.rays;
-                        let cut = w.cut(self.mesh.positions[v], self.mesh.normals[v], &self.params.svc);
+                        let cut = w.cut(
+                            self.mesh.positions[v],
+                            self.mesh.normals[v],
+                            &self.params.svc,
+                        );
                         rays.fetch_add(w.rays - before, Ordering::Relaxed);
                         bar.inc(1);
                         cut
                     },
                 )
                 .collect();
-            write_chunk(&path, &hash, ChunkKind::Svc, a as u64, &CutStreams::pack(big_h, coding, sv, &cuts))?;
+            write_chunk(
+                &path,
+                &hash,
+                ChunkKind::Svc,
+                a as u64,
+                &CutStreams::pack(big_h, coding, sv, &cuts),
+            )?;
             report.chunks_computed += 1;
         }
         report.svc_rays = rays.swap(0, Ordering::Relaxed);
@@ -259,7 +310,9 @@ impl<'a> Precomputer<'a> {
         bar.set_message("VCF");
         let tv = Instant::now();
         let (centre, radius) = (field.centre(), field.radius());
-        let donor = self.vcf_donor.filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
+        let donor = self
+            .vcf_donor
+            .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
         let donated = match donor {
             Some(d) => {
                 report.vcf_from = Some(d.path().to_path_buf());
@@ -271,7 +324,20 @@ impl<'a> Precomputer<'a> {
         for c in 0..if donated.is_some() { 0 } else { vcf_chunks } {
             let (a, b) = (c * chunk_points, ((c + 1) * chunk_points).min(points));
             let path = chunk_path(&partial, ChunkKind::Vcf, c);
-            if read_chunk(&path, &hash, ChunkKind::Vcf, a as u64, b - a, big_h, coding, vv).is_some() {
+            if read_chunk(
+                &path,
+                &hash,
+                ChunkKind::Vcf,
+                a as u64,
+                b - a,
+                ChunkLayout {
+                    big_h,
+                    coding,
+                    values: vv,
+                },
+            )
+            .is_some()
+            {
                 report.chunks_resumed += 1;
                 bar.inc((b - a) as u64);
                 continue;
@@ -290,7 +356,13 @@ impl<'a> Precomputer<'a> {
                     },
                 )
                 .collect();
-            write_chunk(&path, &hash, ChunkKind::Vcf, a as u64, &CutStreams::pack(big_h, coding, vv, &cuts))?;
+            write_chunk(
+                &path,
+                &hash,
+                ChunkKind::Vcf,
+                a as u64,
+                &CutStreams::pack(big_h, coding, vv, &cuts),
+            )?;
             report.chunks_computed += 1;
         }
         report.vcf_rays = rays.load(Ordering::Relaxed);
@@ -299,32 +371,54 @@ impl<'a> Precomputer<'a> {
         bar.set_message("assembling");
 
         // Assemble the chunks in order into the data file.
-        let assemble = |kind: ChunkKind, chunks: usize, size: usize, total: usize, values| -> Result<CutStreams, PrecomputeError> {
-            let mut w = CutStreamWriter::new(big_h, coding, values);
-            for c in 0..chunks {
-                let (a, b) = (c * size, ((c + 1) * size).min(total));
-                let s = read_chunk(&chunk_path(&partial, kind, c), &hash, kind, a as u64, b - a, big_h, coding, values).ok_or_else(|| {
-                    PrecomputeError::Params(format!("chunk {c} of {kind:?} vanished or changed while the run was assembling it"))
+        let assemble =
+            |kind: ChunkKind,
+             chunks: usize,
+             size: usize,
+             total: usize,
+             values|
+             -> Result<CutStreams, PrecomputeError> {
+                let mut w = CutStreamWriter::new(big_h, coding, values);
+                for c in 0..chunks {
+                    let (a, b) = (c * size, ((c + 1) * size).min(total));
+                    let s = read_chunk(
+                    &chunk_path(&partial, kind, c),
+                    &hash,
+                    kind,
+                    a as u64,
+                    b - a,
+                    ChunkLayout { big_h, coding, values },
+                )
+                .ok_or_else(|| {
+                    PrecomputeError::Params(format!(
+                        "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
+                    ))
                 })?;
-                let v = s.view();
-                for i in 0..v.len() {
-                    w.push(&v.cut(i).to_cut(big_h)?);
+                    let v = s.view();
+                    for i in 0..v.len() {
+                        w.push(&v.cut(i).to_cut(big_h)?);
+                    }
                 }
-            }
-            Ok(w.finish())
-        };
+                Ok(w.finish())
+            };
         let svc = assemble(ChunkKind::Svc, svc_chunks, self.chunk_vertices, verts, sv)?;
         let vcf = match donated {
             Some(v) => v,
             None => assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?,
         };
         if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io { path: parent.to_path_buf(), source: e })?;
+            std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io {
+                path: parent.to_path_buf(),
+                source: e,
+            })?;
         }
         write_data_file(out, &dp, &svc, Some(&vcf))?;
         // Read it back once: what we hand over must open.
         DataFile::open(out, Some(&hash))?;
-        std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io { path: partial.clone(), source: e })?;
+        std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io {
+            path: partial.clone(),
+            source: e,
+        })?;
         bar.finish_and_clear();
         report.total_seconds = t0.elapsed().as_secs_f64();
         Ok(report)
@@ -341,9 +435,15 @@ pub fn partial_dir(out: &Path) -> PathBuf {
 /// Makes sure the partial folder belongs to this data, back end and coding; starts it
 /// afresh otherwise.
 fn prepare_partial(dir: &Path, hash: &[u8; 32], layout: &str) -> Result<(), PrecomputeError> {
-    let io = |e: std::io::Error| PrecomputeError::Io { path: dir.to_path_buf(), source: e };
+    let io = |e: std::io::Error| PrecomputeError::Io {
+        path: dir.to_path_buf(),
+        source: e,
+    };
     let manifest = dir.join("manifest");
-    let want = format!("{}\n{layout}\n", hash.iter().map(|b| format!("{b:02x}")).collect::<String>());
+    let want = format!(
+        "{}\n{layout}\n",
+        hash.iter().map(|b| format!("{b:02x}")).collect::<String>()
+    );
     match std::fs::read_to_string(&manifest) {
         Ok(m) if m == want => return Ok(()),
         Ok(_) => std::fs::remove_dir_all(dir).map_err(io)?,
@@ -361,7 +461,10 @@ pub fn is_current(path: &Path, mesh: &Mesh, params: &PrecomputeParams) -> bool {
 }
 
 /// The field geometry the data file of `mesh` will record.
-pub fn field_geometry(mesh: &Mesh, params: &PrecomputeParams) -> Result<FieldGeometry, PrecomputeError> {
+pub fn field_geometry(
+    mesh: &Mesh,
+    params: &PrecomputeParams,
+) -> Result<FieldGeometry, PrecomputeError> {
     let (c, r) = mesh.bounding_sphere();
     Ok(FieldGeometry::new(params.field, c, r)?)
 }

@@ -27,7 +27,12 @@ pub struct SvcWorker<'a> {
 
 impl<'a> SvcWorker<'a> {
     /// A worker over `tree` tracing against `occluder`.
-    pub fn new(tree: &'a DirectionTree, occluder: &'a dyn Occluder, offset: RayOffset, function: SvcFunction) -> Self {
+    pub fn new(
+        tree: &'a DirectionTree,
+        occluder: &'a dyn Occluder,
+        offset: RayOffset,
+        function: SvcFunction,
+    ) -> Self {
         let n = tree.leaf_count();
         Self {
             tree,
@@ -60,7 +65,8 @@ impl<'a> SvcWorker<'a> {
         }
         let origin = x + n * self.offset.normal;
         let hits = &mut self.hits[..self.dirs.len()];
-        self.occluder.occluded_from(origin, &self.dirs, self.offset.tnear, hits);
+        self.occluder
+            .occluded_from(origin, &self.dirs, self.offset.tnear, hits);
         self.rays += self.dirs.len() as u64;
         for (&s, &h) in self.slots.iter().zip(hits.iter()) {
             if h {

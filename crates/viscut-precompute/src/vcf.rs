@@ -40,7 +40,13 @@ pub struct VcfWorker<'a> {
 impl<'a> VcfWorker<'a> {
     /// A worker for an object with bounding sphere (centre, radius); `cull = false`
     /// traces every direction (for tests of the culling).
-    pub fn new(tree: &'a DirectionTree, occluder: &'a dyn Occluder, centre: Vec3, radius: f32, cull: bool) -> Self {
+    pub fn new(
+        tree: &'a DirectionTree,
+        occluder: &'a dyn Occluder,
+        centre: Vec3,
+        radius: f32,
+        cull: bool,
+    ) -> Self {
         let n = tree.leaf_count();
         Self {
             tree,
@@ -66,7 +72,9 @@ impl<'a> VcfWorker<'a> {
     fn may_hit(&self, i: u32, u: Vec3, alpha: Option<f32>) -> bool {
         let Some(alpha) = alpha else { return true };
         let a = self.tree.node_dirs()[i as usize];
-        let beta = self.tree.node_cone_cos()[i as usize].clamp(-1.0, 1.0).acos();
+        let beta = self.tree.node_cone_cos()[i as usize]
+            .clamp(-1.0, 1.0)
+            .acos();
         let ang = a.dot(u).clamp(-1.0, 1.0).acos();
         // A small margin keeps rounding from culling a grazing direction.
         ang <= beta + alpha + 1e-4
@@ -130,7 +138,13 @@ impl<'a> VcfWorker<'a> {
             let this = &*self;
             classifier_cut(
                 self.tree.height(),
-                |i| if this.may_hit(i, u, alpha) { NodeClass::Mixed } else { NodeClass::Uniform(1.0) },
+                |i| {
+                    if this.may_hit(i, u, alpha) {
+                        NodeClass::Mixed
+                    } else {
+                        NodeClass::Uniform(1.0)
+                    }
+                },
                 |s| f[s as usize],
                 &mut c,
             );

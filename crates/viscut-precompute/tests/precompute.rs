@@ -10,7 +10,11 @@ use viscut_precompute::{PrecomputeParams, Precomputer, source_hash};
 use viscut_trace::{Backend, RayOffset, build};
 
 fn tree(k: u32) -> DirectionTree {
-    build_direction_tree(&viscut_core::sphere::RepulsionParams::with_log2_n(k), LeafOrdering::MedianSplit).unwrap()
+    build_direction_tree(
+        &viscut_core::sphere::RepulsionParams::with_log2_n(k),
+        LeafOrdering::MedianSplit,
+    )
+    .unwrap()
 }
 
 fn small_bunny() -> Option<Mesh> {
@@ -26,7 +30,12 @@ fn convex_objects_do_not_shadow_themselves() {
     let s = primitives::icosphere(1.0, 3);
     for backend in Backend::available() {
         let occ = build(backend, &s.positions, &s.triangles).unwrap();
-        let mut w = SvcWorker::new(&t, occ.as_ref(), RayOffset::for_radius(1.0), viscut_core::format::SvcFunction::VisibilityCosine);
+        let mut w = SvcWorker::new(
+            &t,
+            occ.as_ref(),
+            RayOffset::for_radius(1.0),
+            viscut_core::format::SvcFunction::VisibilityCosine,
+        );
         let (mut lit, mut blocked) = (0usize, 0usize);
         for v in (0..s.positions.len()).step_by(7) {
             let n = s.normals[v];
@@ -45,7 +54,12 @@ fn convex_objects_do_not_shadow_themselves() {
                 }
             }
         }
-        assert_eq!(blocked, 0, "{}: {blocked} of {lit} directions blocked on a convex sphere", backend.name());
+        assert_eq!(
+            blocked,
+            0,
+            "{}: {blocked} of {lit} directions blocked on a convex sphere",
+            backend.name()
+        );
     }
 }
 
@@ -63,11 +77,28 @@ fn culling_gives_the_cuts_of_tracing_everything() {
     positive.max_error = 0.1;
     for i in (0..field.point_count()).step_by(3) {
         let p = field.point(i);
-        assert_eq!(culled.function(p).to_vec(), full.function(p).to_vec(), "function at point {i}");
-        assert_eq!(culled.cut(p, &params.vcf), full.cut(p, &params.vcf), "zero-threshold cut at point {i}");
-        assert_eq!(culled.cut(p, &positive), full.cut(p, &positive), "thresholded cut at point {i}");
+        assert_eq!(
+            culled.function(p).to_vec(),
+            full.function(p).to_vec(),
+            "function at point {i}"
+        );
+        assert_eq!(
+            culled.cut(p, &params.vcf),
+            full.cut(p, &params.vcf),
+            "zero-threshold cut at point {i}"
+        );
+        assert_eq!(
+            culled.cut(p, &positive),
+            full.cut(p, &positive),
+            "thresholded cut at point {i}"
+        );
     }
-    assert!(culled.rays < full.rays / 2, "culling traced {} of {} rays", culled.rays, full.rays);
+    assert!(
+        culled.rays < full.rays / 2,
+        "culling traced {} of {} rays",
+        culled.rays,
+        full.rays
+    );
 }
 
 #[test]
@@ -86,7 +117,10 @@ fn a_run_writes_a_file_that_opens() {
     assert!(!viscut_precompute::run::partial_dir(&out).exists());
     // Points deep inside the object see it everywhere, far points see it small.
     let st = f.stats();
-    assert!(st.svc.mean > 50.0 && st.vcf.as_ref().unwrap().mean > 1.0, "{st:?}");
+    assert!(
+        st.svc.mean > 50.0 && st.vcf.as_ref().unwrap().mean > 1.0,
+        "{st:?}"
+    );
     // Other parameters make the file stale.
     let other = PrecomputeParams::small(10, 4, 8);
     assert!(DataFile::open(&out, Some(&source_hash(&m, &other))).is_err());

@@ -12,7 +12,9 @@ use viscut_core::light::EnvProjector;
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::{DirectionTree, build_direction_tree};
 use viscut_mesh::{LoadOptions, Mesh, NormalMode, Weld, load, primitives};
-use viscut_precompute::{PrecomputeParams, PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash};
+use viscut_precompute::{
+    PrecomputeParams, PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash,
+};
 use viscut_trace::Backend;
 
 use crate::RenderError;
@@ -74,17 +76,30 @@ pub struct PreparedMesh {
 }
 
 /// Makes the geometry of object `i` of the scene.
-pub fn object_mesh(scene: &Scene, i: usize, warnings: &mut Vec<String>) -> Result<Mesh, RenderError> {
+pub fn object_mesh(
+    scene: &Scene,
+    i: usize,
+    warnings: &mut Vec<String>,
+) -> Result<Mesh, RenderError> {
     let o = &scene.file.objects[i];
     let mut mesh = match (&o.mesh, o.primitive) {
         (Some(path), _) => {
             let path = scene.resolve(path);
             let opts = LoadOptions {
                 weld: o.weld.map_or(Weld::Off, Weld::Tolerance),
-                normals: o.normals.as_deref().map(|n| n.parse::<NormalMode>().map_err(RenderError::Other)).transpose()?.unwrap_or_default(),
+                normals: o
+                    .normals
+                    .as_deref()
+                    .map(|n| n.parse::<NormalMode>().map_err(RenderError::Other))
+                    .transpose()?
+                    .unwrap_or_default(),
             };
             let l = load(&path, &opts)?;
-            warnings.extend(l.warnings.into_iter().map(|w| format!("{}: {w}", path.display())));
+            warnings.extend(
+                l.warnings
+                    .into_iter()
+                    .map(|w| format!("{}: {w}", path.display())),
+            );
             l.mesh
         }
         (None, Some(Primitive::Teapot)) => primitives::teapot(o.resolution.unwrap_or(8)),
@@ -96,26 +111,41 @@ pub fn object_mesh(scene: &Scene, i: usize, warnings: &mut Vec<String>) -> Resul
             }
             s
         }
-        (None, Some(Primitive::Ground)) => primitives::ground(o.size.unwrap_or(GROUND_SIZE), o.resolution.unwrap_or(GROUND_RESOLUTION)),
+        (None, Some(Primitive::Ground)) => primitives::ground(
+            o.size.unwrap_or(GROUND_SIZE),
+            o.resolution.unwrap_or(GROUND_RESOLUTION),
+        ),
         (None, None) => unreachable!("scenes are checked"),
     };
-    if let Some(f) = o.fit {
-        if o.primitive != Some(Primitive::Ground) {
-            mesh.fit(f);
-        }
+    if let Some(f) = o.fit
+        && o.primitive != Some(Primitive::Ground)
+    {
+        mesh.fit(f);
     }
     Ok(mesh)
 }
 
 fn sanitise(name: &str) -> String {
-    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// The data file path of a mesh in a cache folder.
 pub fn data_path(cache: &Path, name: &str, mesh: &Mesh, params: &PrecomputeParams) -> PathBuf {
     let h = source_hash(mesh, params);
     let hex: String = h[..8].iter().map(|b| format!("{b:02x}")).collect();
-    cache.join(format!("{}-{hex}-{}.vcut", sanitise(name), params.coding.name()))
+    cache.join(format!(
+        "{}-{hex}-{}.vcut",
+        sanitise(name),
+        params.coding.name()
+    ))
 }
 
 /// Builds the direction tree of a scene's parameters.
@@ -124,18 +154,31 @@ pub fn scene_tree(params: &PrecomputeParams) -> Result<DirectionTree, RenderErro
 }
 
 /// Loads the scene's environment.
-pub fn scene_environment(scene: &Scene, tree: &DirectionTree, warnings: &mut Vec<String>) -> Result<Environment, RenderError> {
+pub fn scene_environment(
+    scene: &Scene,
+    tree: &DirectionTree,
+    warnings: &mut Vec<String>,
+) -> Result<Environment, RenderError> {
     let spec = &scene.file.environment;
     let (map, name) = match &spec.map {
         Some(m) => {
             let path = scene.resolve(m);
             let l = load_envmap(&path)?;
-            warnings.extend(l.warnings.iter().map(|w| format!("{}: {w}", path.display())));
+            warnings.extend(
+                l.warnings
+                    .iter()
+                    .map(|w| format!("{}: {w}", path.display())),
+            );
             (l.map, path.display().to_string())
         }
         None => (spec.sky.render()?, "built-in sky".to_string()),
     };
-    let projector = EnvProjector::new(tree, map.width(), map.height(), EnvProjector::DEFAULT_SUBSAMPLES)?;
+    let projector = EnvProjector::new(
+        tree,
+        map.width(),
+        map.height(),
+        EnvProjector::DEFAULT_SUBSAMPLES,
+    )?;
     Ok(Environment {
         map: Arc::new(map),
         projector: Arc::new(projector),
@@ -147,11 +190,16 @@ pub fn scene_environment(scene: &Scene, tree: &DirectionTree, warnings: &mut Vec
 }
 
 /// Builds an engine for the scene, precomputing data that is missing or stale.
-pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, BuildReport), RenderError> {
+pub fn build_engine(
+    scene: &Scene,
+    opts: &BuildOptions,
+) -> Result<(Engine, BuildReport), RenderError> {
     let mut report = BuildReport::default();
     let mut params = scene.precompute_params();
     params.coding = opts.method.coding();
-    params.validate().map_err(|e| RenderError::Other(e.to_string()))?;
+    params
+        .validate()
+        .map_err(|e| RenderError::Other(e.to_string()))?;
     let t = Instant::now();
     let tree = Arc::new(scene_tree(&params)?);
     report.tree_seconds = t.elapsed().as_secs_f64();
@@ -165,12 +213,21 @@ pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, Build
         let kind = if spec.primitive == Some(Primitive::Ground) {
             let (lo, hi) = mesh.bounds();
             ObjectKind::Ground {
-                occluder: PlanarOccluder::ground(0.0, (lo.x + hi.x) / 2.0, (lo.z + hi.z) / 2.0, (hi.x - lo.x) / 2.0, (hi.z - lo.z) / 2.0),
+                occluder: PlanarOccluder::ground(
+                    0.0,
+                    (lo.x + hi.x) / 2.0,
+                    (lo.z + hi.z) / 2.0,
+                    (hi.x - lo.x) / 2.0,
+                    (hi.z - lo.z) / 2.0,
+                ),
             }
         } else {
             // Named after the source, not the object: instances of one mesh share a file.
             let source = match (&spec.mesh, spec.primitive) {
-                (Some(m), _) => m.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| name.clone()),
+                (Some(m), _) => m
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| name.clone()),
                 (None, Some(p)) => format!("{p:?}").to_lowercase(),
                 (None, None) => name.clone(),
             };
@@ -181,11 +238,22 @@ pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, Build
                     let hash = source_hash(&mesh, &params);
                     let current = !opts.force && DataFile::open(&path, Some(&hash)).is_ok();
                     if !current {
-                        std::fs::create_dir_all(&cache).map_err(|e| RenderError::Io { path: cache.clone(), source: e })?;
+                        std::fs::create_dir_all(&cache).map_err(|e| RenderError::Io {
+                            path: cache.clone(),
+                            source: e,
+                        })?;
                         if opts.progress {
-                            eprintln!("precomputing {name} ({} vertices) into {}", mesh.positions.len(), path.display());
+                            eprintln!(
+                                "precomputing {name} ({} vertices) into {}",
+                                mesh.positions.len(),
+                                path.display()
+                            );
                         }
-                        let donor = if opts.force { None } else { find_vcf_donor(&cache, &vcf_hash(&mesh, &params), &path) };
+                        let donor = if opts.force {
+                            None
+                        } else {
+                            find_vcf_donor(&cache, &vcf_hash(&mesh, &params), &path)
+                        };
                         let mut job = Precomputer::new(&mesh, &params);
                         job.backend = opts.backend;
                         job.progress = opts.progress;
@@ -202,7 +270,12 @@ pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, Build
                     d
                 }
             };
-            let field = data.params().field.as_ref().expect("mesh data has a field").geometry()?;
+            let field = data
+                .params()
+                .field
+                .as_ref()
+                .expect("mesh data has a field")
+                .geometry()?;
             ObjectKind::Mesh { data, field }
         };
         objects.push(Object {
@@ -216,7 +289,14 @@ pub fn build_engine(scene: &Scene, opts: &BuildOptions) -> Result<(Engine, Build
     let t = Instant::now();
     let env = scene_environment(scene, &tree, &mut report.warnings)?;
     report.env_seconds = t.elapsed().as_secs_f64();
-    let engine = Engine::new(tree, objects, env, opts.method, params.svc, params.svc_function)?;
+    let engine = Engine::new(
+        tree,
+        objects,
+        env,
+        opts.method,
+        params.svc,
+        params.svc_function,
+    )?;
     Ok((engine, report))
 }
 

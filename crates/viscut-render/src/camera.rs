@@ -27,7 +27,9 @@ impl Camera {
     pub fn projection(&self, aspect: f32, scene_radius: f32) -> Mat4 {
         let d = (self.position - self.target).length();
         let far = (d + 4.0 * scene_radius).max(1e-3);
-        let near = (far * 1e-4).max((d - 4.0 * scene_radius) * 0.5).max(far * 1e-5);
+        let near = (far * 1e-4)
+            .max((d - 4.0 * scene_radius) * 0.5)
+            .max(far * 1e-5);
         glam::camera::rh::proj::directx::perspective(self.fov_y, aspect, near, far)
     }
 
@@ -62,7 +64,11 @@ impl Camera {
         let mut phi = off.z.atan2(off.x);
         phi -= yaw;
         theta = (theta - pitch).clamp(0.02, std::f32::consts::PI - 0.02);
-        let p = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()) * r;
+        let p = Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.cos(),
+            theta.sin() * phi.sin(),
+        ) * r;
         Self {
             position: self.target + p,
             ..*self

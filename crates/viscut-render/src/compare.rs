@@ -69,12 +69,21 @@ pub fn error_stats(a: &[Vec3], b: &[Vec3]) -> ErrorStats {
 pub fn relative_errors(a: &[Vec3], b: &[Vec3]) -> Vec<f32> {
     let s = error_stats(a, b);
     let rms = s.reference_rms.max(1e-30) as f32;
-    a.iter().zip(b).map(|(x, y)| (*x - *y).length() / rms).collect()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (*x - *y).length() / rms)
+        .collect()
 }
 
 /// A colour ramp for a heat map: black → blue → red → yellow → white over t ∈ [0, 1].
 pub fn heat(t: f32) -> Vec3 {
-    let stops = [Vec3::ZERO, Vec3::new(0.1, 0.2, 0.9), Vec3::new(0.9, 0.1, 0.1), Vec3::new(1.0, 0.9, 0.1), Vec3::ONE];
+    let stops = [
+        Vec3::ZERO,
+        Vec3::new(0.1, 0.2, 0.9),
+        Vec3::new(0.9, 0.1, 0.1),
+        Vec3::new(1.0, 0.9, 0.1),
+        Vec3::ONE,
+    ];
     let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f32;
     let k = (t.floor() as usize).min(stops.len() - 2);
     stops[k].lerp(stops[k + 1], t - k as f32)
@@ -103,12 +112,18 @@ pub struct VertexColors {
 impl VertexColors {
     /// All colours, object after object.
     pub fn flat(&self) -> Vec<Vec3> {
-        self.objects.iter().flat_map(|o| o.1.iter().copied()).collect()
+        self.objects
+            .iter()
+            .flat_map(|o| o.1.iter().copied())
+            .collect()
     }
 
     /// Writes a `.vcol` file atomically.
     pub fn write(&self, path: &Path) -> Result<(), CompareError> {
-        let err = |m: String| CompareError { path: path.to_path_buf(), message: m };
+        let err = |m: String| CompareError {
+            path: path.to_path_buf(),
+            message: m,
+        };
         let mut b = Vec::new();
         b.extend_from_slice(b"VCVCOL01");
         b.extend_from_slice(&(self.objects.len() as u32).to_le_bytes());
@@ -122,7 +137,10 @@ impl VertexColors {
                 }
             }
         }
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| err(e.to_string()))?;
         tmp.write_all(&b).map_err(|e| err(e.to_string()))?;
         tmp.persist(path).map_err(|e| err(e.error.to_string()))?;
@@ -132,11 +150,16 @@ impl VertexColors {
 
     /// Reads a `.vcol` file.
     pub fn read(path: &Path) -> Result<Self, CompareError> {
-        let err = |m: &str| CompareError { path: path.to_path_buf(), message: m.to_string() };
+        let err = |m: &str| CompareError {
+            path: path.to_path_buf(),
+            message: m.to_string(),
+        };
         let b = std::fs::read(path).map_err(|e| err(&e.to_string()))?;
         let mut at = 0usize;
         let mut take = |n: usize| -> Result<&[u8], CompareError> {
-            let s = b.get(at..at + n).ok_or_else(|| err("truncated vertex colour file"))?;
+            let s = b
+                .get(at..at + n)
+                .ok_or_else(|| err("truncated vertex colour file"))?;
             at += n;
             Ok(s)
         };
@@ -147,9 +170,13 @@ impl VertexColors {
         let mut objects = Vec::new();
         for _ in 0..count.min(1 << 16) {
             let len = u32::from_le_bytes(take(4)?.try_into().unwrap()) as usize;
-            let name = String::from_utf8(take(len)?.to_vec()).map_err(|_| err("object name is not UTF-8"))?;
+            let name = String::from_utf8(take(len)?.to_vec())
+                .map_err(|_| err("object name is not UTF-8"))?;
             let n = u64::from_le_bytes(take(8)?.try_into().unwrap()) as usize;
-            let bytes = take(n.checked_mul(12).ok_or_else(|| err("vertex count overflows"))?)?;
+            let bytes = take(
+                n.checked_mul(12)
+                    .ok_or_else(|| err("vertex count overflows"))?,
+            )?;
             let c = bytes
                 .chunks_exact(12)
                 .map(|q| {
@@ -181,7 +208,12 @@ mod tests {
     #[test]
     fn vcol_round_trip_and_refusals() {
         let d = tempfile::tempdir().unwrap();
-        let v = VertexColors { objects: vec![("a".into(), vec![Vec3::X, Vec3::Y]), ("b".into(), vec![Vec3::Z])] };
+        let v = VertexColors {
+            objects: vec![
+                ("a".into(), vec![Vec3::X, Vec3::Y]),
+                ("b".into(), vec![Vec3::Z]),
+            ],
+        };
         let p = d.path().join("x.vcol");
         v.write(&p).unwrap();
         assert_eq!(VertexColors::read(&p).unwrap(), v);

@@ -35,7 +35,9 @@ use std::time::Instant;
 use glam::Vec3;
 use rayon::prelude::*;
 use viscut_core::brdf::Brdf;
-use viscut_core::cut::{AnyCutRef, Cut, CutCoding, CutStreams, HeightCutRef, IndexCutRef, ValueCoding};
+use viscut_core::cut::{
+    AnyCutRef, Cut, CutCoding, CutStreams, HeightCutRef, IndexCutRef, ValueCoding,
+};
 use viscut_core::field::FieldGeometry;
 use viscut_core::format::{DataFile, SvcFunction};
 use viscut_core::light::{EnvMap, EnvProjector, LightTree};
@@ -90,7 +92,9 @@ impl std::str::FromStr for NodeDirections {
         match s {
             "mean" => Ok(NodeDirections::Mean),
             "light" | "light-weighted" => Ok(NodeDirections::LightWeighted),
-            _ => Err(format!("unknown node directions {s:?} (expected mean or light-weighted)")),
+            _ => Err(format!(
+                "unknown node directions {s:?} (expected mean or light-weighted)"
+            )),
         }
     }
 }
@@ -130,7 +134,11 @@ pub struct Object {
 impl Object {
     /// Current world positions of the vertices.
     pub fn world_positions(&self) -> Vec<Vec3> {
-        self.mesh.positions.iter().map(|p| *p + self.translation).collect()
+        self.mesh
+            .positions
+            .iter()
+            .map(|p| *p + self.translation)
+            .collect()
     }
 }
 
@@ -231,7 +239,12 @@ impl Engine {
                     )));
                 }
                 if data.svc_streams().len() != o.mesh.positions.len() {
-                    return Err(RenderError::Other(format!("{}: the data has {} SVCs for {} vertices", data.path().display(), data.svc_streams().len(), o.mesh.positions.len())));
+                    return Err(RenderError::Other(format!(
+                        "{}: the data has {} SVCs for {} vertices",
+                        data.path().display(),
+                        data.svc_streams().len(),
+                        o.mesh.positions.len()
+                    )));
                 }
             }
         }
@@ -247,10 +260,22 @@ impl Engine {
         let cos_cut = CutSelector::new(big_h).select(&f, &svc);
         let ground_svc = CutStreams::pack(big_h, method.coding(), ValueCoding::F32, [&cos_cut]);
         let light = Self::project(&env)?;
-        let merged = objects.iter().map(|o| vec![MergedCut::default(); o.mesh.positions.len()]).collect();
-        let stale = objects.iter().map(|o| vec![true; o.mesh.positions.len()]).collect();
-        let colors = objects.iter().map(|o| vec![Vec3::ZERO; o.mesh.positions.len()]).collect();
-        let needs_shade = objects.iter().map(|o| vec![true; o.mesh.positions.len()]).collect();
+        let merged = objects
+            .iter()
+            .map(|o| vec![MergedCut::default(); o.mesh.positions.len()])
+            .collect();
+        let stale = objects
+            .iter()
+            .map(|o| vec![true; o.mesh.positions.len()])
+            .collect();
+        let colors = objects
+            .iter()
+            .map(|o| vec![Vec3::ZERO; o.mesh.positions.len()])
+            .collect();
+        let needs_shade = objects
+            .iter()
+            .map(|o| vec![true; o.mesh.positions.len()])
+            .collect();
         Ok(Self {
             tree,
             objects,
@@ -334,7 +359,11 @@ impl Engine {
 
     /// Mean nodes per cached merged cut.
     pub fn mean_cut_size(&self) -> f64 {
-        let (n, c) = self.merged.iter().flatten().fold((0usize, 0usize), |(n, c), m| (n + m.len(), c + 1));
+        let (n, c) = self
+            .merged
+            .iter()
+            .flatten()
+            .fold((0usize, 0usize), |(n, c), m| (n + m.len(), c + 1));
         if c == 0 { 0.0 } else { n as f64 / c as f64 }
     }
 
@@ -364,7 +393,9 @@ impl Engine {
         self.objects[i].translation = t;
         self.stale[i].iter_mut().for_each(|s| *s = true);
         let reach: Option<(Vec3, Vec3, f32)> = match &self.objects[i].kind {
-            ObjectKind::Mesh { field, .. } => Some((field.centre() + old, field.centre() + t, field.range())),
+            ObjectKind::Mesh { field, .. } => {
+                Some((field.centre() + old, field.centre() + t, field.range()))
+            }
             ObjectKind::Ground { .. } => None,
         };
         for j in 0..self.objects.len() {
@@ -413,7 +444,12 @@ impl Engine {
     /// Replaces the environment map (a new projector if the size differs).
     pub fn set_map(&mut self, map: Arc<EnvMap>, name: String) -> Result<(), RenderError> {
         if map.width() != self.env.map.width() || map.height() != self.env.map.height() {
-            self.env.projector = Arc::new(EnvProjector::new(&self.tree, map.width(), map.height(), EnvProjector::DEFAULT_SUBSAMPLES)?);
+            self.env.projector = Arc::new(EnvProjector::new(
+                &self.tree,
+                map.width(),
+                map.height(),
+                EnvProjector::DEFAULT_SUBSAMPLES,
+            )?);
         }
         self.env.map = map;
         self.env.name = name;
@@ -478,10 +514,11 @@ impl Engine {
             .collect();
         let grounds = &grounds;
         let nanos = std::sync::atomic::AtomicU64::new(0);
-        work.par_iter_mut().for_each_init(Scratch::default, |scratch, (i, v, out)| {
-            let t = this.merge_vertex(*i, *v, grounds, scratch, out);
-            nanos.fetch_add(t, std::sync::atomic::Ordering::Relaxed);
-        });
+        work.par_iter_mut()
+            .for_each_init(Scratch::default, |scratch, (i, v, out)| {
+                let t = this.merge_vertex(*i, *v, grounds, scratch, out);
+                nanos.fetch_add(t, std::sync::atomic::Ordering::Relaxed);
+            });
         for (i, v, m) in work {
             self.merged[i][v] = m;
             self.needs_shade[i][v] = true;
@@ -492,7 +529,14 @@ impl Engine {
 
     /// Merges the cut of vertex v of object i into `out` (what the cache holds); returns
     /// the nanoseconds spent in the merge traversal itself.
-    fn merge_vertex(&self, i: usize, v: usize, grounds: &[(usize, PlanarOccluder)], scratch: &mut Scratch, out: &mut MergedCut) -> u64 {
+    fn merge_vertex(
+        &self,
+        i: usize,
+        v: usize,
+        grounds: &[(usize, PlanarOccluder)],
+        scratch: &mut Scratch,
+        out: &mut MergedCut,
+    ) -> u64 {
         let big_h = self.tree.height();
         let obj = &self.objects[i];
         let x = obj.mesh.positions[v] + obj.translation;
@@ -515,7 +559,12 @@ impl Engine {
             occluder.cut_above(&self.tree, x, normal, &mut scratch.ground_cut);
             let c = &scratch.ground_cut;
             if !(c.len() == 1 && c.values()[0] == 1.0) {
-                scratch.ground.push(CutStreams::pack(big_h, self.method.coding(), ValueCoding::F32, [c]));
+                scratch.ground.push(CutStreams::pack(
+                    big_h,
+                    self.method.coding(),
+                    ValueCoding::F32,
+                    [c],
+                ));
             }
         }
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());
@@ -528,8 +577,12 @@ impl Engine {
             if j == i {
                 continue;
             }
-            let ObjectKind::Mesh { data, field } = &oj.kind else { continue };
-            let Some(l) = field.lookup(x - oj.translation) else { continue };
+            let ObjectKind::Mesh { data, field } = &oj.kind else {
+                continue;
+            };
+            let Some(l) = field.lookup(x - oj.translation) else {
+                continue;
+            };
             let vcf = data.vcf_streams().expect("mesh data has a field");
             let start = inputs.len();
             let mut k = 0;
@@ -626,7 +679,11 @@ impl Engine {
                 .map(|(v, (c, need))| {
                     *need = false;
                     let x = obj.mesh.positions[v] + obj.translation;
-                    let n = if is_ground { Vec3::Y } else { obj.mesh.normals[v] };
+                    let n = if is_ground {
+                        Vec3::Y
+                    } else {
+                        obj.mesh.normals[v]
+                    };
                     let wo = (eye - x).normalize_or(n);
                     let m = &merged[v];
                     *c = ctx.shade(&m.indices, &m.values, &obj.brdf, n, wo);
@@ -644,7 +701,14 @@ impl Engine {
 
     /// Draws the objects with other vertex colours (a reference's, a heat map's), one
     /// list per object.
-    pub fn draw_colors(&self, camera: &Camera, colors: &[Vec<Vec3>], width: u32, height: u32, samples: u32) -> HdrImage {
+    pub fn draw_colors(
+        &self,
+        camera: &Camera,
+        colors: &[Vec<Vec3>],
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> HdrImage {
         let worlds: Vec<Vec<Vec3>> = self.objects.iter().map(|o| o.world_positions()).collect();
         let meshes: Vec<DrawMesh<'_>> = self
             .objects
@@ -661,7 +725,15 @@ impl Engine {
         } else {
             Background::Solid([0.18; 3])
         };
-        rasterise(camera, width, height, samples, self.scene_radius(), &meshes, bg)
+        rasterise(
+            camera,
+            width,
+            height,
+            samples,
+            self.scene_radius(),
+            &meshes,
+            bg,
+        )
     }
 
     /// Centre and radius of a sphere around the non-ground objects (the whole scene if
@@ -669,7 +741,10 @@ impl Engine {
     pub fn bounds(&self) -> (Vec3, f32) {
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        let any_mesh = self.objects.iter().any(|o| matches!(o.kind, ObjectKind::Mesh { .. }));
+        let any_mesh = self
+            .objects
+            .iter()
+            .any(|o| matches!(o.kind, ObjectKind::Mesh { .. }));
         for o in &self.objects {
             if any_mesh && matches!(o.kind, ObjectKind::Ground { .. }) {
                 continue;
@@ -686,7 +761,9 @@ impl Engine {
         let (c, _) = self.bounds();
         for o in &self.objects {
             let (a, b) = o.mesh.bounds();
-            r = r.max((a + o.translation - c).length()).max((b + o.translation - c).length());
+            r = r
+                .max((a + o.translation - c).length())
+                .max((b + o.translation - c).length());
         }
         r.max(1e-3)
     }
@@ -701,8 +778,14 @@ fn is_inside(big_h: u32, c: &AnyCutRef<'_>) -> bool {
         return false;
     }
     let visible: u64 = match c {
-        AnyCutRef::Height(h) => (0..h.len()).filter(|&i| h.value(i) > 0.0).map(|i| 1u64 << h.height(i)).sum(),
-        AnyCutRef::Index(x) => (0..x.len()).filter(|&i| x.value(i) > 0.0).map(|i| 1u64 << index_height(big_h, x.index(i))).sum(),
+        AnyCutRef::Height(h) => (0..h.len())
+            .filter(|&i| h.value(i) > 0.0)
+            .map(|i| 1u64 << h.height(i))
+            .sum(),
+        AnyCutRef::Index(x) => (0..x.len())
+            .filter(|&i| x.value(i) > 0.0)
+            .map(|i| 1u64 << index_height(big_h, x.index(i)))
+            .sum(),
     };
     visible * 1000 <= 1u64 << big_h
 }

@@ -17,7 +17,10 @@ pub struct ImageError {
 }
 
 fn err(path: &Path, m: impl std::fmt::Display) -> ImageError {
-    ImageError { path: path.to_path_buf(), message: m.to_string() }
+    ImageError {
+        path: path.to_path_buf(),
+        message: m.to_string(),
+    }
 }
 
 /// Tone-maps a linear value (after exposure) to [0, 1].
@@ -33,7 +36,11 @@ pub fn tonemap(x: f32, op: Tonemap) -> f32 {
 
 /// The sRGB transfer function.
 pub fn srgb(x: f32) -> f32 {
-    if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 }
+    if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// 8-bit sRGB pixels of an image: ×2^exposure, tone mapping, sRGB.
@@ -46,21 +53,43 @@ pub fn to_srgb8(img: &HdrImage, exposure: f32, op: Tonemap) -> Vec<u8> {
 }
 
 fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    tempfile::Builder::new().suffix(&format!(".{}", path.extension().and_then(|e| e.to_str()).unwrap_or("tmp"))).tempfile_in(dir).map_err(|e| err(path, e))
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    tempfile::Builder::new()
+        .suffix(&format!(
+            ".{}",
+            path.extension().and_then(|e| e.to_str()).unwrap_or("tmp")
+        ))
+        .tempfile_in(dir)
+        .map_err(|e| err(path, e))
 }
 
 /// Writes 8-bit RGB pixels as PNG, atomically.
 pub fn write_rgb8_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), ImageError> {
     let tmp = temp_beside(path)?;
-    image::save_buffer_with_format(tmp.path(), rgb, width, height, image::ColorType::Rgb8, image::ImageFormat::Png).map_err(|e| err(path, e))?;
+    image::save_buffer_with_format(
+        tmp.path(),
+        rgb,
+        width,
+        height,
+        image::ColorType::Rgb8,
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| err(path, e))?;
     tmp.persist(path).map_err(|e| err(path, e.error))?;
     viscut_core::format::make_readable(path).map_err(|e| err(path, e))?;
     Ok(())
 }
 
 /// Writes a tone-mapped sRGB PNG, atomically.
-pub fn write_png(path: &Path, img: &HdrImage, exposure: f32, op: Tonemap) -> Result<(), ImageError> {
+pub fn write_png(
+    path: &Path,
+    img: &HdrImage,
+    exposure: f32,
+    op: Tonemap,
+) -> Result<(), ImageError> {
     write_rgb8_png(path, img.width, img.height, &to_srgb8(img, exposure, op))
 }
 
@@ -79,15 +108,28 @@ pub fn write_exr(path: &Path, img: &HdrImage) -> Result<(), ImageError> {
             (p[0], p[1], p[2])
         }),
     );
-    Image::from_layer(layer).write().to_file(tmp.path()).map_err(|e| err(path, e))?;
+    Image::from_layer(layer)
+        .write()
+        .to_file(tmp.path())
+        .map_err(|e| err(path, e))?;
     tmp.persist(path).map_err(|e| err(path, e.error))?;
     viscut_core::format::make_readable(path).map_err(|e| err(path, e))?;
     Ok(())
 }
 
 /// Writes PNG or EXR by the extension (PNG with exposure and tone mapping).
-pub fn write_image(path: &Path, img: &HdrImage, exposure: f32, op: Tonemap) -> Result<(), ImageError> {
-    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+pub fn write_image(
+    path: &Path,
+    img: &HdrImage,
+    exposure: f32,
+    op: Tonemap,
+) -> Result<(), ImageError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .as_deref()
+    {
         Some("png") => write_png(path, img, exposure, op),
         Some("exr") => write_exr(path, img),
         _ => Err(err(path, "unknown image format (expected .png or .exr)")),
@@ -97,7 +139,12 @@ pub fn write_image(path: &Path, img: &HdrImage, exposure: f32, op: Tonemap) -> R
 /// Reads a linear image back: EXR as stored, PNG through the inverse sRGB curve (no
 /// tone mapping is undone).
 pub fn read_image(path: &Path) -> Result<HdrImage, ImageError> {
-    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .as_deref()
+    {
         Some("exr") => {
             let image = exr::prelude::read_first_rgba_layer_from_file(
                 path,
@@ -108,15 +155,30 @@ pub fn read_image(path: &Path) -> Result<HdrImage, ImageError> {
             )
             .map_err(|e| err(path, e))?;
             let size = image.layer_data.size;
-            Ok(HdrImage { width: size.width() as u32, height: size.height() as u32, pixels: image.layer_data.channel_data.pixels.1 })
+            Ok(HdrImage {
+                width: size.width() as u32,
+                height: size.height() as u32,
+                pixels: image.layer_data.channel_data.pixels.1,
+            })
         }
         Some("png") => {
             let img = image::open(path).map_err(|e| err(path, e))?.to_rgb8();
             let lin = |c: u8| {
                 let x = c as f32 / 255.0;
-                if x <= 0.04045 { x / 12.92 } else { ((x + 0.055) / 1.055).powf(2.4) }
+                if x <= 0.04045 {
+                    x / 12.92
+                } else {
+                    ((x + 0.055) / 1.055).powf(2.4)
+                }
             };
-            Ok(HdrImage { width: img.width(), height: img.height(), pixels: img.pixels().map(|p| [lin(p[0]), lin(p[1]), lin(p[2])]).collect() })
+            Ok(HdrImage {
+                width: img.width(),
+                height: img.height(),
+                pixels: img
+                    .pixels()
+                    .map(|p| [lin(p[0]), lin(p[1]), lin(p[2])])
+                    .collect(),
+            })
         }
         _ => Err(err(path, "unknown image format (expected .png or .exr)")),
     }

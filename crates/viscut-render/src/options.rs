@@ -97,7 +97,10 @@ impl PrecomputeOverrides {
             let n = (1u64 << k.min(30)) as f32;
             p.directions.log2_n = k;
             // Keep the solid-angle threshold at least one leaf.
-            p.svc.max_solid_angle = p.svc.max_solid_angle.max(4.0 * std::f32::consts::PI / n * 1.01);
+            p.svc.max_solid_angle = p
+                .svc
+                .max_solid_angle
+                .max(4.0 * std::f32::consts::PI / n * 1.01);
         }
         macro_rules! set {
             ($($field:ident => $target:expr),* $(,)?) => {
@@ -132,6 +135,25 @@ impl PrecomputeOverrides {
         macro_rules! pick {
             ($($f:ident),*) => { Self { $($f: other.$f.clone().or_else(|| self.$f.clone())),* } };
         }
-        pick!(log2_n, direction_seed, ordering, svc_function, svc_error, svc_solid_angle, error_measure, vcf_error, spheres, grid, inner, outer, spacing, coding, svc_values, vcf_values, ray_offset, cache)
+        pick!(
+            log2_n,
+            direction_seed,
+            ordering,
+            svc_function,
+            svc_error,
+            svc_solid_angle,
+            error_measure,
+            vcf_error,
+            spheres,
+            grid,
+            inner,
+            outer,
+            spacing,
+            coding,
+            svc_values,
+            vcf_values,
+            ray_offset,
+            cache
+        )
     }
 }

@@ -98,7 +98,11 @@ pub fn rasterise(
             })
             .collect();
         for t in m.triangles {
-            let v = [verts[t[0] as usize], verts[t[1] as usize], verts[t[2] as usize]];
+            let v = [
+                verts[t[0] as usize],
+                verts[t[1] as usize],
+                verts[t[2] as usize],
+            ];
             clip_near(v, |a, b, c| {
                 if let Some(st) = to_screen([a, b, c], w as f32, h as f32) {
                     tris.push(st);
@@ -128,11 +132,22 @@ pub fn rasterise(
             let mut depth = vec![f32::INFINITY; rows.len()];
             let mut covered = vec![false; rows.len()];
             for &ti in bin {
-                draw(&tris[ti as usize], y0, nrows, w, rows, &mut depth, &mut covered);
+                draw(
+                    &tris[ti as usize],
+                    y0,
+                    nrows,
+                    w,
+                    rows,
+                    &mut depth,
+                    &mut covered,
+                );
             }
             for (k, px) in rows.iter_mut().enumerate() {
                 if !covered[k] {
-                    let (x, y) = ((k as u32 % w) as f32 + 0.5, (y0 + k as u32 / w) as f32 + 0.5);
+                    let (x, y) = (
+                        (k as u32 % w) as f32 + 0.5,
+                        (y0 + k as u32 / w) as f32 + 0.5,
+                    );
                     *px = match background {
                         Background::Solid(c) => c,
                         Background::Env(env, rot, scale) => {
@@ -235,7 +250,15 @@ fn top_left(a: [f32; 2], b: [f32; 2]) -> bool {
     (dy == 0.0 && dx < 0.0) || dy > 0.0
 }
 
-fn draw(t: &ScreenTri, y0: u32, nrows: u32, w: u32, rows: &mut [[f32; 3]], depth: &mut [f32], covered: &mut [bool]) {
+fn draw(
+    t: &ScreenTri,
+    y0: u32,
+    nrows: u32,
+    w: u32,
+    rows: &mut [[f32; 3]],
+    depth: &mut [f32],
+    covered: &mut [bool],
+) {
     // Orient counter-clockwise in screen space (y down): positive area.
     let (mut p, mut z, mut iw, mut c) = (t.p, t.z, t.iw, t.c);
     if edge(p[0], p[1], p[2]) < 0.0 {
@@ -245,19 +268,38 @@ fn draw(t: &ScreenTri, y0: u32, nrows: u32, w: u32, rows: &mut [[f32; 3]], depth
         c.swap(1, 2);
     }
     let area = edge(p[0], p[1], p[2]);
-    let xmin = p.iter().map(|q| q[0]).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
-    let xmax = (p.iter().map(|q| q[0]).fold(f32::NEG_INFINITY, f32::max).min(w as f32 - 1.0)).max(-1.0).ceil() as i64;
+    let xmin = p
+        .iter()
+        .map(|q| q[0])
+        .fold(f32::INFINITY, f32::min)
+        .max(0.0)
+        .floor() as u32;
+    let xmax = (p
+        .iter()
+        .map(|q| q[0])
+        .fold(f32::NEG_INFINITY, f32::max)
+        .min(w as f32 - 1.0))
+    .max(-1.0)
+    .ceil() as i64;
     let ya = (t.ymin.max(y0 as f32).floor() as u32).max(y0);
     let yb = (t.ymax.min((y0 + nrows) as f32 - 1.0)).ceil() as i64;
     if xmax < 0 || yb < ya as i64 {
         return;
     }
-    let tl = [top_left(p[1], p[2]), top_left(p[2], p[0]), top_left(p[0], p[1])];
+    let tl = [
+        top_left(p[1], p[2]),
+        top_left(p[2], p[0]),
+        top_left(p[0], p[1]),
+    ];
     for y in ya..=(yb as u32).min(y0 + nrows - 1) {
         let py = y as f32 + 0.5;
         for x in xmin..=(xmax as u32).min(w - 1) {
             let q = [x as f32 + 0.5, py];
-            let e = [edge(p[1], p[2], q), edge(p[2], p[0], q), edge(p[0], p[1], q)];
+            let e = [
+                edge(p[1], p[2], q),
+                edge(p[2], p[0], q),
+                edge(p[0], p[1], q),
+            ];
             if (0..3).any(|k| e[k] < 0.0 || (e[k] == 0.0 && !tl[k])) {
                 continue;
             }
@@ -290,13 +332,33 @@ mod tests {
 
     #[test]
     fn a_quad_covers_its_pixels_once_and_interpolates() {
-        let p = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+        let p = [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
         let c = [Vec3::ZERO, Vec3::X, Vec3::ONE, Vec3::Y];
         let tris = [[0u32, 1, 2], [0, 2, 3]];
-        let img = rasterise(&cam(), 64, 64, 1, 2.0, &[DrawMesh { positions: &p, colors: &c, triangles: &tris }], Background::Solid([0.0, 0.0, 9.0]));
+        let img = rasterise(
+            &cam(),
+            64,
+            64,
+            1,
+            2.0,
+            &[DrawMesh {
+                positions: &p,
+                colors: &c,
+                triangles: &tris,
+            }],
+            Background::Solid([0.0, 0.0, 9.0]),
+        );
         // Centre pixel: the average colour, and no background.
         let mid = img.pixels[32 * 64 + 32];
-        assert!(mid[2] < 1.0 && (mid[0] - 0.5).abs() < 0.06 && (mid[1] - 0.5).abs() < 0.06, "{mid:?}");
+        assert!(
+            mid[2] < 1.0 && (mid[0] - 0.5).abs() < 0.06 && (mid[1] - 0.5).abs() < 0.06,
+            "{mid:?}"
+        );
         // Corner pixel: background.
         assert_eq!(img.pixels[0], [0.0, 0.0, 9.0]);
     }
@@ -304,10 +366,27 @@ mod tests {
     #[test]
     fn near_plane_clipping_keeps_the_visible_part() {
         // A floor that passes under and behind the camera.
-        let p = [Vec3::new(-50.0, -1.0, 50.0), Vec3::new(50.0, -1.0, 50.0), Vec3::new(50.0, -1.0, -50.0), Vec3::new(-50.0, -1.0, -50.0)];
+        let p = [
+            Vec3::new(-50.0, -1.0, 50.0),
+            Vec3::new(50.0, -1.0, 50.0),
+            Vec3::new(50.0, -1.0, -50.0),
+            Vec3::new(-50.0, -1.0, -50.0),
+        ];
         let c = [Vec3::ONE; 4];
         let tris = [[0u32, 1, 2], [0, 2, 3]];
-        let img = rasterise(&cam(), 32, 32, 1, 2.0, &[DrawMesh { positions: &p, colors: &c, triangles: &tris }], Background::Solid([0.0; 3]));
+        let img = rasterise(
+            &cam(),
+            32,
+            32,
+            1,
+            2.0,
+            &[DrawMesh {
+                positions: &p,
+                colors: &c,
+                triangles: &tris,
+            }],
+            Background::Solid([0.0; 3]),
+        );
         // The bottom row sees the floor, the top row the background.
         assert_eq!(img.pixels[31 * 32 + 16], [1.0; 3]);
         assert_eq!(img.pixels[16], [0.0; 3]);

@@ -30,14 +30,25 @@ pub struct ReferenceReport {
 }
 
 /// Reference vertex colours of every object for a viewer at `eye`.
-pub fn reference_colors(engine: &Engine, eye: Vec3, backend: Backend, ray_offset: f32, progress: bool) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), RenderError> {
+pub fn reference_colors(
+    engine: &Engine,
+    eye: Vec3,
+    backend: Backend,
+    ray_offset: f32,
+    progress: bool,
+) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), RenderError> {
     let t0 = Instant::now();
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
     for o in engine.objects() {
         let base = positions.len() as u32;
         positions.extend(o.world_positions());
-        triangles.extend(o.mesh.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        triangles.extend(
+            o.mesh
+                .triangles
+                .iter()
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
     }
     let occ = viscut_trace::build(backend, &positions, &triangles)?;
     let tree = engine.tree();
@@ -57,9 +68,20 @@ pub fn reference_colors(engine: &Engine, eye: Vec3, backend: Backend, ray_offset
         let colors: Vec<Vec3> = (0..o.mesh.positions.len())
             .into_par_iter()
             .map_init(
-                || (Vec::<Vec3>::new(), Vec::<u32>::new(), Vec::<bool>::new(), vec![0.0f32; tree.leaf_count()]),
+                || {
+                    (
+                        Vec::<Vec3>::new(),
+                        Vec::<u32>::new(),
+                        Vec::<bool>::new(),
+                        vec![0.0f32; tree.leaf_count()],
+                    )
+                },
                 |(dirs, slots, hits, f), v| {
-                    let n = if is_ground { Vec3::Y } else { o.mesh.normals[v] };
+                    let n = if is_ground {
+                        Vec3::Y
+                    } else {
+                        o.mesh.normals[v]
+                    };
                     let x = o.mesh.positions[v] + o.translation;
                     dirs.clear();
                     slots.clear();
@@ -80,7 +102,7 @@ pub fn reference_colors(engine: &Engine, eye: Vec3, backend: Backend, ray_offset
                         }
                     }
                     let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    if progress && d % 4096 == 0 {
+                    if progress && d.is_multiple_of(4096) {
                         eprint!("\rreference: {d}/{total} vertices");
                     }
                     let wo = (eye - x).normalize_or(n);

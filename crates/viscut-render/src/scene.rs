@@ -108,7 +108,9 @@ impl std::str::FromStr for Tonemap {
             "aces" => Ok(Tonemap::Aces),
             "reinhard" => Ok(Tonemap::Reinhard),
             "clamp" => Ok(Tonemap::Clamp),
-            _ => Err(format!("unknown tone mapping {s:?} (expected aces, reinhard or clamp)")),
+            _ => Err(format!(
+                "unknown tone mapping {s:?} (expected aces, reinhard or clamp)"
+            )),
         }
     }
 }
@@ -247,7 +249,11 @@ pub struct Scene {
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
+    text[..offset.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
 }
 
 impl Scene {
@@ -288,7 +294,13 @@ impl Scene {
             file,
         };
         for (i, o) in scene.file.objects.iter().enumerate() {
-            let key = Some(format!("object[{i}]{}", o.name.as_ref().map(|n| format!(" \"{n}\"")).unwrap_or_default()));
+            let key = Some(format!(
+                "object[{i}]{}",
+                o.name
+                    .as_ref()
+                    .map(|n| format!(" \"{n}\""))
+                    .unwrap_or_default()
+            ));
             let line = object_lines.get(i).copied();
             let bad = |m: &str| Err(err(line, key.clone(), m.to_string()));
             match (&o.mesh, &o.primitive) {
@@ -296,50 +308,84 @@ impl Scene {
                 (None, None) => return bad("an object needs a mesh or a primitive"),
                 _ => {}
             }
-            if let Some(f) = o.fit {
-                if !(f > 0.0 && f.is_finite()) {
-                    return bad("fit must be a positive size");
-                }
+            if let Some(f) = o.fit
+                && !(f > 0.0 && f.is_finite())
+            {
+                return bad("fit must be a positive size");
             }
-            if let Some(s) = o.size {
-                if !(s > 0.0 && s.is_finite()) {
-                    return bad("size must be positive");
-                }
+            if let Some(s) = o.size
+                && !(s > 0.0 && s.is_finite())
+            {
+                return bad("size must be positive");
             }
             if o.translation.iter().any(|c| !c.is_finite()) {
                 return bad("translation must be finite");
             }
             if let Some(n) = &o.normals {
-                n.parse::<viscut_mesh::NormalMode>().map_err(|m| err(line, key.clone(), m))?;
+                n.parse::<viscut_mesh::NormalMode>()
+                    .map_err(|m| err(line, key.clone(), m))?;
             }
-            o.material.validate().map_err(|e| err(line, key.clone().map(|k| format!("{k}.material")), e.to_string()))?;
+            o.material.validate().map_err(|e| {
+                err(
+                    line,
+                    key.clone().map(|k| format!("{k}.material")),
+                    e.to_string(),
+                )
+            })?;
             if let Some(m) = &o.mesh {
                 let p = scene.resolve(m);
                 if !p.exists() {
-                    return Err(err(line, key.clone().map(|k| format!("{k}.mesh")), format!("mesh file {} does not exist", p.display())));
+                    return Err(err(
+                        line,
+                        key.clone().map(|k| format!("{k}.mesh")),
+                        format!("mesh file {} does not exist", p.display()),
+                    ));
                 }
             }
         }
         if scene.file.objects.is_empty() {
-            return Err(err(None, Some("object".into()), "the scene has no objects".into()));
+            return Err(err(
+                None,
+                Some("object".into()),
+                "the scene has no objects".into(),
+            ));
         }
         let im = &scene.file.image;
-        if !(1..=16384).contains(&im.width) || !(1..=16384).contains(&im.height) || !(1..=8).contains(&im.samples) {
-            return Err(err(None, Some("image".into()), "image sizes must be within 1..=16384 and samples within 1..=8".into()));
+        if !(1..=16384).contains(&im.width)
+            || !(1..=16384).contains(&im.height)
+            || !(1..=8).contains(&im.samples)
+        {
+            return Err(err(
+                None,
+                Some("image".into()),
+                "image sizes must be within 1..=16384 and samples within 1..=8".into(),
+            ));
         }
         let env = &scene.file.environment;
-        if !(env.intensity >= 0.0 && env.intensity.is_finite()) || !env.rotation.is_finite() {
-            return Err(err(None, Some("environment".into()), "intensity must be ≥ 0 and rotation finite".into()));
+        if !(env.intensity >= 0.0 && env.intensity.is_finite() && env.rotation.is_finite()) {
+            return Err(err(
+                None,
+                Some("environment".into()),
+                "intensity must be ≥ 0 and rotation finite".into(),
+            ));
         }
         if let Some(m) = &env.map {
             let p = scene.resolve(m);
             if !p.exists() {
-                return Err(err(None, Some("environment.map".into()), format!("map file {} does not exist", p.display())));
+                return Err(err(
+                    None,
+                    Some("environment.map".into()),
+                    format!("map file {} does not exist", p.display()),
+                ));
             }
         }
         let c = &scene.file.camera;
         if !(c.fov > 1.0 && c.fov < 179.0) {
-            return Err(err(None, Some("camera.fov".into()), format!("field of view must be within (1°, 179°), got {}", c.fov)));
+            return Err(err(
+                None,
+                Some("camera.fov".into()),
+                format!("field of view must be within (1°, 179°), got {}", c.fov),
+            ));
         }
         scene
             .precompute_params()
@@ -350,7 +396,11 @@ impl Scene {
 
     /// A path from the scene file, resolved against its folder.
     pub fn resolve(&self, p: &Path) -> PathBuf {
-        if p.is_absolute() { p.to_path_buf() } else { self.base.join(p) }
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.base.join(p)
+        }
     }
 
     /// The precomputation parameters: defaults with the scene's overrides.
@@ -365,7 +415,11 @@ impl Scene {
         match &self.file.precompute.cache {
             Some(c) => self.resolve(c),
             None => {
-                let stem = self.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
+                let stem = self
+                    .path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "scene".into());
                 self.base.join(format!("{stem}.viscut-cache"))
             }
         }
@@ -379,10 +433,15 @@ impl Scene {
     /// Display name of object i.
     pub fn object_name(&self, i: usize) -> String {
         let o = &self.file.objects[i];
-        o.name.clone().unwrap_or_else(|| match (&o.mesh, &o.primitive) {
-            (Some(m), _) => m.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| format!("object {i}")),
-            (_, Some(p)) => format!("{p:?}").to_lowercase(),
-            _ => format!("object {i}"),
-        })
+        o.name
+            .clone()
+            .unwrap_or_else(|| match (&o.mesh, &o.primitive) {
+                (Some(m), _) => m
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| format!("object {i}")),
+                (_, Some(p)) => format!("{p:?}").to_lowercase(),
+                _ => format!("object {i}"),
+            })
     }
 }

@@ -44,7 +44,14 @@ material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 }
 
 fn engine(s: &Scene, method: MergeMethod) -> Engine {
-    let (mut e, _) = build_engine(s, &BuildOptions { method, ..BuildOptions::default() }).unwrap();
+    let (mut e, _) = build_engine(
+        s,
+        &BuildOptions {
+            method,
+            ..BuildOptions::default()
+        },
+    )
+    .unwrap();
     e.update(Vec3::new(3.0, 3.0, 3.0));
     e
 }
@@ -64,7 +71,10 @@ fn a_sun_on_an_open_plane_gives_the_analytic_irradiance() {
         // Far from the ball's shadow: on the sun's side.
         if p.dot(Vec3::new(sun.x, 0.0, sun.z).normalize()) > 0.8 {
             let got = e.colors(1)[v].x;
-            assert!((got - want).abs() / want < 0.02, "vertex {v} at {p}: {got} vs {want}");
+            assert!(
+                (got - want).abs() / want < 0.02,
+                "vertex {v} at {p}: {got} vs {want}"
+            );
             checked += 1;
         }
     }
@@ -96,10 +106,16 @@ fn a_shadow_on_the_ground_moves_with_the_object() {
     let shift = Vec3::new(0.5, 0.0, -0.3);
     e.move_object(0, Vec3::new(0.0, 0.15, 0.0) + shift);
     let t = e.update(Vec3::new(3.0, 3.0, 3.0));
-    assert!(t.merged < e.vertex_count(), "only what the move touches is merged again");
+    assert!(
+        t.merged < e.vertex_count(),
+        "only what the move touches is merged again"
+    );
     let after = shadow_centroid(&e, lit);
     let moved = after - before;
-    assert!((moved - shift).length() < 0.06, "shadow moved by {moved}, the ball by {shift}");
+    assert!(
+        (moved - shift).length() < 0.06,
+        "shadow moved by {moved}, the ball by {shift}"
+    );
 }
 
 #[test]
@@ -108,13 +124,29 @@ fn the_cache_equals_a_full_recompute_after_moves_and_edits() {
     let s = scene(d.path(), "");
     let mut e = engine(&s, MergeMethod::Counter);
     let eye = Vec3::new(2.0, 2.5, 3.5);
-    let steps: Vec<Box<dyn Fn(&mut Engine)>> = vec![
+    type Step = Box<dyn Fn(&mut Engine)>;
+    let steps: Vec<Step> = vec![
         Box::new(|e| e.move_object(0, Vec3::new(0.4, 0.15, 0.1))),
-        Box::new(|e| e.set_brdf(0, Brdf::BlinnPhong(BlinnPhong { exponent: 70.0, ..Default::default() }))),
+        Box::new(|e| {
+            e.set_brdf(
+                0,
+                Brdf::BlinnPhong(BlinnPhong {
+                    exponent: 70.0,
+                    ..Default::default()
+                }),
+            )
+        }),
         Box::new(|e| e.move_object(1, Vec3::new(0.0, -0.1, 0.0))),
         Box::new(|e| e.set_rotation(1.1).unwrap()),
         Box::new(|e| e.move_object(0, Vec3::new(-1.2, 0.05, 0.7))),
-        Box::new(|e| e.set_brdf(1, Brdf::Lambert(Lambert { albedo: [0.2, 0.4, 0.6] }))),
+        Box::new(|e| {
+            e.set_brdf(
+                1,
+                Brdf::Lambert(Lambert {
+                    albedo: [0.2, 0.4, 0.6],
+                }),
+            )
+        }),
         Box::new(|e| e.set_intensity(2.5).unwrap()),
         Box::new(|e| e.move_object(0, Vec3::new(-1.1, 0.05, 0.65))),
     ];
@@ -126,8 +158,13 @@ fn the_cache_equals_a_full_recompute_after_moves_and_edits() {
     let mut fresh_scene = s.clone();
     fresh_scene.file.objects[0].translation = [-1.1, 0.05, 0.65];
     fresh_scene.file.objects[1].translation = [0.0, -0.1, 0.0];
-    fresh_scene.file.objects[0].material = Brdf::BlinnPhong(BlinnPhong { exponent: 70.0, ..Default::default() });
-    fresh_scene.file.objects[1].material = Brdf::Lambert(Lambert { albedo: [0.2, 0.4, 0.6] });
+    fresh_scene.file.objects[0].material = Brdf::BlinnPhong(BlinnPhong {
+        exponent: 70.0,
+        ..Default::default()
+    });
+    fresh_scene.file.objects[1].material = Brdf::Lambert(Lambert {
+        albedo: [0.2, 0.4, 0.6],
+    });
     fresh_scene.file.environment.rotation = 1.1f32.to_degrees();
     fresh_scene.file.environment.intensity = 2.5;
     let (mut f, _) = build_engine(&fresh_scene, &BuildOptions::default()).unwrap();
@@ -135,7 +172,11 @@ fn the_cache_equals_a_full_recompute_after_moves_and_edits() {
     f.update(eye);
     for i in 0..2 {
         for v in 0..e.objects()[i].mesh.positions.len() {
-            assert_eq!(e.merged_cut(i, v), f.merged_cut(i, v), "object {i} vertex {v}");
+            assert_eq!(
+                e.merged_cut(i, v),
+                f.merged_cut(i, v),
+                "object {i} vertex {v}"
+            );
             assert_eq!(e.colors(i)[v], f.colors(i)[v], "object {i} vertex {v}");
         }
     }
@@ -151,7 +192,10 @@ fn the_three_merges_shade_alike() {
     for i in 0..2 {
         for v in 0..a.objects()[i].mesh.positions.len() {
             let (x, y, z) = (a.colors(i)[v], b.colors(i)[v], c.colors(i)[v]);
-            assert!((x - y).abs().max_element() <= 1e-5 * (1.0 + x.max_element()), "{x} vs {y}");
+            assert!(
+                (x - y).abs().max_element() <= 1e-5 * (1.0 + x.max_element()),
+                "{x} vs {y}"
+            );
             assert_eq!(y, z, "the literal and the overlap merge give the same bits");
             assert_eq!(b.merged_cut(i, v), c.merged_cut(i, v));
         }

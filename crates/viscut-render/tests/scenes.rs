@@ -29,24 +29,66 @@ fn a_minimal_scene_parses() {
 #[test]
 fn refusals_name_file_line_and_key() {
     let cases: &[(&str, &str)] = &[
-        ("[[object]]\nprimitive = \"sphere\"\ncolour = 3\n", "test.toml:3"),
+        (
+            "[[object]]\nprimitive = \"sphere\"\ncolour = 3\n",
+            "test.toml:3",
+        ),
         ("[[object]]\nprimitive = \"cube\"\n", "test.toml:2"),
-        ("[camera]\nfov = \"wide\"\n[[object]]\nprimitive = \"sphere\"\n", "test.toml:2"),
-        ("[[object]]\nprimitive = \"sphere\"\nmesh = \"x.ply\"\n", "object[0]"),
+        (
+            "[camera]\nfov = \"wide\"\n[[object]]\nprimitive = \"sphere\"\n",
+            "test.toml:2",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\nmesh = \"x.ply\"\n",
+            "object[0]",
+        ),
         ("[[object]]\nname = \"a\"\n", "object[0] \"a\""),
         ("x = [\n", "test.toml:"),
         ("", "no objects"),
-        ("[[object]]\nmesh = \"does-not-exist.ply\"\n", "object[0].mesh"),
-        ("[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"blinn-phong\", exponent = -3 }\n", "object[0].material"),
-        ("[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"lambert\", albedo = [2, 0, 0] }\n", "object[0].material"),
-        ("[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"velvet\" }\n", "test.toml:3"),
-        ("[image]\nwidth = 0\n[[object]]\nprimitive = \"sphere\"\n", "image"),
-        ("[camera]\nfov = 200\n[[object]]\nprimitive = \"sphere\"\n", "camera.fov"),
-        ("[environment]\nmap = \"nope.hdr\"\n[[object]]\nprimitive = \"sphere\"\n", "environment.map"),
-        ("[precompute]\nlog2_n = 40\n[[object]]\nprimitive = \"sphere\"\n", "precompute"),
-        ("[precompute]\nvcf_error = 0.1\n[[object]]\nprimitive = \"sphere\"\n", "precompute"),
-        ("[[object]]\nprimitive = \"sphere\"\nfit = -1\n", "object[0]"),
-        ("[[object]]\nprimitive = \"sphere\"\ntranslation = [0, 0]\n", "test.toml:3"),
+        (
+            "[[object]]\nmesh = \"does-not-exist.ply\"\n",
+            "object[0].mesh",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"blinn-phong\", exponent = -3 }\n",
+            "object[0].material",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"lambert\", albedo = [2, 0, 0] }\n",
+            "object[0].material",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\nmaterial = { model = \"velvet\" }\n",
+            "test.toml:3",
+        ),
+        (
+            "[image]\nwidth = 0\n[[object]]\nprimitive = \"sphere\"\n",
+            "image",
+        ),
+        (
+            "[camera]\nfov = 200\n[[object]]\nprimitive = \"sphere\"\n",
+            "camera.fov",
+        ),
+        (
+            "[environment]\nmap = \"nope.hdr\"\n[[object]]\nprimitive = \"sphere\"\n",
+            "environment.map",
+        ),
+        (
+            "[precompute]\nlog2_n = 40\n[[object]]\nprimitive = \"sphere\"\n",
+            "precompute",
+        ),
+        (
+            "[precompute]\nvcf_error = 0.1\n[[object]]\nprimitive = \"sphere\"\n",
+            "precompute",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\nfit = -1\n",
+            "object[0]",
+        ),
+        (
+            "[[object]]\nprimitive = \"sphere\"\ntranslation = [0, 0]\n",
+            "test.toml:3",
+        ),
     ];
     for (text, want) in cases {
         let e = parse(text).expect_err(text).to_string();
@@ -65,13 +107,20 @@ fn bad_maps_are_refused_with_a_reason() {
     };
     for (name, body, want) in [
         ("a.hdr", &b"P6 not radiance"[..], "signature"),
-        ("b.hdr", &b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x02\x02"[..], "decode"),
+        (
+            "b.hdr",
+            &b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x02\x02"[..],
+            "decode",
+        ),
         ("c.exr", &b"v/1\x01 this is no exr"[..], "OpenEXR"),
         ("d.png", &b"\x89PNG"[..], "format"),
     ] {
         let p = write(name, body);
         let e = load_envmap(&p).expect_err(name).to_string();
-        assert!(e.contains(name) && e.to_lowercase().contains(&want.to_lowercase()), "{name}: {e}");
+        assert!(
+            e.contains(name) && e.to_lowercase().contains(&want.to_lowercase()),
+            "{name}: {e}"
+        );
     }
     assert!(load_envmap(&d.path().join("missing.hdr")).is_err());
 }
@@ -83,11 +132,20 @@ fn every_shared_map_reads_and_dwab_matches_its_hdr() {
         return;
     };
     let envs = dir.join("envmaps");
-    let mut names: Vec<_> = std::fs::read_dir(&envs).unwrap().flatten().map(|e| e.path()).collect();
+    let mut names: Vec<_> = std::fs::read_dir(&envs)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
     names.sort();
     for p in &names {
         let l = load_envmap(p).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!((l.map.width(), l.map.height()), (1024, 512), "{}", p.display());
+        assert_eq!(
+            (l.map.width(), l.map.height()),
+            (1024, 512),
+            "{}",
+            p.display()
+        );
     }
     // The DWAB file is Blender's original of sunset.hdr: same picture up to lossy coding.
     let a = load_envmap(&envs.join("sunset-dwab.exr")).unwrap();
@@ -95,14 +153,24 @@ fn every_shared_map_reads_and_dwab_matches_its_hdr() {
     assert!(a.encoding.contains("dwab"), "{}", a.encoding);
     let (ia, ib) = (a.map.integral(), b.map.integral());
     for k in 0..3 {
-        assert!((ia[k] - ib[k]).abs() / ib[k] < 0.03, "channel {k}: {} vs {}", ia[k], ib[k]);
+        assert!(
+            (ia[k] - ib[k]).abs() / ib[k] < 0.03,
+            "channel {k}: {} vs {}",
+            ia[k],
+            ib[k]
+        );
     }
     // PIZ EXR and RGBE of sunrise agree to RGBE's precision.
     let c = load_envmap(&envs.join("sunrise-piz.exr")).unwrap();
     let d = load_envmap(&envs.join("sunrise.hdr")).unwrap();
     let (ic, id) = (c.map.integral(), d.map.integral());
     for k in 0..3 {
-        assert!((ic[k] - id[k]).abs() / id[k] < 0.01, "channel {k}: {} vs {}", ic[k], id[k]);
+        assert!(
+            (ic[k] - id[k]).abs() / id[k] < 0.01,
+            "channel {k}: {} vs {}",
+            ic[k],
+            id[k]
+        );
     }
     // The sun is there, unclamped.
     let peak = d.map.texels().iter().map(|t| t[0]).fold(0.0f32, f32::max);

@@ -18,7 +18,9 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let path = args.next().expect("usage: rays MESH [vertices]");
     let sample: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4000);
-    let mut m = load(std::path::Path::new(&path), &LoadOptions::default()).expect("a mesh").mesh;
+    let mut m = load(std::path::Path::new(&path), &LoadOptions::default())
+        .expect("a mesh")
+        .mesh;
     m.fit(1.0);
     let dirs = generate_directions(&RepulsionParams::with_log2_n(15)).unwrap();
     let (_, r) = m.bounding_sphere();
@@ -27,7 +29,13 @@ fn main() {
     let verts: Vec<usize> = (0..m.positions.len()).step_by(step).collect();
     let backends = Backend::available();
     let mut results: Vec<Vec<bool>> = Vec::new();
-    println!("{}: {} triangles, {} vertices sampled, {} threads", path, m.triangles.len(), verts.len(), rayon::current_num_threads());
+    println!(
+        "{}: {} triangles, {} vertices sampled, {} threads",
+        path,
+        m.triangles.len(),
+        verts.len(),
+        rayon::current_num_threads()
+    );
     for b in &backends {
         let occ = build(*b, &m.positions, &m.triangles).unwrap();
         let t = Instant::now();
@@ -43,7 +51,13 @@ fn main() {
             .collect();
         let s = t.elapsed().as_secs_f64();
         let flat: Vec<bool> = hits.into_iter().flatten().collect();
-        println!("  {:6} coherent:   {:.1} Mrays/s ({} rays, {:.2} s)", b.name(), flat.len() as f64 / s / 1e6, flat.len(), s);
+        println!(
+            "  {:6} coherent:   {:.1} Mrays/s ({} rays, {:.2} s)",
+            b.name(),
+            flat.len() as f64 / s / 1e6,
+            flat.len(),
+            s
+        );
         results.push(flat);
         // Incoherent rays.
         let (lo, hi) = m.bounds();
@@ -58,17 +72,37 @@ fn main() {
             .map(|_| {
                 let o = lo + (hi - lo) * Vec3::new(rnd(), rnd(), rnd());
                 let d = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize_or(Vec3::Y);
-                Ray { origin: o, dir: d, tnear: 0.0, tfar: f32::INFINITY }
+                Ray {
+                    origin: o,
+                    dir: d,
+                    tnear: 0.0,
+                    tfar: f32::INFINITY,
+                }
             })
             .collect();
         let mut out = vec![false; rays.len()];
         let t = Instant::now();
-        rays.par_chunks(4096).zip(out.par_chunks_mut(4096)).for_each(|(r, o)| occ.occluded(r, o));
+        rays.par_chunks(4096)
+            .zip(out.par_chunks_mut(4096))
+            .for_each(|(r, o)| occ.occluded(r, o));
         let s = t.elapsed().as_secs_f64();
-        println!("  {:6} incoherent: {:.1} Mrays/s ({} rays)", b.name(), rays.len() as f64 / s / 1e6, rays.len());
+        println!(
+            "  {:6} incoherent: {:.1} Mrays/s ({} rays)",
+            b.name(),
+            rays.len() as f64 / s / 1e6,
+            rays.len()
+        );
     }
     if results.len() == 2 {
-        let diff = results[0].iter().zip(&results[1]).filter(|(a, b)| a != b).count();
-        println!("  disagreement: {diff} of {} rays ({:.2e})", results[0].len(), diff as f64 / results[0].len() as f64);
+        let diff = results[0]
+            .iter()
+            .zip(&results[1])
+            .filter(|(a, b)| a != b)
+            .count();
+        println!(
+            "  disagreement: {diff} of {} rays ({:.2e})",
+            results[0].len(),
+            diff as f64 / results[0].len() as f64
+        );
     }
 }

@@ -29,8 +29,16 @@ impl BvhOccluder {
                 v2: Vec3A::from(positions[t[2] as usize]),
             })
             .collect();
-        let bvh = build_cwbvh_from_tris(&tris, BvhBuildParams::medium_build(), &mut std::time::Duration::default());
-        let ordered = bvh.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        let bvh = build_cwbvh_from_tris(
+            &tris,
+            BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        let ordered = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| RtTriangle::from(&tris[i as usize]))
+            .collect();
         Self { bvh, tris: ordered }
     }
 
@@ -45,7 +53,9 @@ impl BvhOccluder {
 
     #[inline]
     fn hit(&self, r: ORay) -> bool {
-        !self.bvh.ray_traverse_miss(r, |ray, id| self.tris[id].intersect(ray))
+        !self
+            .bvh
+            .ray_traverse_miss(r, |ray, id| self.tris[id].intersect(ray))
     }
 }
 
@@ -63,7 +73,12 @@ impl Occluder for BvhOccluder {
 
     fn occluded(&self, rays: &[Ray], out: &mut [bool]) {
         for (r, hit) in rays.iter().zip(out.iter_mut()) {
-            *hit = self.hit(ORay::new(Vec3A::from(r.origin), Self::sanitise(r.dir), r.tnear, r.tfar));
+            *hit = self.hit(ORay::new(
+                Vec3A::from(r.origin),
+                Self::sanitise(r.dir),
+                r.tnear,
+                r.tfar,
+            ));
         }
     }
 }

@@ -2,7 +2,10 @@
 //! queries in packets of 16 (`rtcOccluded16`, coherent context) for rays from one
 //! origin, and single rays otherwise.
 
-use embree3::{BufferUsage, BuildQuality, Device, Format, GeometryKind, IntersectContext, Ray16, Scene, ValidMask, ValidMaskN};
+use embree3::{
+    BufferUsage, BuildQuality, Device, Format, GeometryKind, IntersectContext, Ray16, Scene,
+    ValidMask, ValidMaskN,
+};
 use glam::Vec3;
 
 use crate::{Occluder, Ray, TraceError};
@@ -23,7 +26,9 @@ impl EmbreeOccluder {
         let device = Device::new().map_err(err)?;
         let mut scene = device.create_scene().map_err(err)?;
         scene.set_build_quality(BuildQuality::HIGH);
-        let mut g = device.create_geometry(GeometryKind::TRIANGLE).map_err(err)?;
+        let mut g = device
+            .create_geometry(GeometryKind::TRIANGLE)
+            .map_err(err)?;
         g.set_new_buffer::<[f32; 3]>(BufferUsage::VERTEX, 0, Format::FLOAT3, 12, positions.len())
             .map_err(err)?
             .copy_from_slice(&positions.iter().map(|p| p.to_array()).collect::<Vec<_>>());
@@ -73,7 +78,8 @@ impl Occluder for EmbreeOccluder {
     fn occluded(&self, rays: &[Ray], out: &mut [bool]) {
         let mut ctx = IntersectContext::incoherent();
         for (r, hit) in rays.iter().zip(out.iter_mut()) {
-            let mut ray = embree3::Ray::segment(r.origin.to_array(), r.dir.to_array(), r.tnear, r.tfar);
+            let mut ray =
+                embree3::Ray::segment(r.origin.to_array(), r.dir.to_array(), r.tnear, r.tfar);
             *hit = self.scene.occluded(&mut ctx, &mut ray);
         }
     }

@@ -121,7 +121,11 @@ impl Backend {
 
     /// The fastest back end compiled in.
     pub fn best() -> Backend {
-        if cfg!(feature = "embree") { Backend::Embree } else { Backend::Bvh }
+        if cfg!(feature = "embree") {
+            Backend::Embree
+        } else {
+            Backend::Bvh
+        }
     }
 
     /// Name as used on the command line.
@@ -139,18 +143,29 @@ impl std::str::FromStr for Backend {
         match s {
             "bvh" => Ok(Backend::Bvh),
             "embree" => Ok(Backend::Embree),
-            _ => Err(format!("unknown ray tracing back end {s:?} (expected bvh or embree)")),
+            _ => Err(format!(
+                "unknown ray tracing back end {s:?} (expected bvh or embree)"
+            )),
         }
     }
 }
 
 /// Builds an occluder over triangles with the given back end.
-pub fn build(backend: Backend, positions: &[Vec3], triangles: &[[u32; 3]]) -> Result<Box<dyn Occluder>, TraceError> {
+pub fn build(
+    backend: Backend,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Result<Box<dyn Occluder>, TraceError> {
     if triangles.is_empty() {
         return Err(TraceError::Geometry("no triangles".into()));
     }
-    if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= positions.len())) {
-        return Err(TraceError::Geometry(format!("triangle {t:?} refers to a missing vertex")));
+    if let Some(t) = triangles
+        .iter()
+        .find(|t| t.iter().any(|&i| i as usize >= positions.len()))
+    {
+        return Err(TraceError::Geometry(format!(
+            "triangle {t:?} refers to a missing vertex"
+        )));
     }
     match backend {
         Backend::Bvh => Ok(Box::new(BvhOccluder::new(positions, triangles))),

@@ -7,7 +7,10 @@ use viscut_mesh::{LoadOptions, load, primitives};
 use viscut_trace::{Backend, Occluder, Ray, RayOffset, build};
 
 fn backends(p: &[Vec3], t: &[[u32; 3]]) -> Vec<Box<dyn Occluder>> {
-    Backend::available().into_iter().map(|b| build(b, p, t).unwrap()).collect()
+    Backend::available()
+        .into_iter()
+        .map(|b| build(b, p, t).unwrap())
+        .collect()
 }
 
 #[test]
@@ -31,18 +34,44 @@ fn a_sphere_blocks_exactly_its_cap() {
         // tfar bounds the segment (off the z axis, which runs along an edge).
         let mut one = [true];
         let o = Vec3::new(0.013, 0.021, 3.0);
-        occ.occluded(&[Ray { origin: o, dir: -Vec3::Z, tnear: 0.0, tfar: 1.5 }], &mut one);
+        occ.occluded(
+            &[Ray {
+                origin: o,
+                dir: -Vec3::Z,
+                tnear: 0.0,
+                tfar: 1.5,
+            }],
+            &mut one,
+        );
         assert!(!one[0], "{}", occ.name());
-        occ.occluded(&[Ray { origin: o, dir: -Vec3::Z, tnear: 0.0, tfar: 2.5 }], &mut one);
+        occ.occluded(
+            &[Ray {
+                origin: o,
+                dir: -Vec3::Z,
+                tnear: 0.0,
+                tfar: 2.5,
+            }],
+            &mut one,
+        );
         assert!(one[0], "{}", occ.name());
-        occ.occluded(&[Ray { origin: o, dir: -Vec3::Z, tnear: 2.5, tfar: 10.0 }], &mut one);
+        occ.occluded(
+            &[Ray {
+                origin: o,
+                dir: -Vec3::Z,
+                tnear: 2.5,
+                tfar: 10.0,
+            }],
+            &mut one,
+        );
         assert!(one[0], "{}: the far side", occ.name());
     }
 }
 
 #[test]
 fn back_ends_agree_on_the_bunny() {
-    let Some(path) = viscut_core::data_dir::shared_file("models/bunny_npm_1839v.ply") else { return };
+    let Some(path) = viscut_core::data_dir::shared_file("models/bunny_npm_1839v.ply") else {
+        return;
+    };
     let m = load(&path, &LoadOptions::default()).unwrap().mesh;
     let occ = backends(&m.positions, &m.triangles);
     if occ.len() < 2 {
@@ -73,7 +102,12 @@ fn negative_zero_directions_hit() {
     let s = primitives::icosphere(1.0, 3);
     for occ in backends(&s.positions, &s.triangles) {
         let mut out = [false; 2];
-        occ.occluded_from(Vec3::new(0.013, 0.021, 3.0), &[-Vec3::Z, Vec3::new(-0.0, 0.0, -1.0)], 0.0, &mut out);
+        occ.occluded_from(
+            Vec3::new(0.013, 0.021, 3.0),
+            &[-Vec3::Z, Vec3::new(-0.0, 0.0, -1.0)],
+            0.0,
+            &mut out,
+        );
         assert_eq!(out, [true, true], "{}", occ.name());
     }
 }

@@ -180,8 +180,14 @@ impl ViewGpu {
     }
 
     fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("viscut view"), source: wgpu::ShaderSource::Wgsl(SHADER.into()) });
-        let blit = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("viscut blit"), source: wgpu::ShaderSource::Wgsl(BLIT.into()) });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viscut view"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let blit = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viscut blit"),
+            source: wgpu::ShaderSource::Wgsl(BLIT.into()),
+        });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -191,23 +197,74 @@ impl ViewGpu {
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
             entries: &[
-                wgpu::BindGroupLayoutEntry { binding: 0, visibility: wgpu::ShaderStages::VERTEX_FRAGMENT, ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None }, count: None },
-                wgpu::BindGroupLayoutEntry { binding: 1, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }, count: None },
-                wgpu::BindGroupLayoutEntry { binding: 2, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering), count: None },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
-            entries: &[wgpu::BindGroupLayoutEntry { binding: 0, visibility: wgpu::ShaderStages::VERTEX, ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None }, count: None }],
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
         });
         let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit"),
             entries: &[
-                wgpu::BindGroupLayoutEntry { binding: 0, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }, count: None },
-                wgpu::BindGroupLayoutEntry { binding: 1, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering), count: None },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor { label: Some("blit"), mag_filter: wgpu::FilterMode::Linear, min_filter: wgpu::FilterMode::Linear, ..Default::default() });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("blit"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let env_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("env"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -216,8 +273,16 @@ impl ViewGpu {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("scene"), bind_group_layouts: &[Some(&globals_layout), Some(&object_layout)], immediate_size: 0 });
-        let bg_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("background"), bind_group_layouts: &[Some(&globals_layout)], immediate_size: 0 });
+        let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&globals_layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let bg_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("background"),
+            bind_group_layouts: &[Some(&globals_layout)],
+            immediate_size: 0,
+        });
         let depth = |write: bool, cmp: wgpu::CompareFunction| wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(write),
@@ -225,12 +290,26 @@ impl ViewGpu {
             stencil: Default::default(),
             bias: Default::default(),
         };
-        let color = [Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+        let color = [Some(wgpu::ColorTargetState {
+            format: COLOR_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
         let bg_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("background"),
             layout: Some(&bg_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("bg_vs"), buffers: &[], compilation_options: Default::default() },
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("bg_fs"), targets: &color, compilation_options: Default::default() }),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("bg_vs"),
+                buffers: &[],
+                compilation_options: Default::default(),
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("bg_fs"),
+                targets: &color,
+                compilation_options: Default::default(),
+            }),
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(depth(false, wgpu::CompareFunction::Always)),
             multisample: Default::default(),
@@ -250,22 +329,47 @@ impl ViewGpu {
                 })],
                 compilation_options: Default::default(),
             },
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("mesh_fs"), targets: &color, compilation_options: Default::default() }),
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("mesh_fs"),
+                targets: &color,
+                compilation_options: Default::default(),
+            }),
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
             depth_stencil: Some(depth(true, wgpu::CompareFunction::Less)),
             multisample: Default::default(),
             multiview_mask: None,
             cache: None,
         });
-        let blit_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("blit"), bind_group_layouts: &[Some(&blit_layout)], immediate_size: 0 });
+        let blit_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("blit"),
+            bind_group_layouts: &[Some(&blit_layout)],
+            immediate_size: 0,
+        });
         let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("blit"),
             layout: Some(&blit_pl),
-            vertex: wgpu::VertexState { module: &blit, entry_point: Some("vs"), buffers: &[], compilation_options: Default::default() },
+            vertex: wgpu::VertexState {
+                module: &blit,
+                entry_point: Some("vs"),
+                buffers: &[],
+                compilation_options: Default::default(),
+            },
             fragment: Some(wgpu::FragmentState {
                 module: &blit,
-                entry_point: Some(if target.is_srgb() { "fs_linear" } else { "fs_encode" }),
-                targets: &[Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                entry_point: Some(if target.is_srgb() {
+                    "fs_linear"
+                } else {
+                    "fs_encode"
+                }),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
                 compilation_options: Default::default(),
             }),
             primitive: wgpu::PrimitiveState::default(),
@@ -275,7 +379,13 @@ impl ViewGpu {
             cache: None,
         });
         let placeholder = Self::env_texture(device, None, 2, 1);
-        let globals_bind = Self::globals_bind(device, &globals_layout, &globals, &placeholder, &env_sampler);
+        let globals_bind = Self::globals_bind(
+            device,
+            &globals_layout,
+            &globals,
+            &placeholder,
+            &env_sampler,
+        );
         Self {
             bg_pipeline,
             mesh_pipeline,
@@ -293,10 +403,19 @@ impl ViewGpu {
         }
     }
 
-    fn env_texture(device: &wgpu::Device, data: Option<(&wgpu::Queue, &EnvMap)>, w: u32, h: u32) -> wgpu::TextureView {
+    fn env_texture(
+        device: &wgpu::Device,
+        data: Option<(&wgpu::Queue, &EnvMap)>,
+        w: u32,
+        h: u32,
+    ) -> wgpu::TextureView {
         let tex = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("environment"),
-            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -305,25 +424,57 @@ impl ViewGpu {
             view_formats: &[],
         });
         if let Some((queue, map)) = data {
-            let texels: Vec<half::f16> = map.texels().iter().flat_map(|t| [t[0], t[1], t[2], 1.0].map(|c| half::f16::from_f32(c.min(65000.0)))).collect();
+            let texels: Vec<half::f16> = map
+                .texels()
+                .iter()
+                .flat_map(|t| [t[0], t[1], t[2], 1.0].map(|c| half::f16::from_f32(c.min(65000.0))))
+                .collect();
             queue.write_texture(
-                wgpu::TexelCopyTextureInfo { texture: &tex, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+                wgpu::TexelCopyTextureInfo {
+                    texture: &tex,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
                 bytemuck::cast_slice(&texels),
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(8 * w), rows_per_image: Some(h) },
-                wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(8 * w),
+                    rows_per_image: Some(h),
+                },
+                wgpu::Extent3d {
+                    width: w,
+                    height: h,
+                    depth_or_array_layers: 1,
+                },
             );
         }
         tex.create_view(&wgpu::TextureViewDescriptor::default())
     }
 
-    fn globals_bind(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, buf: &wgpu::Buffer, env: &wgpu::TextureView, smp: &wgpu::Sampler) -> wgpu::BindGroup {
+    fn globals_bind(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        buf: &wgpu::Buffer,
+        env: &wgpu::TextureView,
+        smp: &wgpu::Sampler,
+    ) -> wgpu::BindGroup {
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(env) },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(smp) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(env),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(smp),
+                },
             ],
         })
     }
@@ -335,7 +486,11 @@ impl ViewGpu {
         let make = |format, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("view target"),
-                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width: size[0],
+                    height: size[1],
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -344,7 +499,10 @@ impl ViewGpu {
                 view_formats: &[],
             })
         };
-        let color = make(COLOR_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING);
+        let color = make(
+            COLOR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let depth = make(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let color_view = color.create_view(&Default::default());
         let depth_view = depth.create_view(&Default::default());
@@ -352,11 +510,24 @@ impl ViewGpu {
             label: Some("blit"),
             layout: &self.blit_layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&color_view) },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&color_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
             ],
         });
-        self.target = Some(Target { size, _color: color, color_view, _depth: depth, depth_view, blit_bind });
+        self.target = Some(Target {
+            size,
+            _color: color,
+            color_view,
+            _depth: depth,
+            depth_view,
+            blit_bind,
+        });
     }
 }
 
@@ -397,16 +568,36 @@ pub struct ViewFrame {
 }
 
 impl CallbackTrait for ViewFrame {
-    fn prepare(&self, device: &wgpu::Device, queue: &wgpu::Queue, _sd: &ScreenDescriptor, encoder: &mut wgpu::CommandEncoder, res: &mut CallbackResources) -> Vec<wgpu::CommandBuffer> {
-        let Some(gpu) = res.get_mut::<ViewGpu>() else { return Vec::new() };
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _sd: &ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        res: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(gpu) = res.get_mut::<ViewGpu>() else {
+            return Vec::new();
+        };
         let size = [self.size[0].max(1), self.size[1].max(1)];
         gpu.ensure_target(device, size);
-        if let Some((map, version)) = &self.env {
-            if *version != gpu.env_version {
-                let view = ViewGpu::env_texture(device, Some((queue, map)), map.width() as u32, map.height() as u32);
-                gpu.globals_bind = ViewGpu::globals_bind(device, &gpu.globals_layout, &gpu.globals, &view, &gpu.env_sampler);
-                gpu.env_version = *version;
-            }
+        if let Some((map, version)) = &self.env
+            && *version != gpu.env_version
+        {
+            let view = ViewGpu::env_texture(
+                device,
+                Some((queue, map)),
+                map.width() as u32,
+                map.height() as u32,
+            );
+            gpu.globals_bind = ViewGpu::globals_bind(
+                device,
+                &gpu.globals_layout,
+                &gpu.globals,
+                &view,
+                &gpu.env_sampler,
+            );
+            gpu.env_version = *version;
         }
         // Objects: geometry and colours when they changed, translations every frame.
         if gpu.objects.len() != self.objects.len() {
@@ -414,16 +605,56 @@ impl CallbackTrait for ViewFrame {
         }
         for (k, o) in self.objects.iter().enumerate() {
             let verts = || -> Vec<Vertex> {
-                o.mesh.positions.iter().zip(o.colors.iter().chain(std::iter::repeat(&Vec3::ZERO))).map(|(p, c)| Vertex { pos: p.to_array(), color: c.to_array() }).collect()
+                o.mesh
+                    .positions
+                    .iter()
+                    .zip(o.colors.iter().chain(std::iter::repeat(&Vec3::ZERO)))
+                    .map(|(p, c)| Vertex {
+                        pos: p.to_array(),
+                        color: c.to_array(),
+                    })
+                    .collect()
             };
-            if k >= gpu.objects.len() || gpu.objects[k].geometry_version != self.geometry_version || gpu.objects[k].vertex_count != o.mesh.positions.len() {
+            if k >= gpu.objects.len()
+                || gpu.objects[k].geometry_version != self.geometry_version
+                || gpu.objects[k].vertex_count != o.mesh.positions.len()
+            {
                 use wgpu::util::DeviceExt;
-                let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("vertices"), contents: bytemuck::cast_slice(&verts()), usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST });
+                let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("vertices"),
+                    contents: bytemuck::cast_slice(&verts()),
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                });
                 let idx: Vec<u32> = o.mesh.triangles.iter().flatten().copied().collect();
-                let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("indices"), contents: bytemuck::cast_slice(&idx), usage: wgpu::BufferUsages::INDEX });
-                let uniform = device.create_buffer(&wgpu::BufferDescriptor { label: Some("object"), size: 16, usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
-                let bind = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("object"), layout: &gpu.object_layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }] });
-                let g = ObjectGpu { vertices, indices, index_count: idx.len() as u32, vertex_count: o.mesh.positions.len(), uniform, bind, colors_version: self.colors_version, geometry_version: self.geometry_version };
+                let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("indices"),
+                    contents: bytemuck::cast_slice(&idx),
+                    usage: wgpu::BufferUsages::INDEX,
+                });
+                let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("object"),
+                    size: 16,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("object"),
+                    layout: &gpu.object_layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: uniform.as_entire_binding(),
+                    }],
+                });
+                let g = ObjectGpu {
+                    vertices,
+                    indices,
+                    index_count: idx.len() as u32,
+                    vertex_count: o.mesh.positions.len(),
+                    uniform,
+                    bind,
+                    colors_version: self.colors_version,
+                    geometry_version: self.geometry_version,
+                };
                 if k < gpu.objects.len() {
                     gpu.objects[k] = g;
                 } else {
@@ -433,7 +664,11 @@ impl CallbackTrait for ViewFrame {
                 queue.write_buffer(&gpu.objects[k].vertices, 0, bytemuck::cast_slice(&verts()));
                 gpu.objects[k].colors_version = self.colors_version;
             }
-            queue.write_buffer(&gpu.objects[k].uniform, 0, bytemuck::cast_slice(&[o.translation.x, o.translation.y, o.translation.z, 0.0]));
+            queue.write_buffer(
+                &gpu.objects[k].uniform,
+                0,
+                bytemuck::cast_slice(&[o.translation.x, o.translation.y, o.translation.z, 0.0]),
+            );
         }
         let cam = &self.camera;
         let aspect = size[0] as f32 / size[1] as f32;
@@ -449,7 +684,12 @@ impl CallbackTrait for ViewFrame {
             cam_right: right.extend(0.0).to_array(),
             cam_up: up.extend(0.0).to_array(),
             params: [(cam.fov_y * 0.5).tan(), aspect, self.exposure, rot],
-            params2: [intensity, if bg { 1.0 } else { 0.0 }, self.tonemap as f32, 0.0],
+            params2: [
+                intensity,
+                if bg { 1.0 } else { 0.0 },
+                self.tonemap as f32,
+                0.0,
+            ],
         };
         queue.write_buffer(&gpu.globals, 0, bytemuck::bytes_of(&gl));
         let target = gpu.target.as_ref().expect("ensured above");
@@ -459,12 +699,18 @@ impl CallbackTrait for ViewFrame {
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &target.color_view,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
                     depth_slice: None,
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
                     stencil_ops: None,
                 }),
                 ..Default::default()
@@ -483,8 +729,15 @@ impl CallbackTrait for ViewFrame {
         Vec::new()
     }
 
-    fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, res: &CallbackResources) {
-        let Some(gpu) = res.get::<ViewGpu>() else { return };
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        res: &CallbackResources,
+    ) {
+        let Some(gpu) = res.get::<ViewGpu>() else {
+            return;
+        };
         let Some(t) = &gpu.target else { return };
         pass.set_pipeline(&gpu.blit_pipeline);
         pass.set_bind_group(0, &t.blit_bind, &[]);

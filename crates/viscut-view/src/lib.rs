@@ -49,6 +49,42 @@ pub struct ViewOptions {
     pub screenshot: Option<PathBuf>,
     /// Window size in points.
     pub size: [f32; 2],
+    /// Measure interactivity (frames per second while a BRDF slider moves, time from
+    /// releasing a dragged object to its shadows updated), write JSON here and exit.
+    pub measure: Option<PathBuf>,
+}
+
+/// What `--measure` records.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Measurement {
+    /// Frames drawn while the exponent changed every frame.
+    pub slider_frames: u32,
+    /// Their frames per second.
+    pub slider_fps: f64,
+    /// Median frame time, ms.
+    pub slider_median_frame_ms: f64,
+    /// Results (re-shades) delivered meanwhile.
+    pub slider_results: u64,
+    /// Times from releasing a dragged object to the result at its final position, s.
+    pub release_to_shadows: Vec<f64>,
+    /// Median of those, s.
+    pub release_to_shadows_median: f64,
+    /// Vertices of the scene.
+    pub vertices: usize,
+    /// Size of the 3-D view in pixels.
+    pub view_pixels: [u32; 2],
+}
+
+#[derive(Default)]
+struct Measuring {
+    phase: u32,
+    frame: u32,
+    t0: Option<Instant>,
+    frames: Vec<f64>,
+    results0: u64,
+    release: Option<(Instant, Vec3)>,
+    drags: u32,
+    m: Measurement,
 }
 
 /// How a screenshot run ended.
@@ -94,6 +130,7 @@ pub struct ViewerApp {
     outcome: Outcome,
     shot_inbox: Arc<Mutex<Vec<Arc<egui::ColorImage>>>>,
     view_rect: egui::Rect,
+    measure: Option<(PathBuf, Measuring)>,
     /// Results received so far (for tests).
     pub results: u64,
 }
@@ -109,14 +146,29 @@ impl ViewerApp {
             None => false,
         };
         let ctx = cc.egui_ctx.clone();
-        let worker = Worker::spawn(opts.scene.clone(), opts.build.clone(), move || ctx.request_repaint());
+        let worker = Worker::spawn(opts.scene.clone(), opts.build.clone(), move || {
+            ctx.request_repaint()
+        });
         let env = &opts.scene.file.environment;
-        let camera = Camera { position: Vec3::new(3.0, 2.0, 3.0), target: Vec3::ZERO, up: Vec3::Y, fov_y: opts.scene.file.camera.fov.to_radians() };
+        let camera = Camera {
+            position: Vec3::new(3.0, 2.0, 3.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y: opts.scene.file.camera.fov.to_radians(),
+        };
         let im = &opts.scene.file.image;
         Self {
-            save_scene_path: opts.scene_path.as_ref().map(|p| p.with_extension("edited.toml").display().to_string()).unwrap_or_else(|| "scene.toml".into()),
+            save_scene_path: opts
+                .scene_path
+                .as_ref()
+                .map(|p| p.with_extension("edited.toml").display().to_string())
+                .unwrap_or_else(|| "scene.toml".into()),
             screenshot_path: "screenshot.png".into(),
-            map_path: env.map.as_ref().map(|m| opts.scene.resolve(m).display().to_string()).unwrap_or_default(),
+            map_path: env
+                .map
+                .as_ref()
+                .map(|m| opts.scene.resolve(m).display().to_string())
+                .unwrap_or_default(),
             rotation_deg: env.rotation,
             intensity: env.intensity,
             background: env.background,
@@ -146,6 +198,7 @@ impl ViewerApp {
             outcome,
             shot_inbox: Arc::new(Mutex::new(Vec::new())),
             view_rect: egui::Rect::NOTHING,
+            measure: opts.measure.map(|p| (p, Measuring::default())),
             results: 0,
         }
     }
@@ -163,9 +216,17 @@ impl ViewerApp {
     /// The screen position (points) of a world point in the 3-D view, if in front.
     pub fn project(&self, p: Vec3) -> Option<egui::Pos2> {
         let r = self.view_rect;
-        let vp = self.camera.projection(r.width() / r.height(), self.info.as_ref().map_or(1.0, |i| i.bounds.1 * 4.0)) * self.camera.view();
+        let vp = self.camera.projection(
+            r.width() / r.height(),
+            self.info.as_ref().map_or(1.0, |i| i.bounds.1 * 4.0),
+        ) * self.camera.view();
         let c = vp * p.extend(1.0);
-        (c.w > 0.0).then(|| egui::pos2(r.min.x + (c.x / c.w + 1.0) * 0.5 * r.width(), r.min.y + (1.0 - c.y / c.w) * 0.5 * r.height()))
+        (c.w > 0.0).then(|| {
+            egui::pos2(
+                r.min.x + (c.x / c.w + 1.0) * 0.5 * r.width(),
+                r.min.y + (1.0 - c.y / c.w) * 0.5 * r.height(),
+            )
+        })
     }
 
     /// Whether the engine has delivered a result.
@@ -254,11 +315,22 @@ impl ViewerApp {
             ui.label("building the scene (precomputing what is missing)…");
             return;
         };
-        let names: Vec<(String, bool)> = info.objects.iter().map(|o| (o.name.clone(), o.is_ground)).collect();
+        let names: Vec<(String, bool)> = info
+            .objects
+            .iter()
+            .map(|o| (o.name.clone(), o.is_ground))
+            .collect();
         ui.heading("Objects");
         for (i, (name, ground)) in names.iter().enumerate() {
-            let label = if *ground { format!("{name} (ground)") } else { name.clone() };
-            if ui.selectable_label(self.selected == Some(i), label).clicked() {
+            let label = if *ground {
+                format!("{name} (ground)")
+            } else {
+                name.clone()
+            };
+            if ui
+                .selectable_label(self.selected == Some(i), label)
+                .clicked()
+            {
                 self.selected = Some(i);
             }
         }
@@ -270,7 +342,9 @@ impl ViewerApp {
             ui.horizontal(|ui| {
                 for (axis, v) in ["x", "y", "z"].iter().zip(t.as_mut().iter_mut()) {
                     ui.label(*axis);
-                    changed |= ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(3)).changed();
+                    changed |= ui
+                        .add(egui::DragValue::new(v).speed(0.01).max_decimals(3))
+                        .changed();
                 }
             });
             if changed && t.is_finite() {
@@ -281,16 +355,19 @@ impl ViewerApp {
             ui.heading("Material");
             let mut brdf = self.brdfs[i].clone();
             let mut changed = false;
-            egui::ComboBox::from_label("model").selected_text(brdf.name()).show_ui(ui, |ui| {
-                for m in Brdf::MODELS {
-                    if ui.selectable_label(brdf.name() == m, m).clicked() && brdf.name() != m {
-                        if let Ok(b) = brdf.with_model(m) {
+            egui::ComboBox::from_label("model")
+                .selected_text(brdf.name())
+                .show_ui(ui, |ui| {
+                    for m in Brdf::MODELS {
+                        if ui.selectable_label(brdf.name() == m, m).clicked()
+                            && brdf.name() != m
+                            && let Ok(b) = brdf.with_model(m)
+                        {
                             brdf = b;
                             changed = true;
                         }
                     }
-                }
-            });
+                });
             let mut v = UiParams { ui, changed: false };
             brdf.visit(&mut v);
             changed |= v.changed;
@@ -302,29 +379,57 @@ impl ViewerApp {
         ui.separator();
         ui.heading("Environment");
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.map_path).desired_width(150.0).hint_text("map.hdr or .exr"));
+            ui.add(
+                egui::TextEdit::singleline(&mut self.map_path)
+                    .desired_width(150.0)
+                    .hint_text("map.hdr or .exr"),
+            );
             if ui.button("Load").clicked() {
                 let p = PathBuf::from(self.map_path.trim());
                 self.worker.send(Command::Map(p));
             }
         });
-        if ui.add(egui::Slider::new(&mut self.rotation_deg, -180.0..=180.0).text("rotation").suffix("°")).changed() {
-            self.worker.send(Command::Rotation(self.rotation_deg.to_radians()));
+        if ui
+            .add(
+                egui::Slider::new(&mut self.rotation_deg, -180.0..=180.0)
+                    .text("rotation")
+                    .suffix("°"),
+            )
+            .changed()
+        {
+            self.worker
+                .send(Command::Rotation(self.rotation_deg.to_radians()));
         }
-        if ui.add(egui::Slider::new(&mut self.intensity, 0.0..=8.0).logarithmic(true).text("intensity")).changed() {
+        if ui
+            .add(
+                egui::Slider::new(&mut self.intensity, 0.0..=8.0)
+                    .logarithmic(true)
+                    .text("intensity"),
+            )
+            .changed()
+        {
             self.worker.send(Command::Intensity(self.intensity));
         }
-        if ui.checkbox(&mut self.background, "show background").changed() {
+        if ui
+            .checkbox(&mut self.background, "show background")
+            .changed()
+        {
             self.worker.send(Command::Background(self.background));
         }
         ui.separator();
         ui.heading("Image");
-        ui.add(egui::Slider::new(&mut self.exposure, -8.0..=8.0).text("exposure").suffix(" EV"));
-        egui::ComboBox::from_label("tone map").selected_text(format!("{:?}", self.tonemap)).show_ui(ui, |ui| {
-            for t in [Tonemap::Aces, Tonemap::Reinhard, Tonemap::Clamp] {
-                ui.selectable_value(&mut self.tonemap, t, format!("{t:?}"));
-            }
-        });
+        ui.add(
+            egui::Slider::new(&mut self.exposure, -8.0..=8.0)
+                .text("exposure")
+                .suffix(" EV"),
+        );
+        egui::ComboBox::from_label("tone map")
+            .selected_text(format!("{:?}", self.tonemap))
+            .show_ui(ui, |ui| {
+                for t in [Tonemap::Aces, Tonemap::Reinhard, Tonemap::Clamp] {
+                    ui.selectable_value(&mut self.tonemap, t, format!("{t:?}"));
+                }
+            });
         if ui.button("Reset camera").clicked() {
             let home = self.home;
             self.set_eye(home);
@@ -386,12 +491,21 @@ impl ViewerApp {
             }
         }
         if let Some(m) = &s.file.environment.map {
-            s.file.environment.map = Some(std::path::absolute(if m.is_absolute() { m.clone() } else { std::env::current_dir().map_err(|e| e.to_string())?.join(m) }).map_err(|e| e.to_string())?);
+            s.file.environment.map = Some(
+                std::path::absolute(if m.is_absolute() {
+                    m.clone()
+                } else {
+                    std::env::current_dir().map_err(|e| e.to_string())?.join(m)
+                })
+                .map_err(|e| e.to_string())?,
+            );
         }
         if let Some(c) = &s.file.precompute.cache {
-            s.file.precompute.cache = Some(std::path::absolute(s.base.join(c)).map_err(|e| e.to_string())?);
+            s.file.precompute.cache =
+                Some(std::path::absolute(s.base.join(c)).map_err(|e| e.to_string())?);
         } else {
-            s.file.precompute.cache = Some(std::path::absolute(s.cache_dir()).map_err(|e| e.to_string())?);
+            s.file.precompute.cache =
+                Some(std::path::absolute(s.cache_dir()).map_err(|e| e.to_string())?);
         }
         let text = s.to_toml();
         let tmp = path.with_extension("toml.tmp");
@@ -427,24 +541,35 @@ impl ViewerApp {
     }
 
     fn view(&mut self, ui: &mut egui::Ui) {
-        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let (rect, response) =
+            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         self.view_rect = rect;
         let Some(info) = &self.info else {
-            ui.painter().rect_filled(rect, 0.0, egui::Color32::from_gray(40));
+            ui.painter()
+                .rect_filled(rect, 0.0, egui::Color32::from_gray(40));
             return;
         };
         let (w, h) = (rect.width().max(1.0), rect.height().max(1.0));
-        let ray_at = |cam: &Camera, p: egui::Pos2| -> (Vec3, Vec3) { (cam.position, cam.ray_dir(p.x - rect.min.x, p.y - rect.min.y, w, h)) };
+        let ray_at = |cam: &Camera, p: egui::Pos2| -> (Vec3, Vec3) {
+            (
+                cam.position,
+                cam.ray_dir(p.x - rect.min.x, p.y - rect.min.y, w, h),
+            )
+        };
         // Input: pick and drag objects, orbit, pan, zoom.
-        if response.drag_started_by(egui::PointerButton::Primary) {
-            if let Some(p) = response.interact_pointer_pos() {
-                let (o, d) = ray_at(&self.camera, p);
-                let hit = pick::pick(&info.objects, &self.translations, o, d);
-                if let Some((i, t)) = hit {
-                    let at = o + d * t;
-                    self.selected = Some(i);
-                    self.drag = Some(Drag { object: i, plane_y: at.y, offset: self.translations[i] - at });
-                }
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (o, d) = ray_at(&self.camera, p);
+            let hit = pick::pick(&info.objects, &self.translations, o, d);
+            if let Some((i, t)) = hit {
+                let at = o + d * t;
+                self.selected = Some(i);
+                self.drag = Some(Drag {
+                    object: i,
+                    plane_y: at.y,
+                    offset: self.translations[i] - at,
+                });
             }
         }
         if response.dragged_by(egui::PointerButton::Primary) {
@@ -477,7 +602,9 @@ impl ViewerApp {
         if response.drag_stopped() {
             self.drag = None;
         }
-        if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+        {
             let dl = response.drag_delta();
             let c = self.camera;
             let fwd = (c.target - c.position).normalize();
@@ -485,7 +612,15 @@ impl ViewerApp {
             let up = right.cross(fwd);
             let k = (c.target - c.position).length() * 2.0 * (c.fov_y * 0.5).tan() / h;
             let shift = (-right * dl.x + up * dl.y) * k;
-            set_eye(&mut self.camera, &self.worker, Camera { position: c.position + shift, target: c.target + shift, ..c });
+            set_eye(
+                &mut self.camera,
+                &self.worker,
+                Camera {
+                    position: c.position + shift,
+                    target: c.target + shift,
+                    ..c
+                },
+            );
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -493,15 +628,24 @@ impl ViewerApp {
                 let c = self.camera;
                 let off = (c.position - c.target) * (-scroll * 0.002).exp();
                 if off.length() > 1e-3 {
-                    set_eye(&mut self.camera, &self.worker, Camera { position: c.target + off, ..c });
+                    set_eye(
+                        &mut self.camera,
+                        &self.worker,
+                        Camera {
+                            position: c.target + off,
+                            ..c
+                        },
+                    );
                 }
             }
         }
-        if response.clicked() {
-            if let Some(p) = response.interact_pointer_pos() {
-                let (o, d) = ray_at(&self.camera, p);
-                self.selected = pick::pick(&info.objects, &self.translations, o, d).map(|(i, _)| i).or(self.selected);
-            }
+        if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (o, d) = ray_at(&self.camera, p);
+            self.selected = pick::pick(&info.objects, &self.translations, o, d)
+                .map(|(i, _)| i)
+                .or(self.selected);
         }
         let ppp = ui.ctx().pixels_per_point();
         let size = [(w * ppp).round() as u32, (h * ppp).round() as u32];
@@ -514,12 +658,20 @@ impl ViewerApp {
                     .objects
                     .iter()
                     .enumerate()
-                    .map(|(i, o)| DrawObject { mesh: o.mesh.clone(), colors: self.colors.get(i).cloned().unwrap_or_default(), translation: self.translations[i] })
+                    .map(|(i, o)| DrawObject {
+                        mesh: o.mesh.clone(),
+                        colors: self.colors.get(i).cloned().unwrap_or_default(),
+                        translation: self.translations[i],
+                    })
                     .collect(),
                 colors_version: self.shaded.as_ref().map_or(0, |s| s.version),
                 geometry_version: self.geometry_version,
                 env: self.map.clone(),
-                env_params: (self.rotation_deg.to_radians(), self.intensity, self.background),
+                env_params: (
+                    self.rotation_deg.to_radians(),
+                    self.intensity,
+                    self.background,
+                ),
                 exposure: self.exposure,
                 tonemap: match self.tonemap {
                     Tonemap::Aces => 0,
@@ -528,16 +680,128 @@ impl ViewerApp {
                 },
                 size,
             };
-            ui.painter().add(eframe::egui_wgpu::Callback::new_paint_callback(rect, frame));
+            ui.painter()
+                .add(eframe::egui_wgpu::Callback::new_paint_callback(rect, frame));
         } else if !self.has_gpu {
-            ui.painter().rect_filled(rect, 0.0, egui::Color32::from_gray(40));
-            ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "no wgpu device: the 3-D view needs a GPU or lavapipe", egui::FontId::proportional(14.0), egui::Color32::LIGHT_GRAY);
+            ui.painter()
+                .rect_filled(rect, 0.0, egui::Color32::from_gray(40));
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "no wgpu device: the 3-D view needs a GPU or lavapipe",
+                egui::FontId::proportional(14.0),
+                egui::Color32::LIGHT_GRAY,
+            );
         }
         self.draw_ms = 1e3 * t.elapsed().as_secs_f64();
-        if let Some(i) = self.selected {
-            if let Some(o) = info.objects.get(i) {
-                ui.painter().text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, format!("selected: {}", o.name), egui::FontId::proportional(13.0), egui::Color32::WHITE);
+        if let Some(i) = self.selected
+            && let Some(o) = info.objects.get(i)
+        {
+            ui.painter().text(
+                rect.left_top() + egui::vec2(8.0, 8.0),
+                egui::Align2::LEFT_TOP,
+                format!("selected: {}", o.name),
+                egui::FontId::proportional(13.0),
+                egui::Color32::WHITE,
+            );
+        }
+    }
+
+    /// Drives the interface itself for `--measure`: the exponent of the first object
+    /// changed every frame (as a dragged slider does), then 5 drags of an object, each
+    /// 12 frames of small moves and a release, timing release → result.
+    fn measure_step(&mut self, ctx: &egui::Context) {
+        let Some((path, ms)) = &mut self.measure else {
+            return;
+        };
+        ctx.request_repaint();
+        if self.shaded.is_none() || self.info.is_none() {
+            return;
+        }
+        let now = Instant::now();
+        let info = self.info.as_ref().expect("checked");
+        let obj = info.objects.iter().position(|o| !o.is_ground).unwrap_or(0);
+        match ms.phase {
+            0 => {
+                // Slider: 200 frames.
+                if ms.frame == 0 {
+                    ms.t0 = Some(now);
+                    ms.results0 = self.results;
+                    ms.m.vertices = info.vertices;
+                    let ppp = ctx.pixels_per_point();
+                    ms.m.view_pixels = [
+                        (self.view_rect.width() * ppp) as u32,
+                        (self.view_rect.height() * ppp) as u32,
+                    ];
+                }
+                let alpha = 10.0 + (ms.frame % 150) as f32;
+                let mut b = self.brdfs[obj].clone();
+                if b.set("exponent", viscut_core::brdf::ParamValue::Scalar(alpha))
+                    .is_err()
+                {
+                    b = Brdf::BlinnPhong(viscut_core::brdf::BlinnPhong {
+                        diffuse: b.diffuse(),
+                        exponent: alpha,
+                        ..Default::default()
+                    });
+                }
+                self.brdfs[obj] = b.clone();
+                self.worker.send(Command::Brdf(obj, b));
+                if let Some(&dt) = self.frame_times.back()
+                    && ms.frame > 0
+                {
+                    ms.frames.push(dt);
+                }
+                ms.frame += 1;
+                if ms.frame == 201 {
+                    let el = ms.t0.map_or(0.0, |t| (now - t).as_secs_f64());
+                    ms.m.slider_frames = 200;
+                    ms.m.slider_fps = 200.0 / el;
+                    let mut f = ms.frames.clone();
+                    f.sort_by(f64::total_cmp);
+                    ms.m.slider_median_frame_ms = 1e3 * f.get(f.len() / 2).copied().unwrap_or(0.0);
+                    ms.m.slider_results = self.results - ms.results0;
+                    ms.phase = 1;
+                    ms.frame = 0;
+                }
             }
+            1 => {
+                // Drags: 12 frames of moves, then a release; wait for the result.
+                if let Some((t, at)) = ms.release {
+                    if self
+                        .shaded
+                        .as_ref()
+                        .is_some_and(|s| s.translations[obj] == at)
+                    {
+                        ms.m.release_to_shadows.push((now - t).as_secs_f64());
+                        ms.release = None;
+                        ms.drags += 1;
+                        ms.frame = 0;
+                    }
+                    return;
+                }
+                if ms.drags == 5 {
+                    let mut r = ms.m.release_to_shadows.clone();
+                    r.sort_by(f64::total_cmp);
+                    ms.m.release_to_shadows_median = r[r.len() / 2];
+                    let json = serde_json::to_string_pretty(&ms.m).expect("serialises");
+                    let r = std::fs::write(&*path, json)
+                        .map_err(|e| format!("{}: {e}", path.display()));
+                    *self.outcome.lock().expect("not poisoned") = Some(r.map(|_| path.clone()));
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    ms.phase = 2;
+                    return;
+                }
+                let dir = if ms.drags % 2 == 0 { 1.0 } else { -1.0 };
+                let t = self.translations[obj] + Vec3::new(0.01 * dir, 0.0, 0.005);
+                self.translations[obj] = t;
+                self.worker.send(Command::Move(obj, t));
+                ms.frame += 1;
+                if ms.frame == 12 {
+                    ms.release = Some((now, t));
+                }
+            }
+            _ => {}
         }
     }
 
@@ -545,14 +809,17 @@ impl ViewerApp {
         self.screenshot_pending = true;
         let inbox = self.shot_inbox.clone();
         let c = ctx.clone();
-        ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |img| {
-            inbox.lock().expect("not poisoned").push(img);
-            c.request_repaint();
-        })));
+        ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(
+            egui::ScreenshotCallback::new(move |img| {
+                inbox.lock().expect("not poisoned").push(img);
+                c.request_repaint();
+            }),
+        ));
     }
 
     fn screenshots(&mut self, ctx: &egui::Context) {
-        let shots: Vec<Arc<egui::ColorImage>> = std::mem::take(&mut *self.shot_inbox.lock().expect("not poisoned"));
+        let shots: Vec<Arc<egui::ColorImage>> =
+            std::mem::take(&mut *self.shot_inbox.lock().expect("not poisoned"));
         for img in shots {
             let path = match &self.screenshot_mode {
                 Some(p) => p.clone(),
@@ -584,8 +851,13 @@ fn set_eye(camera: &mut Camera, worker: &Worker, cam: Camera) {
 
 /// Saves an egui image as PNG, atomically.
 pub fn save_color_image(path: &std::path::Path, img: &egui::ColorImage) -> Result<(), String> {
-    let rgb: Vec<u8> = img.pixels.iter().flat_map(|p| [p.r(), p.g(), p.b()]).collect();
-    viscut_render::image_io::write_rgb8_png(path, img.size[0] as u32, img.size[1] as u32, &rgb).map_err(|e| e.to_string())
+    let rgb: Vec<u8> = img
+        .pixels
+        .iter()
+        .flat_map(|p| [p.r(), p.g(), p.b()])
+        .collect();
+    viscut_render::image_io::write_rgb8_png(path, img.size[0] as u32, img.size[1] as u32, &rgb)
+        .map_err(|e| e.to_string())
 }
 
 /// Egui widgets for a BRDF's parameters, through its visitor.
@@ -596,7 +868,11 @@ struct UiParams<'a> {
 
 impl ParamVisitor for UiParams<'_> {
     fn scalar(&mut self, p: ScalarParam<'_>) {
-        let r = self.ui.add(egui::Slider::new(p.value, p.min..=p.max).logarithmic(p.logarithmic).text(p.name));
+        let r = self.ui.add(
+            egui::Slider::new(p.value, p.min..=p.max)
+                .logarithmic(p.logarithmic)
+                .text(p.name),
+        );
         self.changed |= r.changed();
     }
 
@@ -622,10 +898,14 @@ impl eframe::App for ViewerApp {
         self.screenshots(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
-        egui::Panel::left("panel").resizable(true).default_size(260.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
-        });
+        egui::Panel::left("panel")
+            .resizable(true)
+            .default_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
         egui::CentralPanel::default().show(ui, |ui| self.view(ui));
+        self.measure_step(&ctx);
         // Screenshot mode: once a result has been on screen, capture and close.
         if self.screenshot_mode.is_some() {
             if self.shaded.is_some() {
@@ -634,7 +914,13 @@ impl eframe::App for ViewerApp {
                     self.request_screenshot(&ctx);
                 }
             }
-            if self.outcome.lock().expect("not poisoned").as_ref().is_some_and(|o| o.is_err()) {
+            if self
+                .outcome
+                .lock()
+                .expect("not poisoned")
+                .as_ref()
+                .is_some_and(|o| o.is_err())
+            {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
             ctx.request_repaint();
@@ -647,17 +933,27 @@ pub fn run(opts: ViewOptions) -> Result<Option<PathBuf>, String> {
     let outcome: Outcome = Arc::new(Mutex::new(None));
     let shot = opts.screenshot.is_some();
     let native = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size(opts.size).with_title("viscut"),
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(opts.size)
+            .with_title("viscut"),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
+    let measuring = opts.measure.is_some();
     let o = outcome.clone();
-    eframe::run_native("viscut", native, Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, opts, o))))).map_err(|e| format!("cannot open the window: {e}"))?;
+    eframe::run_native(
+        "viscut",
+        native,
+        Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, opts, o)))),
+    )
+    .map_err(|e| format!("cannot open the window: {e}"))?;
     let result = outcome.lock().expect("not poisoned").take();
-    match (shot, result) {
+    match (shot || measuring, result) {
         (true, Some(Ok(p))) => Ok(Some(p)),
         (true, Some(Err(e))) => Err(e),
-        (true, None) => Err("the window closed before a screenshot was taken".into()),
+        (true, None) => {
+            Err("the window closed before the screenshot or measurement was done".into())
+        }
         (false, _) => Ok(None),
     }
 }

@@ -30,7 +30,12 @@ pub fn ray_triangle(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> 
 }
 
 /// The nearest non-ground object hit by the ray o + t d, with t.
-pub fn pick(objects: &[ObjectInfo], translations: &[Vec3], o: Vec3, d: Vec3) -> Option<(usize, f32)> {
+pub fn pick(
+    objects: &[ObjectInfo],
+    translations: &[Vec3],
+    o: Vec3,
+    d: Vec3,
+) -> Option<(usize, f32)> {
     let mut best: Option<(usize, f32)> = None;
     for (i, obj) in objects.iter().enumerate() {
         if obj.is_ground {
@@ -43,10 +48,15 @@ pub fn pick(objects: &[ObjectInfo], translations: &[Vec3], o: Vec3, d: Vec3) -> 
         }
         let p = &obj.mesh.positions;
         for t in &obj.mesh.triangles {
-            if let Some(h) = ray_triangle(o - tr, d, p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]) {
-                if best.is_none_or(|b| h < b.1) {
-                    best = Some((i, h));
-                }
+            if let Some(h) = ray_triangle(
+                o - tr,
+                d,
+                p[t[0] as usize],
+                p[t[1] as usize],
+                p[t[2] as usize],
+            ) && best.is_none_or(|b| h < b.1)
+            {
+                best = Some((i, h));
             }
         }
     }
@@ -68,7 +78,9 @@ mod tests {
     #[test]
     fn hits_and_misses() {
         let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        assert!((ray_triangle(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z, a, b, c).unwrap() - 1.0).abs() < 1e-6);
+        assert!(
+            (ray_triangle(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z, a, b, c).unwrap() - 1.0).abs() < 1e-6
+        );
         assert!(ray_triangle(Vec3::new(0.8, 0.8, 1.0), -Vec3::Z, a, b, c).is_none());
         assert!(ray_triangle(Vec3::new(0.2, 0.2, 1.0), Vec3::Z, a, b, c).is_none());
     }

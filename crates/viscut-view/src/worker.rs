@@ -118,7 +118,9 @@ pub struct Worker {
 fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
     Arc::new(Shaded {
         version,
-        colors: (0..e.objects().len()).map(|i| e.colors(i).to_vec()).collect(),
+        colors: (0..e.objects().len())
+            .map(|i| e.colors(i).to_vec())
+            .collect(),
         translations: e.objects().iter().map(|o| o.translation).collect(),
         times: t,
         mean_cut: e.mean_cut_size(),
@@ -202,8 +204,12 @@ impl Worker {
                                 engine.set_brdf(i, b);
                                 Ok(())
                             }
-                            Command::Rotation(r) => engine.set_rotation(r).map_err(|e| e.to_string()),
-                            Command::Intensity(k) => engine.set_intensity(k).map_err(|e| e.to_string()),
+                            Command::Rotation(r) => {
+                                engine.set_rotation(r).map_err(|e| e.to_string())
+                            }
+                            Command::Intensity(k) => {
+                                engine.set_intensity(k).map_err(|e| e.to_string())
+                            }
                             Command::Background(b) => {
                                 engine.set_background(b);
                                 Ok(())
@@ -212,7 +218,9 @@ impl Worker {
                                 Ok(l) => {
                                     let map = Arc::new(l.map);
                                     let name = p.display().to_string();
-                                    let r = engine.set_map(map.clone(), name.clone()).map_err(|e| e.to_string());
+                                    let r = engine
+                                        .set_map(map.clone(), name.clone())
+                                        .map_err(|e| e.to_string());
                                     if r.is_ok() {
                                         send(Event::Map(map, name));
                                     }
@@ -235,7 +243,11 @@ impl Worker {
                 }
             })
             .expect("the engine thread starts");
-        Self { tx, rx, handle: Some(handle) }
+        Self {
+            tx,
+            rx,
+            handle: Some(handle),
+        }
     }
 
     /// Sends a command (ignored once the worker has stopped).

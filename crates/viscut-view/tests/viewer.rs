@@ -78,7 +78,11 @@ fn pollster_block<F: std::future::Future>(f: F) -> F::Output {
 fn wait_for(h: &mut Harness<'_, ViewerApp>, what: &str, mut done: impl FnMut(&ViewerApp) -> bool) {
     let t0 = Instant::now();
     while !done(h.state()) {
-        assert!(t0.elapsed() < Duration::from_secs(300), "timed out waiting for {what}; messages: {:?}", h.state().messages().collect::<Vec<_>>());
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "timed out waiting for {what}; messages: {:?}",
+            h.state().messages().collect::<Vec<_>>()
+        );
         std::thread::sleep(Duration::from_millis(20));
         h.step();
     }
@@ -98,11 +102,29 @@ fn slider_drag_and_rotation_update_the_view() {
         return;
     }
     let d = tempfile::tempdir().unwrap();
-    let opts = ViewOptions { scene: scene(d.path()), scene_path: None, build: BuildOptions { backend: Backend::Bvh, ..Default::default() }, screenshot: None, size: [900.0, 560.0] };
+    let opts = ViewOptions {
+        scene: scene(d.path()),
+        scene_path: None,
+        build: BuildOptions {
+            backend: Backend::Bvh,
+            ..Default::default()
+        },
+        screenshot: None,
+        size: [900.0, 560.0],
+        measure: None,
+    };
     let outcome = Arc::new(Mutex::new(None));
-    let mut h = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(900.0, 560.0))
+        .wgpu()
+        .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
     wait_for(&mut h, "the first result", |a| a.ready());
     let snap = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    // The status line carries timings, which differ from run to run.
+    h.mask(egui::Rect::from_min_max(
+        egui::pos2(0.0, 530.0),
+        egui::pos2(900.0, 560.0),
+    ));
     h.snapshot_options("viewer-initial", &snap);
 
     // 1. Drag the exponent slider to the right.
@@ -118,12 +140,21 @@ fn slider_drag_and_rotation_update_the_view() {
     h.run_steps(2);
     let after = exponent(&h.state().brdfs()[0]);
     assert!(after > before, "exponent {before} → {after}");
-    wait_for(&mut h, "re-shading after the slider", |a| a.results > results);
-    assert_ne!(h.state().shaded().unwrap().colors[0], colours0, "the ball re-shaded");
+    wait_for(&mut h, "re-shading after the slider", |a| {
+        a.results > results
+    });
+    assert_ne!(
+        h.state().shaded().unwrap().colors[0],
+        colours0,
+        "the ball re-shaded"
+    );
 
     // 2. Drag the ball along the ground.
     let t0 = h.state().translations()[0];
-    let centre = h.state().project(t0 + Vec3::new(0.0, 0.25, 0.0)).expect("the ball is in view");
+    let centre = h
+        .state()
+        .project(t0 + Vec3::new(0.0, 0.25, 0.0))
+        .expect("the ball is in view");
     let results = h.state().results;
     h.drag_at(centre);
     h.step();
@@ -134,8 +165,13 @@ fn slider_drag_and_rotation_update_the_view() {
     h.drop_at(centre + egui::vec2(72.0, 24.0));
     h.run_steps(2);
     let t1 = h.state().translations()[0];
-    assert!((t1 - t0).length() > 0.05 && (t1.y - t0.y).abs() < 1e-6, "ball moved along the ground: {t0} → {t1}");
-    wait_for(&mut h, "the move's result", |a| a.results > results && a.shaded().unwrap().translations[0] == t1);
+    assert!(
+        (t1 - t0).length() > 0.05 && (t1.y - t0.y).abs() < 1e-6,
+        "ball moved along the ground: {t0} → {t1}"
+    );
+    wait_for(&mut h, "the move's result", |a| {
+        a.results > results && a.shaded().unwrap().translations[0] == t1
+    });
 
     // 3. Rotate the lighting.
     let rot0 = h.state().rotation();
@@ -148,9 +184,17 @@ fn slider_drag_and_rotation_update_the_view() {
     h.step();
     h.drop_at(egui::pos2(r.left() + 0.85 * r.width(), r.center().y));
     h.run_steps(2);
-    assert!(h.state().rotation() > rot0 + 10.0, "rotation {rot0} → {}", h.state().rotation());
+    assert!(
+        h.state().rotation() > rot0 + 10.0,
+        "rotation {rot0} → {}",
+        h.state().rotation()
+    );
     wait_for(&mut h, "re-lighting", |a| a.results > results);
-    assert_ne!(h.state().shaded().unwrap().colors[1], colours1, "the ground's shading follows the sun");
+    assert_ne!(
+        h.state().shaded().unwrap().colors[1],
+        colours1,
+        "the ground's shading follows the sun"
+    );
     h.remove_cursor();
     h.run_steps(2);
     h.snapshot_options("viewer-edited", &snap);
@@ -165,13 +209,28 @@ fn a_bad_map_is_a_message_not_a_crash() {
     let bad = d.path().join("broken.hdr");
     std::fs::write(&bad, b"not a map").unwrap();
     let s = scene(d.path());
-    let opts = ViewOptions { scene: s, scene_path: None, build: BuildOptions { backend: Backend::Bvh, ..Default::default() }, screenshot: None, size: [900.0, 560.0] };
+    let opts = ViewOptions {
+        scene: s,
+        scene_path: None,
+        build: BuildOptions {
+            backend: Backend::Bvh,
+            ..Default::default()
+        },
+        screenshot: None,
+        size: [900.0, 560.0],
+        measure: None,
+    };
     let outcome = Arc::new(Mutex::new(None));
-    let mut h = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(900.0, 560.0))
+        .wgpu()
+        .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
     wait_for(&mut h, "the first result", |a| a.ready());
     // Put the broken path in the map field and press Load.
     h.state_mut().set_map_path(&bad.display().to_string());
     h.get_by_label("Load").click();
-    wait_for(&mut h, "the error message", |a| a.messages().any(|m| m.contains("broken.hdr")));
+    wait_for(&mut h, "the error message", |a| {
+        a.messages().any(|m| m.contains("broken.hdr"))
+    });
     assert!(h.state().ready(), "the viewer still has its last result");
 }

@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use viscut_bench::{BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots};
+use viscut_bench::{
+    BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots,
+};
 use viscut_trace::Backend;
 
 /// Arguments of `viscut bench`.
@@ -52,7 +54,11 @@ pub fn run(a: Args) -> Result<()> {
     }
     let scenes_dir = a.scenes_dir.clone().unwrap_or_else(|| {
         let here = PathBuf::from("scenes");
-        if here.join("teapot.toml").exists() { here } else { PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes") }
+        if here.join("teapot.toml").exists() {
+            here
+        } else {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+        }
     });
     let opts = BenchOptions {
         scenes,
@@ -74,7 +80,12 @@ pub fn run(a: Args) -> Result<()> {
     println!("{md}");
     if a.figures {
         for f in write_figures(&opts)? {
-            println!("{}: {} (error against the reference: {:.3}%)", f.caption, f.ours.display(), 100.0 * f.error.rel_rms);
+            println!(
+                "{}: {} (error against the reference: {:.3}%)",
+                f.caption,
+                f.ours.display(),
+                100.0 * f.error.rel_rms
+            );
         }
     }
     for p in plots {

@@ -48,7 +48,9 @@ fn parse_method(s: &str) -> Result<MergeMethod, String> {
         "counter" => Ok(MergeMethod::Counter),
         "literal" => Ok(MergeMethod::CounterLiteral),
         "overlap" => Ok(MergeMethod::Overlap),
-        _ => Err(format!("unknown merge method {s:?} (expected counter, literal or overlap)")),
+        _ => Err(format!(
+            "unknown merge method {s:?} (expected counter, literal or overlap)"
+        )),
     }
 }
 
@@ -74,7 +76,9 @@ impl SceneArgs {
         let mut over = self.params.clone();
         if let Some(c) = &over.cache {
             // A cache given on the command line is relative to the working directory.
-            over.cache = Some(std::path::absolute(c).with_context(|| format!("cache folder {}", c.display()))?);
+            over.cache = Some(
+                std::path::absolute(c).with_context(|| format!("cache folder {}", c.display()))?,
+            );
         }
         scene.file.precompute = scene.file.precompute.merged(&over);
         // Check the overrides as the scene's own values are checked.
@@ -97,7 +101,8 @@ impl SceneArgs {
             method: self.method.unwrap_or_default(),
             force: self.force,
         };
-        let (mut engine, report) = build_engine(&scene, &opts).with_context(|| format!("building {}", scene.path.display()))?;
+        let (mut engine, report) = build_engine(&scene, &opts)
+            .with_context(|| format!("building {}", scene.path.display()))?;
         let build_seconds = t.elapsed().as_secs_f64();
         for w in &report.warnings {
             eprintln!("warning: {w}");
@@ -108,6 +113,12 @@ impl SceneArgs {
         engine.set_skip_inside(self.skip_inside_points);
         let camera = scene_camera(&scene, &engine);
         engine.update(camera.position);
-        Ok(Built { scene, engine, camera, report, build_seconds })
+        Ok(Built {
+            scene,
+            engine,
+            camera,
+            report,
+            build_seconds,
+        })
     }
 }

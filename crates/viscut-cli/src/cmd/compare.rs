@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use viscut_render::compare::{ErrorStats, VertexColors, error_stats, heat, image_heatmap, relative_errors};
+use viscut_render::compare::{
+    ErrorStats, VertexColors, error_stats, heat, image_heatmap, relative_errors,
+};
 use viscut_render::image_io::{read_image, write_image};
 use viscut_render::scene::Tonemap;
 
@@ -40,15 +42,38 @@ struct Report {
 
 /// Runs `viscut compare`.
 pub fn run(a: Args) -> Result<()> {
-    let ext = |p: &PathBuf| p.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
+    let ext = |p: &PathBuf| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .unwrap_or_default()
+    };
     let report = if ext(&a.result) == "vcol" {
-        let (r, b) = (VertexColors::read(&a.result)?, VertexColors::read(&a.reference)?);
-        if r.objects.len() != b.objects.len() || r.objects.iter().zip(&b.objects).any(|(x, y)| x.1.len() != y.1.len()) {
-            bail!("{} and {} do not hold the same objects and vertices", a.result.display(), a.reference.display());
+        let (r, b) = (
+            VertexColors::read(&a.result)?,
+            VertexColors::read(&a.reference)?,
+        );
+        if r.objects.len() != b.objects.len()
+            || r.objects
+                .iter()
+                .zip(&b.objects)
+                .any(|(x, y)| x.1.len() != y.1.len())
+        {
+            bail!(
+                "{} and {} do not hold the same objects and vertices",
+                a.result.display(),
+                a.reference.display()
+            );
         }
         if let Some(h) = &a.heatmap {
-            let Some(scene) = &a.scene else { bail!("--heatmap on vertex colours needs --scene to draw them") };
-            let args = SceneArgs { scene: scene.clone(), quiet: true, ..Default::default() };
+            let Some(scene) = &a.scene else {
+                bail!("--heatmap on vertex colours needs --scene to draw them")
+            };
+            let args = SceneArgs {
+                scene: scene.clone(),
+                quiet: true,
+                ..Default::default()
+            };
             let built = args.build()?;
             let e = relative_errors(&r.flat(), &b.flat());
             let mut at = 0;
@@ -56,30 +81,55 @@ pub fn run(a: Args) -> Result<()> {
                 .objects
                 .iter()
                 .map(|o| {
-                    let c = e[at..at + o.1.len()].iter().map(|x| heat(x / a.scale)).collect();
+                    let c = e[at..at + o.1.len()]
+                        .iter()
+                        .map(|x| heat(x / a.scale))
+                        .collect();
                     at += o.1.len();
                     c
                 })
                 .collect();
             let im = &built.scene.file.image;
-            let img = built.engine.draw_colors(&built.camera, &colors, im.width, im.height, im.samples);
+            let img =
+                built
+                    .engine
+                    .draw_colors(&built.camera, &colors, im.width, im.height, im.samples);
             write_image(h, &img, 0.0, Tonemap::Clamp)?;
         }
         Report {
             kind: "vertices",
             total: error_stats(&r.flat(), &b.flat()),
-            objects: r.objects.iter().zip(&b.objects).map(|(x, y)| (x.0.clone(), error_stats(&x.1, &y.1))).collect(),
+            objects: r
+                .objects
+                .iter()
+                .zip(&b.objects)
+                .map(|(x, y)| (x.0.clone(), error_stats(&x.1, &y.1)))
+                .collect(),
         }
     } else {
         let (r, b) = (read_image(&a.result)?, read_image(&a.reference)?);
         if (r.width, r.height) != (b.width, b.height) {
-            bail!("{} is {}×{}, {} is {}×{}", a.result.display(), r.width, r.height, a.reference.display(), b.width, b.height);
+            bail!(
+                "{} is {}×{}, {} is {}×{}",
+                a.result.display(),
+                r.width,
+                r.height,
+                a.reference.display(),
+                b.width,
+                b.height
+            );
         }
         if let Some(h) = &a.heatmap {
             write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
         }
-        let v = |i: &viscut_render::raster::HdrImage| -> Vec<glam::Vec3> { i.pixels.iter().map(|p| glam::Vec3::from(*p)).collect() };
-        Report { kind: "pixels", total: error_stats(&v(&r), &v(&b)), objects: vec![] }
+        let v = |i: &viscut_render::raster::HdrImage| -> Vec<glam::Vec3> {
+            i.pixels.iter().map(|p| glam::Vec3::from(*p)).collect()
+        };
+        Report {
+            kind: "pixels",
+            total: error_stats(&v(&r), &v(&b)),
+            objects: vec![],
+        }
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -94,7 +144,12 @@ pub fn run(a: Args) -> Result<()> {
             t.mean_abs
         );
         for (name, s) in &report.objects {
-            println!("  {name}: {} vertices, relative RMS {:.4}%, max {:.4}", s.count, 100.0 * s.rel_rms, s.max_rel);
+            println!(
+                "  {name}: {} vertices, relative RMS {:.4}%, max {:.4}",
+                s.count,
+                100.0 * s.rel_rms,
+                s.max_rel
+            );
         }
     }
     Ok(())

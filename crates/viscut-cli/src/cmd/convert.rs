@@ -28,7 +28,10 @@ pub struct Args {
 
 fn widens(from: ValueCoding, to: ValueCoding) -> bool {
     use ValueCoding::*;
-    matches!((from, to), (F32, F32) | (U8, U8 | F32) | (Bit, Bit | U8 | F32))
+    matches!(
+        (from, to),
+        (F32, F32) | (U8, U8 | F32) | (Bit, Bit | U8 | F32)
+    )
 }
 
 /// Runs `viscut convert`.
@@ -38,10 +41,19 @@ pub fn run(a: Args) -> Result<()> {
     let sv = a.svc_values.unwrap_or(p.svc_values);
     let vv = a.vcf_values.unwrap_or(p.vcf_values);
     if !widens(p.svc_values, sv) || !widens(p.vcf_values, vv) {
-        bail!("{} → {} / {} → {} would lose precision; convert only to equal or wider values", p.svc_values.name(), sv.name(), p.vcf_values.name(), vv.name());
+        bail!(
+            "{} → {} / {} → {} would lose precision; convert only to equal or wider values",
+            p.svc_values.name(),
+            sv.name(),
+            p.vcf_values.name(),
+            vv.name()
+        );
     }
     let svc = f.svc_streams().reencode(a.coding, sv)?;
-    let vcf = f.vcf_streams().map(|v| v.reencode(a.coding, vv)).transpose()?;
+    let vcf = f
+        .vcf_streams()
+        .map(|v| v.reencode(a.coding, vv))
+        .transpose()?;
     p.coding = a.coding;
     p.svc_values = sv;
     p.vcf_values = vv;

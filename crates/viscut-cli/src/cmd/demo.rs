@@ -96,7 +96,11 @@ pub fn run(a: Args) -> Result<()> {
         let p = a.out.join("demo.toml");
         std::fs::write(&p, scene.to_toml()).with_context(|| format!("writing {}", p.display()))?;
     }
-    let args = SceneArgs { quiet: a.quiet, backend: a.backend, ..Default::default() };
+    let args = SceneArgs {
+        quiet: a.quiet,
+        backend: a.backend,
+        ..Default::default()
+    };
     let backend = a.backend.unwrap_or_else(Backend::best);
     let t = Instant::now();
     let mut b = args.build_scene(scene)?;
@@ -121,21 +125,38 @@ pub fn run(a: Args) -> Result<()> {
             r.vertices, r.points, r.total_seconds, r.svc_seconds, r.vcf_seconds
         ));
     }
-    say(format!("  build {build:.1} s; first merge {:.3} s, shade {:.3} s; mean merged cut {:.0} nodes", first.merge, first.shade, b.engine.mean_cut_size()));
+    say(format!(
+        "  build {build:.1} s; first merge {:.3} s, shade {:.3} s; mean merged cut {:.0} nodes",
+        first.merge,
+        first.shade,
+        b.engine.mean_cut_size()
+    ));
     let t = Instant::now();
     let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
     let draw = t.elapsed().as_secs_f64();
     write_image(&a.out.join("demo.png"), &img, im.exposure, im.tonemap)?;
-    say(format!("  draw {draw:.3} s → {}", a.out.join("demo.png").display()));
+    say(format!(
+        "  draw {draw:.3} s → {}",
+        a.out.join("demo.png").display()
+    ));
 
     // The reference, then the errors.
     let offset = b.scene.precompute_params().ray_offset;
     let (ref_colors, rep) = reference_colors(&b.engine, b.camera.position, backend, offset, false)?;
-    let ours: Vec<Vec3> = (0..b.engine.objects().len()).flat_map(|i| b.engine.colors(i).to_vec()).collect();
+    let ours: Vec<Vec3> = (0..b.engine.objects().len())
+        .flat_map(|i| b.engine.colors(i).to_vec())
+        .collect();
     let theirs: Vec<Vec3> = ref_colors.iter().flatten().copied().collect();
     let err = error_stats(&ours, &theirs);
-    let ref_img = b.engine.draw_colors(&b.camera, &ref_colors, im.width, im.height, im.samples);
-    write_image(&a.out.join("demo-reference.png"), &ref_img, im.exposure, im.tonemap)?;
+    let ref_img = b
+        .engine
+        .draw_colors(&b.camera, &ref_colors, im.width, im.height, im.samples);
+    write_image(
+        &a.out.join("demo-reference.png"),
+        &ref_img,
+        im.exposure,
+        im.tonemap,
+    )?;
     let e = relative_errors(&ours, &theirs);
     let mut at = 0;
     let heat_colors: Vec<Vec<Vec3>> = b
@@ -143,13 +164,23 @@ pub fn run(a: Args) -> Result<()> {
         .objects()
         .iter()
         .map(|o| {
-            let c = e[at..at + o.mesh.positions.len()].iter().map(|x| heat(x / 0.1)).collect();
+            let c = e[at..at + o.mesh.positions.len()]
+                .iter()
+                .map(|x| heat(x / 0.1))
+                .collect();
             at += o.mesh.positions.len();
             c
         })
         .collect();
-    let heat_img = b.engine.draw_colors(&b.camera, &heat_colors, im.width, im.height, 1);
-    write_image(&a.out.join("demo-error.png"), &heat_img, 0.0, Tonemap::Clamp)?;
+    let heat_img = b
+        .engine
+        .draw_colors(&b.camera, &heat_colors, im.width, im.height, 1);
+    write_image(
+        &a.out.join("demo-error.png"),
+        &heat_img,
+        0.0,
+        Tonemap::Clamp,
+    )?;
     say(format!(
         "  reference: {:.0} Mrays in {:.1} s; error against it: relative RMS {:.2}%, max {:.3} × RMS",
         rep.rays as f64 / 1e6,
@@ -164,20 +195,39 @@ pub fn run(a: Args) -> Result<()> {
     brdf.set("exponent", ParamValue::Scalar(120.0))?;
     b.engine.set_brdf(0, brdf);
     let t = b.engine.update(eye);
-    say(format!("  BRDF edit (teapot exponent 40 → 120): shade {:.3} s", t.shade));
+    say(format!(
+        "  BRDF edit (teapot exponent 40 → 120): shade {:.3} s",
+        t.shade
+    ));
     b.engine.set_rotation(60f32.to_radians())?;
     let t = b.engine.update(eye);
-    say(format!("  lighting rotation by 60°: light tree {:.3} s, shade {:.3} s", t.light, t.shade));
+    say(format!(
+        "  lighting rotation by 60°: light tree {:.3} s, shade {:.3} s",
+        t.light, t.shade
+    ));
     let start = b.engine.objects()[1].translation;
     let mut moves = Vec::new();
     for k in 1..=4 {
-        b.engine.move_object(1, start + Vec3::new(-0.12 * k as f32, 0.0, 0.05 * k as f32));
+        b.engine
+            .move_object(1, start + Vec3::new(-0.12 * k as f32, 0.0, 0.05 * k as f32));
         let t = b.engine.update(eye);
         moves.push(t.merge + t.shade);
-        say(format!("  move {k} of the sphere: {} vertices merged in {:.3} s, shaded in {:.3} s", t.merged, t.merge, t.shade));
+        say(format!(
+            "  move {k} of the sphere: {} vertices merged in {:.3} s, shaded in {:.3} s",
+            t.merged, t.merge, t.shade
+        ));
     }
     let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
-    write_image(&a.out.join("demo-edited.png"), &img, im.exposure, im.tonemap)?;
-    say(format!("done in {:.1} s; images in {}", t_all.elapsed().as_secs_f64(), a.out.display()));
+    write_image(
+        &a.out.join("demo-edited.png"),
+        &img,
+        im.exposure,
+        im.tonemap,
+    )?;
+    say(format!(
+        "done in {:.1} s; images in {}",
+        t_all.elapsed().as_secs_f64(),
+        a.out.display()
+    ));
     Ok(())
 }

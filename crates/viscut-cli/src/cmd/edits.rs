@@ -33,7 +33,13 @@ pub struct Edits {
 }
 
 fn floats(s: &str) -> Result<Vec<f32>> {
-    s.split(',').map(|x| x.trim().parse::<f32>().with_context(|| format!("{x:?} is not a number"))).collect()
+    s.split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<f32>()
+                .with_context(|| format!("{x:?} is not a number"))
+        })
+        .collect()
 }
 
 /// The index of the object called `name` (or numbered so).
@@ -41,20 +47,27 @@ pub fn find_object(scene: &Scene, name: &str) -> Result<usize> {
     if let Some(i) = (0..scene.file.objects.len()).find(|&i| scene.object_name(i) == name) {
         return Ok(i);
     }
-    if let Ok(i) = name.parse::<usize>() {
-        if i < scene.file.objects.len() {
-            return Ok(i);
-        }
+    if let Ok(i) = name.parse::<usize>()
+        && i < scene.file.objects.len()
+    {
+        return Ok(i);
     }
-    let names: Vec<String> = (0..scene.file.objects.len()).map(|i| scene.object_name(i)).collect();
-    Err(anyhow!("no object {name:?} in the scene (it has {})", names.join(", ")))
+    let names: Vec<String> = (0..scene.file.objects.len())
+        .map(|i| scene.object_name(i))
+        .collect();
+    Err(anyhow!(
+        "no object {name:?} in the scene (it has {})",
+        names.join(", ")
+    ))
 }
 
 impl Edits {
     /// Applies the edits to the scene.
     pub fn apply(&self, scene: &mut Scene) -> Result<()> {
         for m in &self.moves {
-            let (name, xyz) = m.split_once('=').ok_or_else(|| anyhow!("--move {m:?}: expected NAME=X,Y,Z"))?;
+            let (name, xyz) = m
+                .split_once('=')
+                .ok_or_else(|| anyhow!("--move {m:?}: expected NAME=X,Y,Z"))?;
             let v = floats(xyz).with_context(|| format!("--move {m:?}"))?;
             if v.len() != 3 || v.iter().any(|c| !c.is_finite()) {
                 bail!("--move {m:?}: expected three finite numbers");
@@ -63,8 +76,12 @@ impl Edits {
             scene.file.objects[i].translation = [v[0], v[1], v[2]];
         }
         for s in &self.sets {
-            let (lhs, value) = s.split_once('=').ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
-            let (name, param) = lhs.rsplit_once('.').ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
+            let (lhs, value) = s
+                .split_once('=')
+                .ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
+            let (name, param) = lhs
+                .rsplit_once('.')
+                .ok_or_else(|| anyhow!("--set {s:?}: expected NAME.PARAM=VALUE"))?;
             let i = find_object(scene, name)?;
             let material = &mut scene.file.objects[i].material;
             if param == "model" {
@@ -77,7 +94,9 @@ impl Edits {
                 [r, g, b] => ParamValue::Color([*r, *g, *b]),
                 _ => bail!("--set {s:?}: a value is one number or R,G,B"),
             };
-            material.set(param, pv).with_context(|| format!("--set {s:?}"))?;
+            material
+                .set(param, pv)
+                .with_context(|| format!("--set {s:?}"))?;
         }
         let env = &mut scene.file.environment;
         if let Some(r) = self.rotate {
@@ -105,4 +124,3 @@ impl Edits {
         Ok(())
     }
 }
-

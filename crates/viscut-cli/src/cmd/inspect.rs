@@ -61,7 +61,14 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(field) = &p.field {
         println!(
             "  field: {} spheres × 6 × {} × {}, radii {}–{} × r ({:?}), centre {:?}, r = {}",
-            field.params.spheres, field.params.grid, field.params.grid, field.params.inner, field.params.outer, field.params.spacing, field.centre, field.radius
+            field.params.spheres,
+            field.params.grid,
+            field.params.grid,
+            field.params.inner,
+            field.params.outer,
+            field.params.spacing,
+            field.centre,
+            field.radius
         );
     }
     let show = |name: &str, s: &SectionStats| {
@@ -69,7 +76,13 @@ pub fn run(a: Args) -> Result<()> {
             "  {name}: {} cuts, {} nodes; size min {} median {} mean {:.1} p95 {} max {}",
             s.cuts, s.nodes, s.min, s.median, s.mean, s.p95, s.max
         );
-        let hist: Vec<String> = s.histogram.iter().enumerate().filter(|(_, c)| **c > 0).map(|(b, c)| format!("{}–{}: {c}", 1u64 << b, (2u64 << b) - 1)).collect();
+        let hist: Vec<String> = s
+            .histogram
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0)
+            .map(|(b, c)| format!("{}–{}: {c}", 1u64 << b, (2u64 << b) - 1))
+            .collect();
         println!("    histogram: {}", hist.join(", "));
         println!(
             "    bytes: height-coded {} ({:.2} MB), index-coded {} ({:.2} MB), baseline index + f32 {} ({:.2} MB)",

@@ -72,7 +72,9 @@ pub fn run(a: Args) -> Result<()> {
     job.chunk_vertices = a.chunk_vertices;
     job.chunk_points = a.chunk_points;
     job.progress = !a.quiet;
-    let report = job.run(&a.output).with_context(|| format!("precomputing {}", a.input.display()))?;
+    let report = job
+        .run(&a.output)
+        .with_context(|| format!("precomputing {}", a.input.display()))?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

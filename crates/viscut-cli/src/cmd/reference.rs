@@ -29,13 +29,27 @@ pub fn run(a: Args) -> Result<()> {
     let b = a.scene.build()?;
     let backend = a.scene.backend.unwrap_or_else(Backend::best);
     let offset = b.scene.precompute_params().ray_offset;
-    let (colors, rep) = reference_colors(&b.engine, b.camera.position, backend, offset, !a.scene.quiet)?;
+    let (colors, rep) = reference_colors(
+        &b.engine,
+        b.camera.position,
+        backend,
+        offset,
+        !a.scene.quiet,
+    )?;
     let im = &b.scene.file.image;
-    let img = b.engine.draw_colors(&b.camera, &colors, im.width, im.height, im.samples);
+    let img = b
+        .engine
+        .draw_colors(&b.camera, &colors, im.width, im.height, im.samples);
     write_image(&a.output, &img, im.exposure, im.tonemap)?;
     if let Some(p) = &a.vertex_colors {
         VertexColors {
-            objects: b.engine.objects().iter().zip(&colors).map(|(o, c)| (o.name.clone(), c.clone())).collect(),
+            objects: b
+                .engine
+                .objects()
+                .iter()
+                .zip(&colors)
+                .map(|(o, c)| (o.name.clone(), c.clone()))
+                .collect(),
         }
         .write(p)?;
     }
@@ -52,4 +66,3 @@ pub fn run(a: Args) -> Result<()> {
     }
     Ok(())
 }
-

@@ -79,6 +79,11 @@ pub fn run(a: Args) -> Result<()> {
 /// The engine's vertex colours by object.
 pub fn vertex_colors(e: &viscut_render::engine::Engine) -> VertexColors {
     VertexColors {
-        objects: e.objects().iter().enumerate().map(|(i, o)| (o.name.clone(), e.colors(i).to_vec())).collect(),
+        objects: e
+            .objects()
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (o.name.clone(), e.colors(i).to_vec()))
+            .collect(),
     }
 }

@@ -26,6 +26,10 @@ pub struct Args {
     /// Ray tracing back end for precomputation.
     #[arg(long)]
     pub backend: Option<Backend>,
+    /// Measure frames per second while a BRDF slider moves and the time from releasing
+    /// a dragged object to its shadows updated; write them as JSON and exit.
+    #[arg(long, value_name = "FILE")]
+    pub measure: Option<PathBuf>,
     /// Window size in points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x800")]
     pub size: String,
@@ -46,17 +50,33 @@ pub fn run(a: Args) -> Result<()> {
         p.spheres = Some(8);
         p.grid = Some(8);
     }
-    let (w, h) = a.size.split_once('x').ok_or_else(|| anyhow!("--size wants WIDTHxHEIGHT, got {:?}", a.size))?;
+    let (w, h) = a
+        .size
+        .split_once('x')
+        .ok_or_else(|| anyhow!("--size wants WIDTHxHEIGHT, got {:?}", a.size))?;
     let size = [w.trim().parse::<f32>()?, h.trim().parse::<f32>()?];
     let opts = viscut_view::ViewOptions {
         scene,
         scene_path: a.scene.clone(),
-        build: BuildOptions { backend: a.backend.unwrap_or_else(Backend::best), progress: true, ..Default::default() },
+        build: BuildOptions {
+            backend: a.backend.unwrap_or_else(Backend::best),
+            progress: true,
+            ..Default::default()
+        },
         screenshot: a.screenshot.clone(),
         size,
+        measure: a.measure.clone(),
     };
     if let Some(p) = viscut_view::run(opts).map_err(anyhow::Error::msg)? {
-        println!("screenshot saved to {}", p.display());
+        println!(
+            "{} saved to {}",
+            if a.measure.is_some() {
+                "measurement"
+            } else {
+                "screenshot"
+            },
+            p.display()
+        );
     }
     Ok(())
 }

@@ -130,7 +130,8 @@ struct RangeCheck {
 
 impl ParamVisitor for RangeCheck {
     fn scalar(&mut self, p: ScalarParam<'_>) {
-        if self.result.is_none() && !(p.value.is_finite() && *p.value >= p.min && *p.value <= p.max) {
+        if self.result.is_none() && !(p.value.is_finite() && *p.value >= p.min && *p.value <= p.max)
+        {
             self.result = Some(CoreError::InvalidParameter(format!(
                 "BRDF parameter {} = {} is outside [{}, {}]",
                 p.name, p.value, p.min, p.max
@@ -138,7 +139,11 @@ impl ParamVisitor for RangeCheck {
         }
     }
     fn color(&mut self, name: &'static str, value: &mut [f32; 3]) {
-        if self.result.is_none() && value.iter().any(|c| !(c.is_finite() && (0.0..=1.0).contains(c))) {
+        if self.result.is_none()
+            && value
+                .iter()
+                .any(|c| !(c.is_finite() && (0.0..=1.0).contains(c)))
+        {
             self.result = Some(CoreError::InvalidParameter(format!(
                 "BRDF colour {name} = {value:?} is outside [0, 1]"
             )));
@@ -189,7 +194,9 @@ impl ParamVisitor for Setter<'_> {
                     *value = [v; 3];
                     Ok(())
                 } else {
-                    Err(CoreError::InvalidParameter(format!("{name} = {v} is outside [0, 1]")))
+                    Err(CoreError::InvalidParameter(format!(
+                        "{name} = {v} is outside [0, 1]"
+                    )))
                 }
             }
         });

@@ -19,7 +19,9 @@ fn integrate(axis: Vec3, g: impl Fn(Vec3) -> f64) -> f64 {
         let (st, ct) = theta.sin_cos();
         for j in 0..np {
             let phi = std::f64::consts::TAU * (j as f64 + 0.5) / np as f64;
-            let d = (t1 * (st * phi.cos()) as f32 + t2 * (st * phi.sin()) as f32 + axis * ct as f32).normalize();
+            let d =
+                (t1 * (st * phi.cos()) as f32 + t2 * (st * phi.sin()) as f32 + axis * ct as f32)
+                    .normalize();
             sum += g(d) * st * dtheta * (std::f64::consts::TAU / np as f64);
         }
     }
@@ -31,7 +33,11 @@ fn albedo(b: &Brdf, n: Vec3, wo: Vec3) -> f64 {
     let axis = reflect(wo, n).normalize();
     integrate(axis, |wi| {
         let c = n.dot(wi);
-        if c <= 0.0 { 0.0 } else { b.eval(n, wi, wo).x as f64 * c as f64 }
+        if c <= 0.0 {
+            0.0
+        } else {
+            b.eval(n, wi, wo).x as f64 * c as f64
+        }
     })
 }
 
@@ -44,11 +50,18 @@ fn all_models() -> Vec<Brdf> {
     vec![
         Brdf::Lambert(Lambert::default()),
         Brdf::BlinnPhong(BlinnPhong::default()),
-        Brdf::BlinnPhong(BlinnPhong { exponent: 200.0, ..Default::default() }),
+        Brdf::BlinnPhong(BlinnPhong {
+            exponent: 200.0,
+            ..Default::default()
+        }),
         Brdf::Phong(Phong::default()),
         Brdf::Ward(Ward::default()),
         Brdf::Ggx(Ggx::default()),
-        Brdf::Ggx(Ggx { roughness: 0.8, f0: [0.9; 3], ..Default::default() }),
+        Brdf::Ggx(Ggx {
+            roughness: 0.8,
+            f0: [0.9; 3],
+            ..Default::default()
+        }),
     ]
 }
 
@@ -56,9 +69,17 @@ fn all_models() -> Vec<Brdf> {
 fn reciprocity() {
     let n = Vec3::Y;
     for b in all_models() {
-        for (wi, wo) in [(dir(10.0, 0.0), dir(50.0, 170.0)), (dir(70.0, 30.0), dir(20.0, 200.0)), (dir(5.0, 90.0), dir(8.0, 260.0))] {
+        for (wi, wo) in [
+            (dir(10.0, 0.0), dir(50.0, 170.0)),
+            (dir(70.0, 30.0), dir(20.0, 200.0)),
+            (dir(5.0, 90.0), dir(8.0, 260.0)),
+        ] {
             let (a, c) = (b.eval(n, wi, wo), b.eval(n, wo, wi));
-            assert!((a - c).abs().max_element() <= 1e-5 * a.abs().max_element().max(1.0), "{}: {a} vs {c}", b.name());
+            assert!(
+                (a - c).abs().max_element() <= 1e-5 * a.abs().max_element().max(1.0),
+                "{}: {a} vs {c}",
+                b.name()
+            );
         }
     }
 }
@@ -75,7 +96,11 @@ fn white_furnace_lambert() {
 #[test]
 fn blinn_phong_is_exactly_normalised_at_normal_incidence() {
     for alpha in [1.0, 15.0, 70.0, 1000.0] {
-        let b = Brdf::BlinnPhong(BlinnPhong { diffuse: [0.0; 3], specular: [1.0; 3], exponent: alpha });
+        let b = Brdf::BlinnPhong(BlinnPhong {
+            diffuse: [0.0; 3],
+            specular: [1.0; 3],
+            exponent: alpha,
+        });
         let a0 = albedo(&b, Vec3::Y, Vec3::Y);
         assert!((a0 - 1.0).abs() < 5e-3, "α = {alpha}: {a0}");
         for t in [30.0, 60.0, 85.0] {
@@ -88,7 +113,11 @@ fn blinn_phong_is_exactly_normalised_at_normal_incidence() {
 #[test]
 fn phong_is_exactly_normalised_at_normal_incidence() {
     for alpha in [1.0, 30.0, 500.0] {
-        let b = Brdf::Phong(Phong { diffuse: [0.0; 3], specular: [1.0; 3], exponent: alpha });
+        let b = Brdf::Phong(Phong {
+            diffuse: [0.0; 3],
+            specular: [1.0; 3],
+            exponent: alpha,
+        });
         let a0 = albedo(&b, Vec3::Y, Vec3::Y);
         assert!((a0 - 1.0).abs() < 5e-3, "α = {alpha}: {a0}");
         for t in [40.0, 80.0] {
@@ -100,7 +129,11 @@ fn phong_is_exactly_normalised_at_normal_incidence() {
 #[test]
 fn ward_albedo_is_bounded() {
     for r in [0.05, 0.15, 0.5] {
-        let b = Brdf::Ward(Ward { diffuse: [0.0; 3], specular: [1.0; 3], roughness: r });
+        let b = Brdf::Ward(Ward {
+            diffuse: [0.0; 3],
+            specular: [1.0; 3],
+            roughness: r,
+        });
         for t in [0.0, 45.0, 80.0, 88.0] {
             let a = albedo(&b, Vec3::Y, dir(t, 0.0));
             assert!(a <= 1.0 + 5e-3 && a > 0.3, "α = {r}, θ = {t}: {a}");
@@ -114,17 +147,29 @@ fn ggx_distribution_is_normalised_and_albedo_bounded() {
         let alpha = r * r;
         let nd = integrate(Vec3::Y, |h| {
             let c = h.y;
-            if c <= 0.0 { 0.0 } else { (ggx_d(alpha, c) * c) as f64 }
+            if c <= 0.0 {
+                0.0
+            } else {
+                (ggx_d(alpha, c) * c) as f64
+            }
         });
         assert!((nd - 1.0).abs() < 5e-3, "roughness {r}: ∫D cos = {nd}");
-        let b = Brdf::Ggx(Ggx { diffuse: [0.0; 3], f0: [1.0; 3], roughness: r });
+        let b = Brdf::Ggx(Ggx {
+            diffuse: [0.0; 3],
+            f0: [1.0; 3],
+            roughness: r,
+        });
         for t in [0.0, 50.0, 85.0] {
             let a = albedo(&b, Vec3::Y, dir(t, 0.0));
             assert!(a <= 1.0 + 5e-3, "roughness {r}, θ = {t}: {a}");
         }
     }
     // Smooth GGX with F = 1 loses almost nothing at normal incidence.
-    let b = Brdf::Ggx(Ggx { diffuse: [0.0; 3], f0: [1.0; 3], roughness: 0.2 });
+    let b = Brdf::Ggx(Ggx {
+        diffuse: [0.0; 3],
+        f0: [1.0; 3],
+        roughness: 0.2,
+    });
     let a = albedo(&b, Vec3::Y, Vec3::Y);
     assert!(a > 0.97, "{a}");
 }
@@ -137,9 +182,15 @@ fn visitor_sets_and_checks_parameters() {
     assert!(matches!(&b, Brdf::BlinnPhong(m) if m.exponent == 70.0));
     assert!(b.set("exponent", ParamValue::Scalar(-1.0)).is_err());
     assert!(b.set("roughness", ParamValue::Scalar(0.5)).is_err());
-    assert!(b.set("diffuse", ParamValue::Color([2.0, 0.0, 0.0])).is_err());
+    assert!(
+        b.set("diffuse", ParamValue::Color([2.0, 0.0, 0.0]))
+            .is_err()
+    );
     b.validate().unwrap();
-    let bad = Brdf::BlinnPhong(BlinnPhong { exponent: f32::NAN, ..Default::default() });
+    let bad = Brdf::BlinnPhong(BlinnPhong {
+        exponent: f32::NAN,
+        ..Default::default()
+    });
     assert!(bad.validate().is_err());
     assert!(Brdf::by_name("oren-nayar").is_err());
     let g = b.with_model("ggx").unwrap();
