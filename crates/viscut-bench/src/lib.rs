@@ -35,6 +35,7 @@ use viscut_render::build::{BuildOptions, build_engine, scene_camera};
 use viscut_render::camera::Camera;
 use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::engine::{Engine, MergeMethod, Object, ObjectKind};
+use viscut_render::image_io::to_srgb8;
 use viscut_render::reference::reference_colors;
 use viscut_render::scene::Scene;
 use viscut_trace::Backend;
@@ -254,6 +255,9 @@ pub struct SceneResult {
     pub methods: Vec<MethodResult>,
     /// Largest colour difference between any two methods, over the reference's RMS.
     pub max_method_difference: f64,
+    /// Largest difference between any two methods' final images, in 8-bit sRGB levels
+    /// (0 or 1 is rounding).
+    pub max_image_difference: u8,
     /// The paper's figures for this scene.
     pub paper: PaperRow,
 }
@@ -577,6 +581,20 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
             max_diff = max_diff.max((*x - *y).length() as f64 / ref_rms);
         }
     }
+    // And so must their images.
+    let im = &scene.file.image;
+    let images: Vec<Vec<u8>> = cs
+        .iter()
+        .map(|c| {
+            let img = c.engine.draw(&camera, im.width, im.height, im.samples);
+            to_srgb8(&img, im.exposure, im.tonemap)
+        })
+        .collect();
+    let max_image_difference = images[..2]
+        .iter()
+        .flat_map(|a| a.iter().zip(&images[2]).map(|(x, y)| x.abs_diff(*y)))
+        .max()
+        .unwrap_or(0);
     let vertices = cs[0].engine.vertex_count();
     let objects = cs[0].engine.objects().len();
     let directions = cs[0].engine.tree().leaf_count();
@@ -623,6 +641,7 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         reference_seconds,
         methods,
         max_method_difference: max_diff,
+        max_image_difference,
         paper: which.paper(),
     })
 }
@@ -795,20 +814,21 @@ pub fn markdown(r: &BenchReport) -> String {
             );
         }
     }
-    s += "\n| scene | data ours / [2]+[6] (paper: teapot 0.36, bunny 0.47; target ≤ 0.30) | move ours / [2]+[6] (paper: 0.88, 0.99) | merge ours / [2]+[6] (target ≤ 0.67) | traversal ours / [2]+[6] | traversal paper's / [2]+[6] | largest colour difference between methods |\n";
-    s += "|---|---|---|---|---|---|---|\n";
+    s += "\n| scene | data ours / [2]+[6] (paper: teapot 0.36, bunny 0.47; target ≤ 0.30) | move ours / [2]+[6] (paper: 0.88, 0.99) | merge ours / [2]+[6] (target ≤ 0.67) | traversal ours / [2]+[6] | traversal paper's / [2]+[6] | largest colour difference between methods | largest image difference (8-bit levels) |\n";
+    s += "|---|---|---|---|---|---|---|---|\n";
     for sc in &r.scenes {
         let (d, mv, mg, tr) = sc.ratios();
         let pt = sc.get(PAPER).traversal / sc.get(BASELINE).traversal;
         s += &format!(
-            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2e} × reference RMS |\n",
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2e} × reference RMS | {} |\n",
             sc.scene.name(),
             d,
             mv,
             mg,
             tr,
             pt,
-            sc.max_method_difference
+            sc.max_method_difference,
+            sc.max_image_difference
         );
     }
     if !r.sweep.is_empty() {

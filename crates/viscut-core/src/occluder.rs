@@ -140,6 +140,7 @@ impl PlanarOccluder {
             .collect();
         let dirs = tree.node_dirs();
         let cones = tree.node_cone_cos();
+        let sines = tree.node_cone_sin();
         let leaves = tree.leaf_dirs();
         // Whether the polygon can be seen above the tangent plane at all.
         if let Some(n) = normal
@@ -149,17 +150,25 @@ impl PlanarOccluder {
             out.push(big_h as u8, 1.0);
             return;
         }
+        // Every blocked direction points towards the plane: {ω : s·ω < 0}, s the
+        // plane normal turned towards x.
+        let towards = if dist > 0.0 {
+            -self.normal
+        } else {
+            self.normal
+        };
         classifier_cut(
             big_h,
             |i| {
                 let a = dirs[i as usize];
-                let c = cones[i as usize];
-                if c <= 0.0 {
+                if cones[i as usize] <= 0.0 {
                     return NodeClass::Mixed;
                 }
-                let sin_b = (1.0 - c * c).max(0.0).sqrt();
-                if let Some(n) = normal
-                    && n.dot(a) <= -sin_b - 1e-6
+                let sin_b = sines[i as usize];
+                // Wholly on the far side of the plane's direction, or below the
+                // tangent plane (don't care): visible.
+                if towards.dot(a) <= -sin_b - 1e-6
+                    || normal.is_some_and(|n| n.dot(a) <= -sin_b - 1e-6)
                 {
                     return NodeClass::Uniform(1.0);
                 }

@@ -125,6 +125,7 @@ pub struct DirectionTree {
     leaf_source: Vec<u32>,
     node_dirs: Vec<Vec3>,
     node_cone_cos: Vec<f32>,
+    node_cone_sin: Vec<f32>,
 }
 
 impl DirectionTree {
@@ -187,6 +188,10 @@ impl DirectionTree {
                 (min - 1e-6).max(-1.0)
             })
             .collect();
+        let node_cone_sin = node_cone_cos
+            .iter()
+            .map(|c| (1.0 - c * c).max(0.0).sqrt())
+            .collect();
         Ok(Self {
             height,
             ordering,
@@ -194,6 +199,7 @@ impl DirectionTree {
             leaf_source: order,
             node_dirs,
             node_cone_cos,
+            node_cone_sin,
         })
     }
 
@@ -238,6 +244,11 @@ impl DirectionTree {
     /// Cosines of the bounding-cone half-angles of all nodes, by level-order index.
     pub fn node_cone_cos(&self) -> &[f32] {
         &self.node_cone_cos
+    }
+
+    /// Sines of the bounding-cone half-angles of all nodes, by level-order index.
+    pub fn node_cone_sin(&self) -> &[f32] {
+        &self.node_cone_sin
     }
 
     /// Level-order index of node (h, s).

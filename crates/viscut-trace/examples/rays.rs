@@ -3,7 +3,7 @@
 //! `cargo run --release -p viscut-trace --features embree --example rays -- MESH [vertices]`
 //!
 //! Coherent: from each of `vertices` sampled vertices, the N = 32,768 directions above its
-//! tangent plane (what SVCs trace). Incoherent: as many rays with random origins in the
+//! tangent plane, in the tree's leaf order (what SVCs trace). Incoherent: as many rays with random origins in the
 //! bounding box and random directions. Both back ends trace the same rays; every
 //! disagreement is counted.
 use std::time::Instant;
@@ -22,7 +22,15 @@ fn main() {
         .expect("a mesh")
         .mesh;
     m.fit(1.0);
-    let dirs = generate_directions(&RepulsionParams::with_log2_n(15)).unwrap();
+    // In the direction tree's leaf order, as precomputation traces them: consecutive
+    // directions are neighbours on the sphere, so Embree's 16-ray packets are coherent.
+    let dirs = viscut_core::tree::DirectionTree::build(
+        &generate_directions(&RepulsionParams::with_log2_n(15)).unwrap(),
+        viscut_core::tree::LeafOrdering::MedianSplit,
+    )
+    .unwrap()
+    .leaf_dirs()
+    .to_vec();
     let (_, r) = m.bounding_sphere();
     let off = RayOffset::for_radius(r);
     let step = (m.positions.len() / sample).max(1);

@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, default_value_t = 5)]
     pub runs: usize,
     /// The small version (N = 2^10, fields of 4 × 6 × 4 × 4): a test of the bench itself.
-    #[arg(long)]
+    #[arg(long, visible_alias = "small")]
     pub quick: bool,
     /// Output folder: data cache, figures, plots, report.
     #[arg(short, long, default_value = "bench-out")]
@@ -42,6 +42,10 @@ pub struct Args {
     #[arg(short, long)]
     pub quiet: bool,
 }
+
+/// Largest colour difference between methods, over the reference's RMS, that is
+/// still rounding (f32 sums in different orders).
+const METHOD_TOLERANCE: f64 = 1e-4;
 
 /// Runs `viscut bench`.
 pub fn run(a: Args) -> Result<()> {
@@ -92,5 +96,17 @@ pub fn run(a: Args) -> Result<()> {
         println!("plot: {}", p.display());
     }
     println!("report: {}", json.display());
+    // The methods compute the same sums in different orders: anything beyond rounding
+    // is a bug in one of them, and the bench says so with a failing exit.
+    for sc in &report.scenes {
+        if sc.max_method_difference > METHOD_TOLERANCE || sc.max_image_difference > 1 {
+            bail!(
+                "{}: the methods disagree (colours {:.2e} × reference RMS, images {} levels)",
+                sc.scene.name(),
+                sc.max_method_difference,
+                sc.max_image_difference
+            );
+        }
+    }
     Ok(())
 }
