@@ -34,6 +34,7 @@ use viscut_render::RenderError;
 use viscut_render::build::{BuildOptions, build_engine, scene_camera};
 use viscut_render::camera::Camera;
 use viscut_render::compare::{ErrorStats, error_stats};
+use viscut_render::contact::{ContactError, contact_errors};
 use viscut_render::engine::{Engine, MergeMethod, Object, ObjectKind};
 use viscut_render::image_io::to_srgb8;
 use viscut_render::reference::reference_colors;
@@ -258,6 +259,9 @@ pub struct SceneResult {
     /// Largest difference between any two methods' final images, in 8-bit sRGB levels
     /// (0 or 1 is rounding).
     pub max_image_difference: u8,
+    /// Error of ours near contact (2%, 5%, 10% of the smallest object's extent) against
+    /// the mean error, at the starting state.
+    pub contact: Vec<ContactError>,
     /// The paper's figures for this scene.
     pub paper: PaperRow,
 }
@@ -507,6 +511,29 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         opts.progress,
     )?;
     let reference_seconds = t.elapsed().as_secs_f64();
+    // Error near contact (ours; the methods agree), at δ = 2%, 5% and 10% of the
+    // smallest mesh object's extent.
+    let contact = {
+        let e = &cs[2].engine;
+        let extent = e
+            .objects()
+            .iter()
+            .filter(|o| matches!(o.kind, ObjectKind::Mesh { .. }))
+            .map(|o| {
+                let (lo, hi) = o.mesh.bounds();
+                (hi - lo).max_element()
+            })
+            .fold(f32::INFINITY, f32::min);
+        let per_object: Vec<Vec<Vec3>> = (0..e.objects().len())
+            .map(|i| e.colors(i).to_vec())
+            .collect();
+        contact_errors(
+            e.objects(),
+            &per_object,
+            &refc,
+            &[0.02 * extent, 0.05 * extent, 0.1 * extent],
+        )
+    };
     let refc: Vec<Vec3> = refc.into_iter().flatten().collect();
     let errors: Vec<ErrorStats> = cs
         .iter()
@@ -642,6 +669,7 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         methods,
         max_method_difference: max_diff,
         max_image_difference,
+        contact,
         paper: which.paper(),
     })
 }
@@ -788,8 +816,8 @@ pub fn markdown(r: &BenchReport) -> String {
             o.object_move
         );
     }
-    s += "\nTime = BRDF edit / object move, as in the paper. \"Paper's method\" here is height-coded data and the counter merge as METHOD.md writes it; \"ours\" the same data with our counter merge (runs).\n\n";
-    s += "| scene | method | encoding | SVC MB | VCF MB | BRDF edit s | view s | lighting s | move s | merge s | traversal s | vertices merged / move | full merge s | mean cut | rel. RMS error | max error |\n";
+    s += "\nTime = BRDF edit / object move, as in the paper. \"Paper's method\" here is height-coded data and the counter merge as METHOD.md writes it; \"ours\" the same data with our counter merge (runs). *Merge proper* is the merge traversal alone (the three algorithms); the *merge stage* adds what every method does alike before it: the field lookups and the ground's exact cuts (see docs/DESIGN.md, \"The ground\").\n\n";
+    s += "| scene | method | encoding | SVC MB | VCF MB | BRDF edit s | view s | lighting s | move s | merge stage s | merge proper s | vertices merged / move | full merge s | mean cut | rel. RMS error | max error |\n";
     s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for sc in &r.scenes {
         for m in &sc.methods {
@@ -814,7 +842,7 @@ pub fn markdown(r: &BenchReport) -> String {
             );
         }
     }
-    s += "\n| scene | data ours / [2]+[6] (paper: teapot 0.36, bunny 0.47; target ≤ 0.30) | move ours / [2]+[6] (paper: 0.88, 0.99) | merge ours / [2]+[6] (target ≤ 0.67) | traversal ours / [2]+[6] | traversal paper's / [2]+[6] | largest colour difference between methods | largest image difference (8-bit levels) |\n";
+    s += "\n| scene | data ours / [2]+[6] (paper: teapot 0.36, bunny 0.47; target ≤ 0.30) | move ours / [2]+[6] (paper: 0.88, 0.99) | merge proper ours / [2]+[6] (target ≤ 0.67) | merge proper paper's / [2]+[6] | merge stage ours / [2]+[6] | largest colour difference between methods | largest image difference (8-bit levels) |\n";
     s += "|---|---|---|---|---|---|---|---|\n";
     for sc in &r.scenes {
         let (d, mv, mg, tr) = sc.ratios();
@@ -824,12 +852,27 @@ pub fn markdown(r: &BenchReport) -> String {
             sc.scene.name(),
             d,
             mv,
-            mg,
             tr,
             pt,
+            mg,
             sc.max_method_difference,
             sc.max_image_difference
         );
+    }
+    s += "\nError near contact (ours, starting state): vertices closer than δ to another object's surface, their mean absolute error over all vertices' (the claim: ≤ 2).\n\n| scene | δ | vertices | mean abs. error near contact | mean abs. error, all | ratio | rel. RMS near contact |\n|---|---|---|---|---|---|---|\n";
+    for sc in &r.scenes {
+        for c in &sc.contact {
+            s += &format!(
+                "| {} | {:.3} | {} | {:.4} | {:.4} | {:.2} | {:.3}% |\n",
+                sc.scene.name(),
+                c.delta,
+                c.vertices,
+                c.mean_abs,
+                c.mean_abs_all,
+                c.ratio,
+                100.0 * c.rel_rms
+            );
+        }
     }
     if !r.sweep.is_empty() {
         s += "\n| SVC | error threshold | solid-angle threshold (sr) | data (height-coded) MB | data [2]+[6] MB | rel. RMS error |\n|---|---|---|---|---|---|\n";

@@ -848,6 +848,13 @@ pub struct SectionStats {
     /// Histogram over power-of-two buckets: `histogram[b]` counts cuts of 2^b ..
     /// 2^(b+1) − 1 nodes.
     pub histogram: Vec<usize>,
+    /// Histogram over 10 equal buckets from `min` to `max`: bucket b counts cuts of
+    /// `linear_start + b·linear_width` .. `linear_start + (b+1)·linear_width − 1` nodes.
+    pub linear_histogram: Vec<usize>,
+    /// First size of the linear histogram's buckets.
+    pub linear_start: u32,
+    /// Width of the linear histogram's buckets (nodes).
+    pub linear_width: u32,
     /// Bytes height-coded with the stored value coding.
     pub height_bytes: usize,
     /// Bytes index-coded with the stored value coding.
@@ -877,7 +884,19 @@ impl SectionStats {
         while histogram.len() > 1 && *histogram.last().unwrap() == 0 {
             histogram.pop();
         }
+        let (lo, hi) = (
+            sorted.first().copied().unwrap_or(0),
+            sorted.last().copied().unwrap_or(0),
+        );
+        let linear_width = (hi - lo) / 10 + 1;
+        let mut linear_histogram = vec![0usize; 10];
+        for &s in sorted {
+            linear_histogram[((s - lo) / linear_width) as usize] += 1;
+        }
         Self {
+            linear_histogram,
+            linear_start: lo,
+            linear_width,
             cuts,
             nodes,
             min: sorted.first().copied().unwrap_or(0),

@@ -11,6 +11,7 @@
 pub mod build;
 pub mod camera;
 pub mod compare;
+pub mod contact;
 pub mod engine;
 pub mod envmap;
 pub mod image_io;

@@ -84,6 +84,16 @@ pub fn run(a: Args) -> Result<()> {
             .map(|(b, c)| format!("{}–{}: {c}", 1u64 << b, (2u64 << b) - 1))
             .collect();
         println!("    histogram: {}", hist.join(", "));
+        let lin: Vec<String> = s
+            .linear_histogram
+            .iter()
+            .enumerate()
+            .map(|(b, c)| {
+                let a = s.linear_start + b as u32 * s.linear_width;
+                format!("{}–{}: {c}", a, a + s.linear_width - 1)
+            })
+            .collect();
+        println!("    in 10 equal buckets: {}", lin.join(", "));
         println!(
             "    bytes: height-coded {} ({:.2} MB), index-coded {} ({:.2} MB), baseline index + f32 {} ({:.2} MB)",
             s.height_bytes,

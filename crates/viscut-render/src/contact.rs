@@ -1,0 +1,226 @@
+//! Error near contact: how the vertices where two objects touch fare against the rest.
+//!
+//! Contact is where fields are weakest (METHOD.md, "Rendering"; the ground issue): a
+//! vertex of object i is *near contact* when its distance to the surface of some other
+//! object j is below δ. The distance is the exact point–triangle distance (closest point
+//! on a triangle, Ericson, *Real-Time Collision Detection* §5.1.5) to j's triangles at
+//! j's current position. For each δ the report gives the mean absolute error of those
+//! vertices over the mean absolute error of all vertices: the claim to check is that it
+//! stays below 2.
+//!
+//! Written by hand rather than through a geometry crate: it is one closest-point routine
+//! and a box prefilter, run once per report.
+
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::engine::Object;
+
+/// Error of the vertices near contact against the error of all vertices.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ContactError {
+    /// The distance δ below which a vertex is near contact (scene units).
+    pub delta: f32,
+    /// Vertices near contact.
+    pub vertices: usize,
+    /// Their mean absolute error ‖a − b‖.
+    pub mean_abs: f64,
+    /// The mean absolute error of all vertices.
+    pub mean_abs_all: f64,
+    /// `mean_abs / mean_abs_all` (the claim: ≤ 2).
+    pub ratio: f64,
+    /// Relative RMS error of the vertices near contact.
+    pub rel_rms: f64,
+}
+
+/// Closest point to `p` on the triangle (a, b, c).
+fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// Distance from `p` to the triangle (a, b, c).
+pub fn point_triangle_distance(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f32 {
+    (p - closest_on_triangle(p, a, b, c)).length()
+}
+
+/// For every object and vertex, the distance to the nearest other object's surface,
+/// when it is below `max_distance` (`f32::INFINITY` otherwise).
+pub fn contact_distances(objects: &[Object], max_distance: f32) -> Vec<Vec<f32>> {
+    let world: Vec<Vec<Vec3>> = objects.iter().map(Object::world_positions).collect();
+    let boxes: Vec<(Vec3, Vec3)> = world
+        .iter()
+        .map(|w| {
+            w.iter().fold(
+                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            )
+        })
+        .collect();
+    let d = Vec3::splat(max_distance);
+    let mut out: Vec<Vec<f32>> = world.iter().map(|w| vec![f32::INFINITY; w.len()]).collect();
+    for (i, wi) in world.iter().enumerate() {
+        for (j, wj) in world.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            let (lo, hi) = (boxes[j].0 - d, boxes[j].1 + d);
+            let candidates: Vec<usize> = (0..wi.len())
+                .filter(|&v| wi[v].cmpge(lo).all() && wi[v].cmple(hi).all())
+                .collect();
+            if candidates.is_empty() {
+                continue;
+            }
+            let (clo, chi) = candidates.iter().fold(
+                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                |(a, b), &v| (a.min(wi[v]), b.max(wi[v])),
+            );
+            let (clo, chi) = (clo - d, chi + d);
+            let tris: Vec<[Vec3; 3]> = objects[j]
+                .mesh
+                .triangles
+                .iter()
+                .map(|t| t.map(|k| wj[k as usize]))
+                .filter(|t| {
+                    let tlo = t[0].min(t[1]).min(t[2]);
+                    let thi = t[0].max(t[1]).max(t[2]);
+                    tlo.cmple(chi).all() && thi.cmpge(clo).all()
+                })
+                .collect();
+            let dist: Vec<f32> = candidates
+                .par_iter()
+                .map(|&v| {
+                    let p = wi[v];
+                    tris.iter()
+                        .map(|t| point_triangle_distance(p, t[0], t[1], t[2]))
+                        .fold(f32::INFINITY, f32::min)
+                })
+                .collect();
+            for (&v, x) in candidates.iter().zip(dist) {
+                if x < max_distance {
+                    out[i][v] = out[i][v].min(x);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Error near contact for each δ in `deltas`, from per-object colours `a` against the
+/// reference `b`.
+pub fn contact_errors(
+    objects: &[Object],
+    a: &[Vec<Vec3>],
+    b: &[Vec<Vec3>],
+    deltas: &[f32],
+) -> Vec<ContactError> {
+    let dmax = deltas.iter().copied().fold(0.0f32, f32::max);
+    let dist = contact_distances(objects, dmax);
+    let all: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (*p - *q).as_dvec3().length()))
+        .collect();
+    let mean_all = all.iter().sum::<f64>() / all.len().max(1) as f64;
+    deltas
+        .iter()
+        .map(|&delta| {
+            let (mut n, mut eabs, mut e2, mut r2) = (0usize, 0.0f64, 0.0f64, 0.0f64);
+            for ((ds, x), y) in dist.iter().zip(a).zip(b) {
+                for ((d, p), q) in ds.iter().zip(x).zip(y) {
+                    if *d < delta {
+                        let e = (*p - *q).as_dvec3().length();
+                        n += 1;
+                        eabs += e;
+                        e2 += e * e;
+                        r2 += q.as_dvec3().length_squared();
+                    }
+                }
+            }
+            let mean_abs = eabs / n.max(1) as f64;
+            ContactError {
+                delta,
+                vertices: n,
+                mean_abs,
+                mean_abs_all: mean_all,
+                ratio: if mean_all > 0.0 {
+                    mean_abs / mean_all
+                } else {
+                    0.0
+                },
+                rel_rms: if r2 > 0.0 { (e2 / r2).sqrt() } else { 0.0 },
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brute force: the minimum over a fine barycentric grid.
+    fn sampled(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f32 {
+        let n = 200;
+        let mut best = f32::INFINITY;
+        for i in 0..=n {
+            for j in 0..=n - i {
+                let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+                let q = a + (b - a) * u + (c - a) * v;
+                best = best.min((p - q).length());
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn closest_point_matches_a_dense_search() {
+        let (a, b, c) = (
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.2, 0.0),
+            Vec3::new(0.3, 1.0, 0.4),
+        );
+        // Points in every Voronoi region of the triangle, and above its face.
+        for p in [
+            Vec3::new(-1.0, -1.0, 0.3),
+            Vec3::new(2.0, 0.0, -0.5),
+            Vec3::new(0.2, 2.0, 1.0),
+            Vec3::new(0.5, -0.5, 0.1),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-0.5, 0.5, 0.2),
+            Vec3::new(0.4, 0.4, 0.9),
+        ] {
+            let exact = point_triangle_distance(p, a, b, c);
+            let dense = sampled(p, a, b, c);
+            assert!(exact <= dense + 1e-5, "{p}: {exact} > {dense}");
+            assert!(dense - exact < 0.01, "{p}: {exact} vs {dense}");
+        }
+    }
+}
