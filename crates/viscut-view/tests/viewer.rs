@@ -119,7 +119,11 @@ fn slider_drag_and_rotation_update_the_view() {
         .wgpu()
         .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
     wait_for(&mut h, "the first result", |a| a.ready());
-    let snap = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    // Stored beside this file, whatever the working directory of the run.
+    let snap = SnapshotOptions::new()
+        .threshold(2.0)
+        .max_failed_pixels(400)
+        .output_path(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots"));
     // The status line carries timings, which differ from run to run.
     h.mask(egui::Rect::from_min_max(
         egui::pos2(0.0, 530.0),
