@@ -17,7 +17,7 @@ use viscut_render::image_io::write_image;
 use viscut_render::reference::reference_colors;
 use viscut_render::scene::Scene;
 
-use crate::{BenchError, BenchOptions, BenchScene, load_scene};
+use crate::{BenchError, BenchOptions, BenchScene, colors, load_scene};
 
 /// One image of a figure.
 #[derive(Clone, Debug, Serialize)]
@@ -66,9 +66,7 @@ fn shoot(
         im.tonemap,
     )
     .map_err(RenderError::from)?;
-    let mine: Vec<Vec3> = (0..e.objects().len())
-        .flat_map(|i| e.colors(i).to_vec())
-        .collect();
+    let mine = colors(e);
     let theirs: Vec<Vec3> = r.into_iter().flatten().collect();
     Ok(FigureImage {
         ours,

@@ -436,7 +436,8 @@ fn data_bytes(e: &Engine) -> (u64, u64) {
     (s, v)
 }
 
-fn colors(e: &Engine) -> Vec<Vec3> {
+/// Every vertex colour of the scene, object after object.
+pub(crate) fn colors(e: &Engine) -> Vec<Vec3> {
     (0..e.objects().len())
         .flat_map(|i| e.colors(i).to_vec())
         .collect()
@@ -535,16 +536,13 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         )
     };
     let refc: Vec<Vec3> = refc.into_iter().flatten().collect();
-    let errors: Vec<ErrorStats> = cs
-        .iter()
-        .map(|c| error_stats(&colors(&c.engine), &refc))
-        .collect();
+    let starts: Vec<Vec<Vec3>> = cs.iter().map(|c| colors(&c.engine)).collect();
+    let errors: Vec<ErrorStats> = starts.iter().map(|c| error_stats(c, &refc)).collect();
     let ref_rms = errors[2].reference_rms.max(1e-30);
     let mut max_diff = 0.0f64;
-    for a in 0..cs.len() {
-        for b in a + 1..cs.len() {
-            let (ca, cb) = (colors(&cs[a].engine), colors(&cs[b].engine));
-            for (x, y) in ca.iter().zip(&cb) {
+    for (a, ca) in starts.iter().enumerate() {
+        for cb in &starts[a + 1..] {
+            for (x, y) in ca.iter().zip(cb) {
                 max_diff = max_diff.max((*x - *y).length() as f64 / ref_rms);
             }
         }
@@ -894,10 +892,8 @@ pub fn markdown(r: &BenchReport) -> String {
 /// Writes the JSON report atomically.
 pub fn write_json(path: &Path, r: &BenchReport) -> Result<(), BenchError> {
     let text = serde_json::to_string_pretty(r).expect("reports serialise");
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, text).map_err(|e| BenchError::Io(tmp.clone(), e))?;
-    std::fs::rename(&tmp, path).map_err(|e| BenchError::Io(path.to_path_buf(), e))?;
-    Ok(())
+    viscut_core::format::write_atomic(path, text.as_bytes())
+        .map_err(|e| BenchError::Io(path.to_path_buf(), e))
 }
 
 /// The camera of a bench scene's engine.

@@ -24,12 +24,28 @@ fn the_small_bench_runs_and_the_methods_agree() {
     }
     let d = tempfile::tempdir().unwrap();
     let json = d.path().join("report.json");
-    let scenes = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes");
+    // The repository's scenes read ../../shared/data; point them at the data found
+    // (VISCUT_DATA may put it elsewhere).
+    let scenes = d.path().join("scenes");
+    std::fs::create_dir(&scenes).unwrap();
+    for name in ["teapot.toml", "bunny.toml"] {
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../scenes")
+                .join(name),
+        )
+        .unwrap();
+        let data = std::path::absolute(&data).unwrap();
+        let text = text.replace("../../shared/data", &data.display().to_string());
+        std::fs::write(scenes.join(name), text).unwrap();
+    }
     let out = Command::new(env!("CARGO_BIN_EXE_viscut"))
         .args([
             "bench", "--small", "--runs", "1", "--scene", "all", "--quiet",
         ])
-        .args(["--backend", "bvh", "--scenes-dir", scenes, "--out"])
+        .args(["--backend", "bvh", "--scenes-dir"])
+        .arg(&scenes)
+        .arg("--out")
         .arg(d.path())
         .arg("--json")
         .arg(&json)

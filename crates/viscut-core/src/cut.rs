@@ -864,36 +864,28 @@ impl<'a> CutStreamsRef<'a> {
         }
     }
 
+    /// First node and node count of cut i.
+    fn span(&self, i: usize) -> (usize, usize) {
+        let a = self.offsets.get(i) as usize;
+        (a, self.offsets.get(i + 1) as usize - a)
+    }
+
+    fn values_ref(&self) -> ValuesRef<'a> {
+        ValuesRef::new(self.value_coding, self.values)
+    }
+
     /// Cut i, height-coded (panics if the streams are index-coded).
     pub fn height_cut(&self, i: usize) -> HeightCutRef<'a> {
         assert_eq!(self.coding, CutCoding::Height, "streams are index-coded");
-        let (a, b) = (
-            self.offsets.get(i) as usize,
-            self.offsets.get(i + 1) as usize,
-        );
-        HeightCutRef::new(
-            self.big_h,
-            self.positions,
-            ValuesRef::new(self.value_coding, self.values),
-            a,
-            b - a,
-        )
+        let (a, n) = self.span(i);
+        HeightCutRef::new(self.big_h, self.positions, self.values_ref(), a, n)
     }
 
     /// Cut i, index-coded (panics if the streams are height-coded).
     pub fn index_cut(&self, i: usize) -> IndexCutRef<'a> {
         assert_eq!(self.coding, CutCoding::Index, "streams are height-coded");
-        let (a, b) = (
-            self.offsets.get(i) as usize,
-            self.offsets.get(i + 1) as usize,
-        );
-        IndexCutRef::new(
-            self.big_h,
-            self.positions,
-            ValuesRef::new(self.value_coding, self.values),
-            a,
-            b - a,
-        )
+        let (a, n) = self.span(i);
+        IndexCutRef::new(self.big_h, self.positions, self.values_ref(), a, n)
     }
 
     /// Re-encodes every cut (lossless when the value coding does not narrow).

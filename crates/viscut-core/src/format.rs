@@ -454,11 +454,7 @@ pub fn write_data_file(
     let crc = crc32fast::hash(&head.0);
     head.u32(crc);
 
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    let mut tmp = temp_beside(path).map_err(io)?;
     {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
         w.write_all(&head.0).map_err(io)?;
@@ -475,6 +471,32 @@ pub fn write_data_file(
     tmp.persist(path).map_err(|e| io(e.error))?;
     make_readable(path).map_err(io)?;
     Ok(())
+}
+
+/// A temporary file in `path`'s folder, named with `path`'s extension, to be persisted
+/// over `path` once complete: the one mechanism behind every atomic write of viscut
+/// (a reader never sees a half-written output, and a failed write leaves none).
+pub fn temp_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    tempfile::Builder::new()
+        .suffix(&format!(
+            ".{}",
+            path.extension().and_then(|e| e.to_str()).unwrap_or("tmp")
+        ))
+        .tempfile_in(dir)
+}
+
+/// Writes `bytes` to `path` atomically (through [`temp_beside`], synced, then renamed),
+/// with the usual permissions.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut tmp = temp_beside(path)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_data()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    make_readable(path)
 }
 
 /// Gives a file written through a temporary file the usual permissions (rw-r--r--):
@@ -849,12 +871,8 @@ pub struct SectionStats {
     /// 2^(b+1) − 1 nodes.
     pub histogram: Vec<usize>,
     /// Histogram over 10 equal buckets from `min` to `max`: bucket b counts cuts of
-    /// `linear_start + b·linear_width` .. `linear_start + (b+1)·linear_width − 1` nodes.
+    /// `min + b·w` .. `min + (b+1)·w − 1` nodes, w = [`SectionStats::linear_width`].
     pub linear_histogram: Vec<usize>,
-    /// First size of the linear histogram's buckets.
-    pub linear_start: u32,
-    /// Width of the linear histogram's buckets (nodes).
-    pub linear_width: u32,
     /// Bytes height-coded with the stored value coding.
     pub height_bytes: usize,
     /// Bytes index-coded with the stored value coding.
@@ -864,6 +882,15 @@ pub struct SectionStats {
 }
 
 impl SectionStats {
+    fn bucket_width(min: u32, max: u32) -> u32 {
+        (max - min) / 10 + 1
+    }
+
+    /// Width in nodes of the buckets of [`SectionStats::linear_histogram`].
+    pub fn linear_width(&self) -> u32 {
+        Self::bucket_width(self.min, self.max)
+    }
+
     fn new(
         sorted: &[u32],
         bytes: impl Fn(CutCoding, ValueCoding) -> usize,
@@ -888,18 +915,16 @@ impl SectionStats {
             sorted.first().copied().unwrap_or(0),
             sorted.last().copied().unwrap_or(0),
         );
-        let linear_width = (hi - lo) / 10 + 1;
+        let width = Self::bucket_width(lo, hi);
         let mut linear_histogram = vec![0usize; 10];
         for &s in sorted {
-            linear_histogram[((s - lo) / linear_width) as usize] += 1;
+            linear_histogram[((s - lo) / width) as usize] += 1;
         }
         Self {
             linear_histogram,
-            linear_start: lo,
-            linear_width,
             cuts,
             nodes,
-            min: sorted.first().copied().unwrap_or(0),
+            min: lo,
             median: pick(0.5),
             mean: if cuts > 0 {
                 nodes as f64 / cuts as f64
@@ -907,7 +932,7 @@ impl SectionStats {
                 0.0
             },
             p95: pick(0.95),
-            max: sorted.last().copied().unwrap_or(0),
+            max: hi,
             histogram,
             height_bytes: bytes(CutCoding::Height, values),
             index_bytes: bytes(CutCoding::Index, values),

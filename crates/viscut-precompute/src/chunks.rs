@@ -12,7 +12,6 @@
 //! A chunk that does not read back exactly (wrong hash, size or checksum) is computed
 //! again.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use viscut_core::cut::{CutCoding, CutStreams, ValueCoding};
@@ -81,12 +80,7 @@ pub fn write_chunk(
     }
     let crc = crc32fast::hash(&b);
     b.extend_from_slice(&crc.to_le_bytes());
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io(path))?;
-    tmp.write_all(&b).map_err(io(path))?;
-    tmp.as_file().sync_data().map_err(io(path))?;
-    tmp.persist(path).map_err(|e| io(path)(e.error))?;
-    Ok(())
+    viscut_core::format::write_atomic(path, &b).map_err(io(path))
 }
 
 /// How the cuts of a chunk are coded.

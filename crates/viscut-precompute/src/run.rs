@@ -451,7 +451,7 @@ fn prepare_partial(dir: &Path, hash: &[u8; 32], layout: &str) -> Result<(), Prec
         Err(_) => {}
     }
     std::fs::create_dir_all(dir).map_err(io)?;
-    std::fs::write(&manifest, want).map_err(io)?;
+    viscut_core::format::write_atomic(&manifest, want.as_bytes()).map_err(io)?;
     Ok(())
 }
 

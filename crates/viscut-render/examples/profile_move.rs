@@ -4,7 +4,6 @@
 //! `cargo run --release -p viscut-render --example profile_move -- scenes/bunny.toml`
 use std::time::Instant;
 
-use glam::Vec3;
 use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
 use viscut_render::build::{BuildOptions, build_engine};
 use viscut_render::engine::ObjectKind;
@@ -27,29 +26,21 @@ fn main() {
         let n = o.mesh.positions.len();
         if let Some(g) = &ground {
             let mut c = Cut::default();
-            let t = Instant::now();
-            let mut nodes = 0usize;
+            let (mut nodes, mut gc, mut pk) = (0usize, 0.0f64, 0.0f64);
             for v in 0..n {
+                let t = Instant::now();
                 g.cut_above(
                     &tree,
                     o.mesh.positions[v] + o.translation,
                     Some(o.mesh.normals[v]),
                     &mut c,
                 );
+                let t1 = Instant::now();
+                let _ = CutStreams::pack(tree.height(), CutCoding::Height, ValueCoding::F32, [&c]);
+                pk += t1.elapsed().as_secs_f64();
+                gc += (t1 - t).as_secs_f64();
                 nodes += c.len();
             }
-            let gc = t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            for v in 0..n {
-                g.cut_above(
-                    &tree,
-                    o.mesh.positions[v] + o.translation,
-                    Some(o.mesh.normals[v]),
-                    &mut c,
-                );
-                let _ = CutStreams::pack(tree.height(), CutCoding::Height, ValueCoding::F32, [&c]);
-            }
-            let pk = t.elapsed().as_secs_f64() - gc;
             println!(
                 "object {i} ({}): {n} vertices; ground cuts {:.3} s on one thread (mean {:.0} nodes), packing them {:.3} s",
                 o.name,
@@ -81,5 +72,4 @@ fn main() {
             t.elapsed().as_secs_f64()
         );
     }
-    let _ = Vec3::ZERO;
 }

@@ -12,7 +12,6 @@
 //! object its name (u32 length, UTF-8), its vertex count (u64) and f32 RGB triples, all
 //! little-endian.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -137,15 +136,7 @@ impl VertexColors {
                 }
             }
         }
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| err(e.to_string()))?;
-        tmp.write_all(&b).map_err(|e| err(e.to_string()))?;
-        tmp.persist(path).map_err(|e| err(e.error.to_string()))?;
-        viscut_core::format::make_readable(path).map_err(|e| err(e.to_string()))?;
-        Ok(())
+        viscut_core::format::write_atomic(path, &b).map_err(|e| err(e.to_string()))
     }
 
     /// Reads a `.vcol` file.

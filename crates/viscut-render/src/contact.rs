@@ -76,13 +76,11 @@ pub fn point_triangle_distance(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f32 {
 /// when it is below `max_distance` (`f32::INFINITY` otherwise).
 pub fn contact_distances(objects: &[Object], max_distance: f32) -> Vec<Vec<f32>> {
     let world: Vec<Vec<Vec3>> = objects.iter().map(Object::world_positions).collect();
-    let boxes: Vec<(Vec3, Vec3)> = world
+    let boxes: Vec<(Vec3, Vec3)> = objects
         .iter()
-        .map(|w| {
-            w.iter().fold(
-                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-            )
+        .map(|o| {
+            let (lo, hi) = o.mesh.bounds();
+            (lo + o.translation, hi + o.translation)
         })
         .collect();
     let d = Vec3::splat(max_distance);

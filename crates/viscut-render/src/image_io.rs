@@ -53,17 +53,7 @@ pub fn to_srgb8(img: &HdrImage, exposure: f32, op: Tonemap) -> Vec<u8> {
 }
 
 fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    tempfile::Builder::new()
-        .suffix(&format!(
-            ".{}",
-            path.extension().and_then(|e| e.to_str()).unwrap_or("tmp")
-        ))
-        .tempfile_in(dir)
-        .map_err(|e| err(path, e))
+    viscut_core::format::temp_beside(path).map_err(|e| err(path, e))
 }
 
 /// Writes 8-bit RGB pixels as PNG, atomically.

@@ -508,9 +508,8 @@ impl ViewerApp {
                 Some(std::path::absolute(s.cache_dir()).map_err(|e| e.to_string())?);
         }
         let text = s.to_toml();
-        let tmp = path.with_extension("toml.tmp");
-        std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+        viscut_core::format::write_atomic(path, text.as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))
     }
 
     fn status(&self, ui: &mut egui::Ui) {
@@ -785,7 +784,7 @@ impl ViewerApp {
                     r.sort_by(f64::total_cmp);
                     ms.m.release_to_shadows_median = r[r.len() / 2];
                     let json = serde_json::to_string_pretty(&ms.m).expect("serialises");
-                    let r = std::fs::write(&*path, json)
+                    let r = viscut_core::format::write_atomic(path, json.as_bytes())
                         .map_err(|e| format!("{}: {e}", path.display()));
                     *self.outcome.lock().expect("not poisoned") = Some(r.map(|_| path.clone()));
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);

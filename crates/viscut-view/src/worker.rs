@@ -259,9 +259,7 @@ impl Worker {
     pub fn poll(&self) -> Vec<Event> {
         self.rx.try_iter().collect()
     }
-}
 
-impl Worker {
     /// Whether the worker thread has stopped (after a build error).
     pub fn stopped(&self) -> bool {
         self.handle.as_ref().is_none_or(|h| h.is_finished())

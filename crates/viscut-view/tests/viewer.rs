@@ -89,21 +89,11 @@ fn wait_for(h: &mut Harness<'_, ViewerApp>, what: &str, mut done: impl FnMut(&Vi
     h.run_steps(3);
 }
 
-fn exponent(b: &Brdf) -> f32 {
-    match b {
-        Brdf::BlinnPhong(m) => m.exponent,
-        _ => panic!("the ball is Blinn-Phong"),
-    }
-}
-
-#[test]
-fn slider_drag_and_rotation_update_the_view() {
-    if !have_adapter() {
-        return;
-    }
-    let d = tempfile::tempdir().unwrap();
+/// The viewer on the test scene (data cached in `cache`), 900 × 560, after its first
+/// result.
+fn start_viewer(cache: &Path) -> Harness<'static, ViewerApp> {
     let opts = ViewOptions {
-        scene: scene(d.path()),
+        scene: scene(cache),
         scene_path: None,
         build: BuildOptions {
             backend: Backend::Bvh,
@@ -119,6 +109,23 @@ fn slider_drag_and_rotation_update_the_view() {
         .wgpu()
         .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
     wait_for(&mut h, "the first result", |a| a.ready());
+    h
+}
+
+fn exponent(b: &Brdf) -> f32 {
+    match b {
+        Brdf::BlinnPhong(m) => m.exponent,
+        _ => panic!("the ball is Blinn-Phong"),
+    }
+}
+
+#[test]
+fn slider_drag_and_rotation_update_the_view() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let mut h = start_viewer(d.path());
     // Stored beside this file, whatever the working directory of the run.
     let snap = SnapshotOptions::new()
         .threshold(2.0)
@@ -212,24 +219,7 @@ fn a_bad_map_is_a_message_not_a_crash() {
     let d = tempfile::tempdir().unwrap();
     let bad = d.path().join("broken.hdr");
     std::fs::write(&bad, b"not a map").unwrap();
-    let s = scene(d.path());
-    let opts = ViewOptions {
-        scene: s,
-        scene_path: None,
-        build: BuildOptions {
-            backend: Backend::Bvh,
-            ..Default::default()
-        },
-        screenshot: None,
-        size: [900.0, 560.0],
-        measure: None,
-    };
-    let outcome = Arc::new(Mutex::new(None));
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(900.0, 560.0))
-        .wgpu()
-        .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
-    wait_for(&mut h, "the first result", |a| a.ready());
+    let mut h = start_viewer(d.path());
     // Put the broken path in the map field and press Load.
     h.state_mut().set_map_path(&bad.display().to_string());
     h.get_by_label("Load").click();

@@ -2,10 +2,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use viscut_bench::{
     BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots,
 };
+use viscut_core::format::write_atomic;
 use viscut_trace::Backend;
 
 /// Arguments of `viscut bench`.
@@ -80,7 +81,9 @@ pub fn run(a: Args) -> Result<()> {
     write_json(&json, &report)?;
     let plots = write_plots(&report, &a.out.join("plots"))?;
     let md = markdown(&report);
-    std::fs::write(a.out.join("report.md"), &md)?;
+    let md_path = a.out.join("report.md");
+    write_atomic(&md_path, md.as_bytes())
+        .with_context(|| format!("writing {}", md_path.display()))?;
     println!("{md}");
     if a.figures {
         for f in write_figures(&opts)? {

@@ -94,7 +94,8 @@ pub fn run(a: Args) -> Result<()> {
     let scene = demo_scene(&a.out)?;
     if a.write_scene {
         let p = a.out.join("demo.toml");
-        std::fs::write(&p, scene.to_toml()).with_context(|| format!("writing {}", p.display()))?;
+        viscut_core::format::write_atomic(&p, scene.to_toml().as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     let args = SceneArgs {
         quiet: a.quiet,

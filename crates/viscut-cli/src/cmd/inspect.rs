@@ -89,8 +89,9 @@ pub fn run(a: Args) -> Result<()> {
             .iter()
             .enumerate()
             .map(|(b, c)| {
-                let a = s.linear_start + b as u32 * s.linear_width;
-                format!("{}–{}: {c}", a, a + s.linear_width - 1)
+                let w = s.linear_width();
+                let a = s.min + b as u32 * w;
+                format!("{}–{}: {c}", a, a + w - 1)
             })
             .collect();
         println!("    in 10 equal buckets: {}", lin.join(", "));
