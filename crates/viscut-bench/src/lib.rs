@@ -29,7 +29,7 @@ use glam::Vec3;
 use serde::Serialize;
 use viscut_core::brdf::{BlinnPhong, Brdf};
 use viscut_core::cut::{CutCoding, ValueCoding};
-use viscut_core::format::{DataFile, write_data_file};
+use viscut_core::format::DataFile;
 use viscut_render::RenderError;
 use viscut_render::build::{BuildOptions, build_engine, scene_camera};
 use viscut_render::camera::Camera;
@@ -165,7 +165,8 @@ pub struct BenchOptions {
     pub scenes: Vec<BenchScene>,
     /// Runs per method (at least 5 for the report).
     pub runs: usize,
-    /// Small version: N = 2^10, fields of 4 spheres × 6 × 4 × 4, small images.
+    /// Small version: N = 2^10, fields of 4 spheres × 6 × 4 × 4 and 24 rings × 32 sectors,
+    /// small images.
     pub quick: bool,
     /// Output folder (data cache, figures, plots, JSON).
     pub out: PathBuf,
@@ -374,6 +375,9 @@ pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, Bench
         p.log2_n = Some(10);
         p.spheres = Some(4);
         p.grid = Some(4);
+        p.ground_rings = Some(16);
+        p.ground_far_rings = Some(8);
+        p.ground_sectors = Some(32);
         s.file.image.width = 320;
         s.file.image.height = 180;
         s.file.image.samples = 1;
@@ -401,19 +405,12 @@ fn baseline_data(d: &DataFile) -> Result<Arc<DataFile>, BenchError> {
     {
         return Ok(Arc::new(f));
     }
-    let mut p = d.params().clone();
-    let svc = d
-        .svc_streams()
-        .reencode(CutCoding::Index, ValueCoding::F32)?;
-    let vcf = d
-        .vcf_streams()
-        .map(|v| v.reencode(CutCoding::Index, ValueCoding::F32))
-        .transpose()?;
-    p.coding = CutCoding::Index;
-    p.svc_values = ValueCoding::F32;
-    p.vcf_values = ValueCoding::F32;
-    write_data_file(&path, &p, &svc, vcf.as_ref())?;
-    Ok(Arc::new(DataFile::open(&path, Some(&p.source_hash))?))
+    let r = d.reencode(CutCoding::Index, ValueCoding::F32, ValueCoding::F32)?;
+    r.write(&path)?;
+    Ok(Arc::new(DataFile::open(
+        &path,
+        Some(&r.params.source_hash),
+    )?))
 }
 
 fn data_bytes(e: &Engine) -> (u64, u64) {
@@ -430,7 +427,8 @@ fn data_bytes(e: &Engine) -> (u64, u64) {
                 CutCoding::Index => x.index_bytes,
             } as u64;
             s += bytes(&st.svc);
-            v += st.vcf.as_ref().map_or(0, bytes);
+            // The fields: the spheres' VCF cuts and the ground field's.
+            v += st.vcf.as_ref().map_or(0, bytes) + st.ground.as_ref().map_or(0, bytes);
         }
     }
     (s, v)

@@ -34,6 +34,26 @@
 //! the point (±1, u_i, v_j) on the face's extended plane, which is mapped to the nearest
 //! cell centre of the face it projects onto. So the 8 points and trilinear weights are
 //! always defined and continuous across face edges, and the weights sum to 1.
+//!
+//! # Ground fields
+//!
+//! A receiver on the ground plane under an object sits where the spheres are coarsest
+//! for what it needs: right beside the object's base, where its shadow changes fastest
+//! (METHOD.md, "Rendering": the ground is an object too). Since objects move along the
+//! ground, such receivers always lie on one plane y = h of the object's frame, so the
+//! object also keeps a 2-D field there: a [`GroundField`]. Its points lie on rings
+//! around the axis through the centre c: `near_rings` rings evenly spaced,
+//! ρ_k = (k + 1) Δ with Δ = ρ_near / `near_rings`, out to ρ_near = min(`near` · r,
+//! ρ_max / 2), then `far_rings` rings geometrically spaced out to ρ_max =
+//! sqrt(r_out² − (h − c_y)²), where the plane leaves the outermost sphere (so both fields
+//! end at the same place). Each ring holds `sectors` points at φ_m = 2π m / M. The
+//! index of point (ring k, sector m) is k · M + m.
+//!
+//! Lookup of a point x on the plane (|x_y − h| ≤ 10⁻³ r): ρ and φ of x about the axis;
+//! ρ > ρ_max: no occlusion; ρ < ρ_0: clamped to the first ring (choice: that disc is
+//! Δ wide and lies under the object); otherwise the two enclosing rings and the two
+//! enclosing sectors (wrapping at 2π) with bilinear weights, which sum to 1. Off the
+//! plane the spheres are used.
 
 use glam::Vec3;
 
@@ -273,6 +293,199 @@ impl FieldGeometry {
     }
 }
 
+/// Sampling parameters of a [`GroundField`].
+///
+/// | name | default | meaning |
+/// |---|---|---|
+/// | `enabled` | true | whether objects over a ground keep a ground field |
+/// | `near_rings` | 96 | rings evenly spaced out to ρ_near |
+/// | `far_rings` | 32 | rings geometrically spaced from ρ_near to the field's range |
+/// | `sectors` | 256 | points per ring |
+/// | `near` | 2 | ρ_near / r |
+///
+/// The defaults put rings 0.021 r apart and points 0.025 r apart along the ring at
+/// ρ = r, where an object's base meets the ground, against 0.32 r between the spheres
+/// (linear) there: 32,768 points, a sixth of the spheres' 196,608.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GroundFieldParams {
+    /// Whether objects over a ground keep a ground field.
+    pub enabled: bool,
+    /// Evenly spaced rings.
+    pub near_rings: u32,
+    /// Geometrically spaced rings beyond them.
+    pub far_rings: u32,
+    /// Points per ring.
+    pub sectors: u32,
+    /// Radius of the evenly spaced part over the bounding radius.
+    pub near: f32,
+}
+
+impl Default for GroundFieldParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            near_rings: 96,
+            far_rings: 32,
+            sectors: 256,
+            near: 2.0,
+        }
+    }
+}
+
+impl GroundFieldParams {
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if !(1..=4096).contains(&self.near_rings)
+            || !(1..=4096).contains(&self.far_rings)
+            || !(3..=4096).contains(&self.sectors)
+        {
+            return Err(CoreError::InvalidParameter(format!(
+                "a ground field needs 1..=4096 near and far rings and 3..=4096 sectors, got {}, {} and {}",
+                self.near_rings, self.far_rings, self.sectors
+            )));
+        }
+        if !(self.near > 0.0 && self.near.is_finite()) {
+            return Err(CoreError::InvalidParameter(format!(
+                "a ground field's near radius must be positive, got {}",
+                self.near
+            )));
+        }
+        Ok(())
+    }
+
+    /// Points in all.
+    pub fn point_count(&self) -> usize {
+        (self.near_rings + self.far_rings) as usize * self.sectors as usize
+    }
+}
+
+/// A ground field's geometry: points on the plane y = `height` of the object's frame
+/// (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundField {
+    params: GroundFieldParams,
+    centre: Vec3,
+    radius: f32,
+    radii: Vec<f32>,
+}
+
+/// The 4 ground-field points around a position and their bilinear weights.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroundLookup {
+    /// Point indices.
+    pub points: [u32; 4],
+    /// Weights, summing to 1.
+    pub weights: [f32; 4],
+}
+
+impl GroundField {
+    /// The ground field of `field`'s object on the plane y = `height` (object frame),
+    /// which must cut the field's outermost sphere.
+    pub fn new(
+        params: GroundFieldParams,
+        field: &FieldGeometry,
+        height: f32,
+    ) -> Result<Self, CoreError> {
+        params.validate()?;
+        let c = field.centre();
+        let dy = height - c.y;
+        let range2 = field.range().powi(2) - dy * dy;
+        if !(height.is_finite() && range2 > 0.0) {
+            return Err(CoreError::InvalidParameter(format!(
+                "the ground plane y = {height} does not cut the object's field (centre height {}, range {})",
+                c.y,
+                field.range()
+            )));
+        }
+        let range = range2.sqrt();
+        let near = (params.near * field.radius()).min(range * 0.5);
+        let (k, m) = (params.near_rings as usize, params.far_rings as usize);
+        let step = near / k as f32;
+        let mut radii: Vec<f32> = (1..=k).map(|i| i as f32 * step).collect();
+        radii.extend((1..=m).map(|i| near * (range / near).powf(i as f32 / m as f32)));
+        *radii.last_mut().unwrap() = range;
+        Ok(Self {
+            params,
+            centre: Vec3::new(c.x, height, c.z),
+            radius: field.radius(),
+            radii,
+        })
+    }
+
+    /// The sampling parameters.
+    pub fn params(&self) -> &GroundFieldParams {
+        &self.params
+    }
+
+    /// Height of the plane (object frame).
+    pub fn height(&self) -> f32 {
+        self.centre.y
+    }
+
+    /// Radii of the rings.
+    pub fn radii(&self) -> &[f32] {
+        &self.radii
+    }
+
+    /// Radius of the outermost ring: the field's range on the plane.
+    pub fn range(&self) -> f32 {
+        *self.radii.last().unwrap()
+    }
+
+    /// Number of sample points.
+    pub fn point_count(&self) -> usize {
+        self.params.point_count()
+    }
+
+    /// Whether a point at height `y` (object frame) lies on the field's plane.
+    pub fn covers_height(&self, y: f32) -> bool {
+        (y - self.centre.y).abs() <= 1e-3 * self.radius
+    }
+
+    /// Position (object frame) of sample point `index`.
+    pub fn point(&self, index: usize) -> Vec3 {
+        let m = self.params.sectors as usize;
+        let (k, s) = (index / m, index % m);
+        let phi = std::f32::consts::TAU * s as f32 / m as f32;
+        let r = self.radii[k];
+        self.centre + Vec3::new(r * phi.cos(), 0.0, r * phi.sin())
+    }
+
+    /// The 4 points around `x` (object frame, on the plane: see
+    /// [`GroundField::covers_height`]) with bilinear weights; `None` beyond the range.
+    pub fn lookup(&self, x: Vec3) -> Option<GroundLookup> {
+        let (dx, dz) = (x.x - self.centre.x, x.z - self.centre.z);
+        let rho = (dx * dx + dz * dz).sqrt();
+        if !(rho <= self.range()) {
+            return None;
+        }
+        let (k0, t) = if rho <= self.radii[0] {
+            (0, 0.0)
+        } else {
+            let k = self
+                .radii
+                .partition_point(|&r| r <= rho)
+                .clamp(1, self.radii.len() - 1)
+                - 1;
+            let (ra, rb) = (self.radii[k], self.radii[k + 1]);
+            (k, ((rho - ra) / (rb - ra)).clamp(0.0, 1.0))
+        };
+        let k1 = (k0 + 1).min(self.radii.len() - 1);
+        let m = self.params.sectors as usize;
+        let s = (dz.atan2(dx) / std::f32::consts::TAU).rem_euclid(1.0) * m as f32;
+        let s0f = s.floor();
+        let u = s - s0f;
+        let s0 = (s0f as usize) % m;
+        let s1 = (s0 + 1) % m;
+        let idx = |k: usize, s: usize| (k * m + s) as u32;
+        Some(GroundLookup {
+            points: [idx(k0, s0), idx(k0, s1), idx(k1, s0), idx(k1, s1)],
+            weights: [(1.0 - t) * (1.0 - u), (1.0 - t) * u, t * (1.0 - u), t * u],
+        })
+    }
+}
+
 /// Unnormalised point (±1, u_i, v_j) of face f's (possibly extended) grid.
 fn face_point_raw(f: usize, i: i64, j: i64, g: usize) -> Vec3 {
     let a = f / 2;
@@ -414,6 +627,83 @@ mod tests {
             .lookup(g.centre() + Vec3::new(0.999, 1.0, 0.3).normalize() * 2.0)
             .unwrap();
         assert!((f(&a) - f(&b)).abs() < 0.02, "{} vs {}", f(&a), f(&b));
+    }
+
+    fn ground() -> GroundField {
+        let f = FieldGeometry::new(FieldParams::default(), Vec3::new(1.0, 0.5, -2.0), 0.5).unwrap();
+        GroundField::new(
+            GroundFieldParams {
+                near_rings: 12,
+                far_rings: 6,
+                sectors: 16,
+                ..Default::default()
+            },
+            &f,
+            0.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn ground_field_rings_reach_the_spheres_range() {
+        let g = ground();
+        let r = g.radii();
+        assert_eq!(r.len(), 18);
+        assert!(r.windows(2).all(|w| w[1] > w[0]));
+        // Evenly spaced out to 2 r = 1, then geometric to where y = 0 leaves the
+        // outermost sphere (radius 5, centre 0.5 above the plane).
+        assert!((r[11] - 1.0).abs() < 1e-5 && (r[1] - r[0] - 1.0 / 12.0).abs() < 1e-5);
+        assert!((g.range() - (25.0f32 - 0.25).sqrt()).abs() < 1e-4);
+        assert_eq!(g.point_count(), 18 * 16);
+        assert!(g.covers_height(0.0) && !g.covers_height(0.01));
+        let f = FieldGeometry::new(FieldParams::default(), Vec3::ZERO, 0.5).unwrap();
+        assert!(GroundField::new(GroundFieldParams::default(), &f, 6.0).is_err());
+    }
+
+    #[test]
+    fn ground_lookup_returns_sample_points_and_interpolates() {
+        let g = ground();
+        for idx in [0usize, 5, 15, 16, 100, g.point_count() - 1] {
+            let l = g.lookup(g.point(idx)).unwrap();
+            let k = (0..4)
+                .max_by(|&a, &b| l.weights[a].total_cmp(&l.weights[b]))
+                .unwrap();
+            assert!(l.weights[k] > 0.999, "point {idx}: {l:?}");
+            assert_eq!(l.points[k] as usize, idx);
+        }
+        let mut rng = 99u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (rng >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let c = Vec3::new(1.0, 0.0, -2.0);
+        for _ in 0..5000 {
+            let phi = next() * std::f32::consts::TAU;
+            let rho = g.radii()[0] + next() * (g.range() - g.radii()[0]) * 0.999;
+            let x = c + Vec3::new(rho * phi.cos(), 0.0, rho * phi.sin());
+            let l = g.lookup(x).unwrap();
+            assert!((l.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+            // Interpolating the points' positions lands near x (exact in ρ, close in φ).
+            let p: Vec3 = (0..4)
+                .map(|k| g.point(l.points[k] as usize) * l.weights[k])
+                .sum();
+            let (rx, rp) = ((x - c).length(), (p - c).length());
+            assert!((rx - rp).abs() < 0.03 * rx + 1e-4, "{x} vs {p}");
+            assert!((x - c).normalize().dot((p - c).normalize()) > 0.99);
+        }
+        assert!(g.lookup(c + Vec3::X * (g.range() * 1.001)).is_none());
+        // Across φ = 0 (sector M − 1 to sector 0) the lookup is continuous.
+        let f = |x: Vec3| -> f32 {
+            let l = g.lookup(x).unwrap();
+            (0..4)
+                .map(|k| l.weights[k] * g.point(l.points[k] as usize).z)
+                .sum()
+        };
+        let a = f(c + Vec3::new(2.0, 0.0, 1e-4));
+        let b = f(c + Vec3::new(2.0, 0.0, -1e-4));
+        assert!((a - b).abs() < 1e-3, "{a} vs {b}");
     }
 
     #[test]

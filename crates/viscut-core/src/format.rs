@@ -8,7 +8,8 @@
 //!               CRC-32 of the header
 //!     sections  each at a multiple of 64 bytes, each with its CRC-32 in the table:
 //!               SVC offsets, SVC positions, SVC values,
-//!               VCF offsets, VCF positions, VCF values (when the object has a field)
+//!               VCF offsets, VCF positions, VCF values (when the object has a field),
+//!               ground offsets, positions, values (when it has a ground field)
 //! ```
 //!
 //! A set of cuts is one global node stream (positions: 4-bit heights or u16/u32
@@ -32,7 +33,7 @@ use crate::cut::{
     AnyCutRef, CutCoding, CutStreams, CutStreamsRef, OffsetsRef, ValueCoding, section_bytes,
 };
 use crate::error::{CoreError, FormatError};
-use crate::field::{FieldGeometry, FieldParams, RadiusSpacing};
+use crate::field::{FieldGeometry, FieldParams, GroundField, GroundFieldParams, RadiusSpacing};
 use crate::select::{ErrorMeasure, SelectParams};
 use crate::sphere::RepulsionParams;
 use crate::tree::LeafOrdering;
@@ -40,7 +41,7 @@ use crate::tree::LeafOrdering;
 /// The first 8 bytes of every data file.
 pub const MAGIC: [u8; 8] = *b"VISCUT\r\n";
 /// The format version this program reads and writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Sections start at multiples of this.
 pub const SECTION_ALIGN: usize = 64;
 
@@ -59,6 +60,23 @@ impl FieldHeader {
     /// The field's geometry.
     pub fn geometry(&self) -> Result<FieldGeometry, CoreError> {
         FieldGeometry::new(self.params, self.centre.into(), self.radius)
+    }
+}
+
+/// The ground field of an object as recorded in a data file (its centre and radius are
+/// the field's).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GroundHeader {
+    /// Sampling parameters.
+    pub params: GroundFieldParams,
+    /// Height of the ground plane in the object's frame.
+    pub height: f32,
+}
+
+impl GroundHeader {
+    /// The ground field's geometry around `field`.
+    pub fn geometry(&self, field: &FieldGeometry) -> Result<GroundField, CoreError> {
+        GroundField::new(self.params, field, self.height)
     }
 }
 
@@ -83,6 +101,8 @@ pub struct DataParams {
     pub vcf: SelectParams,
     /// The object's field, if it has one.
     pub field: Option<FieldHeader>,
+    /// The object's ground field, if it has one (only with a field).
+    pub ground: Option<GroundHeader>,
     /// Number of vertices (SVCs).
     pub vertex_count: u64,
     /// BLAKE3 hash of the source mesh and every parameter that decides the cuts.
@@ -167,6 +187,9 @@ enum Section {
     VcfOffsets = 4,
     VcfPositions = 5,
     VcfValues = 6,
+    GroundOffsets = 7,
+    GroundPositions = 8,
+    GroundValues = 9,
 }
 
 impl Section {
@@ -178,15 +201,21 @@ impl Section {
             Section::VcfOffsets => "VCF offsets",
             Section::VcfPositions => "VCF positions",
             Section::VcfValues => "VCF values",
+            Section::GroundOffsets => "ground offsets",
+            Section::GroundPositions => "ground positions",
+            Section::GroundValues => "ground values",
         }
     }
-    const ALL: [Section; 6] = [
+    const ALL: [Section; 9] = [
         Section::SvcOffsets,
         Section::SvcPositions,
         Section::SvcValues,
         Section::VcfOffsets,
         Section::VcfPositions,
         Section::VcfValues,
+        Section::GroundOffsets,
+        Section::GroundPositions,
+        Section::GroundValues,
     ];
 }
 
@@ -263,7 +292,7 @@ fn put_params(p: &mut Put, d: &DataParams) {
     p.u8(d.vcf.measure.code());
     p.u8(u8::from(d.field.is_some()));
     p.u8(d.svc_function.code());
-    p.u8(0);
+    p.u8(u8::from(d.ground.is_some()));
     p.f32(d.svc.max_error);
     p.f32(d.svc.max_solid_angle);
     p.f32(d.vcf.max_error);
@@ -285,6 +314,15 @@ fn put_params(p: &mut Put, d: &DataParams) {
     p.u64(d.vertex_count);
     p.0.extend_from_slice(&d.source_hash);
     p.0.extend_from_slice(&d.vcf_hash);
+    let g = d.ground.unwrap_or(GroundHeader {
+        params: GroundFieldParams::default(),
+        height: 0.0,
+    });
+    p.u32(g.params.near_rings);
+    p.u32(g.params.far_rings);
+    p.u32(g.params.sectors);
+    p.f32(g.params.near);
+    p.f32(g.height);
 }
 
 fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
@@ -308,7 +346,7 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
     let has_field = g.u8()?;
     let svc_function =
         SvcFunction::from_code(g.u8()?).ok_or_else(|| bad("unknown SVC function"))?;
-    let _ = g.u8()?;
+    let has_ground = g.u8()?;
     let svc = SelectParams {
         max_error: g.f32()?,
         max_solid_angle: g.f32()?,
@@ -331,6 +369,14 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
     let vertex_count = g.u64()?;
     let source_hash: [u8; 32] = g.take(32)?.try_into().unwrap();
     let vcf_hash: [u8; 32] = g.take(32)?.try_into().unwrap();
+    let gp = GroundFieldParams {
+        enabled: true,
+        near_rings: g.u32()?,
+        far_rings: g.u32()?,
+        sectors: g.u32()?,
+        near: g.f32()?,
+    };
+    let height = g.f32()?;
     if !(crate::sphere::MIN_LOG2_N..=crate::sphere::MAX_LOG2_N).contains(&log2_n) {
         return Err(bad("direction count out of range"));
     }
@@ -347,6 +393,20 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
             Some(f)
         }
         _ => return Err(bad("bad field flag")),
+    };
+    let ground = match (has_ground, &field) {
+        (0, _) => None,
+        (1, Some(f)) => {
+            let h = GroundHeader { params: gp, height };
+            let geo = f
+                .geometry()
+                .map_err(|e| FormatError::Inconsistent(format!("field: {e}")))?;
+            h.geometry(&geo)
+                .map_err(|e| FormatError::Inconsistent(format!("ground field: {e}")))?;
+            Some(h)
+        }
+        (1, None) => return Err(bad("a ground field without a field")),
+        _ => return Err(bad("bad ground field flag")),
     };
     svc.validate()
         .and(vcf.validate())
@@ -367,6 +427,7 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
         svc,
         vcf,
         field,
+        ground,
         vertex_count,
         source_hash,
         vcf_hash,
@@ -376,12 +437,14 @@ fn get_params(g: &mut Get<'_>) -> Result<DataParams, FormatError> {
 /// Writes a data file atomically (temporary file, then rename).
 ///
 /// `svc` holds one cut per vertex; `vcf` one per field point, present exactly when
-/// `params.field` is.
+/// `params.field` is; `ground` one per ground-field point, present exactly when
+/// `params.ground` is.
 pub fn write_data_file(
     path: &Path,
     params: &DataParams,
     svc: &CutStreams,
     vcf: Option<&CutStreams>,
+    ground: Option<&CutStreams>,
 ) -> Result<(), CoreError> {
     let io = |e: std::io::Error| CoreError::Io {
         path: path.to_path_buf(),
@@ -418,6 +481,22 @@ pub fn write_data_file(
             ));
         }
     }
+    match (ground, &params.ground, &params.field) {
+        (Some(g), Some(h), Some(_)) => {
+            check(g, params.vcf_values, "ground field")?;
+            if g.len() != h.params.point_count() {
+                return Err(CoreError::InvalidParameter(
+                    "one ground-field cut per ground-field point".into(),
+                ));
+            }
+        }
+        (None, None, _) => {}
+        _ => {
+            return Err(CoreError::InvalidParameter(
+                "ground-field cuts go with a ground field and a field".into(),
+            ));
+        }
+    }
     let offsets_bytes = |o: &[u64]| -> Vec<u8> { o.iter().flat_map(|x| x.to_le_bytes()).collect() };
     let mut bodies: Vec<(Section, Vec<u8>)> = vec![
         (Section::SvcOffsets, offsets_bytes(&svc.offsets)),
@@ -428,6 +507,11 @@ pub fn write_data_file(
         bodies.push((Section::VcfOffsets, offsets_bytes(&v.offsets)));
         bodies.push((Section::VcfPositions, v.positions.clone()));
         bodies.push((Section::VcfValues, v.values.clone()));
+    }
+    if let Some(g) = ground {
+        bodies.push((Section::GroundOffsets, offsets_bytes(&g.offsets)));
+        bodies.push((Section::GroundPositions, g.positions.clone()));
+        bodies.push((Section::GroundValues, g.values.clone()));
     }
     let mut head = Put(Vec::new());
     head.0.extend_from_slice(&MAGIC);
@@ -539,6 +623,7 @@ pub struct DataFile {
     params: DataParams,
     svc: CutSet,
     vcf: Option<CutSet>,
+    ground: Option<CutSet>,
 }
 
 impl DataFile {
@@ -559,13 +644,14 @@ impl DataFile {
             path: path.to_path_buf(),
             kind,
         };
-        let (params, svc, vcf) = Self::parse(&map, expect_hash).map_err(fail)?;
+        let (params, svc, vcf, ground) = Self::parse(&map, expect_hash).map_err(fail)?;
         let f = Self {
             path: path.to_path_buf(),
             map,
             params,
             svc,
             vcf,
+            ground,
         };
         let inconsistent =
             |what: &str, e: CoreError| fail(FormatError::Inconsistent(format!("{what}: {e}")));
@@ -574,6 +660,9 @@ impl DataFile {
             .map_err(|e| inconsistent("SVC", e))?;
         if let Some(v) = f.vcf_streams() {
             v.validate().map_err(|e| inconsistent("VCF", e))?;
+        }
+        if let Some(g) = f.ground_streams() {
+            g.validate().map_err(|e| inconsistent("ground field", e))?;
         }
         Ok(f)
     }
@@ -629,7 +718,7 @@ impl DataFile {
     fn parse(
         b: &[u8],
         expect_hash: Option<&[u8; 32]>,
-    ) -> Result<(DataParams, CutSet, Option<CutSet>), FormatError> {
+    ) -> Result<(DataParams, CutSet, Option<CutSet>, Option<CutSet>), FormatError> {
         if b.len() < 16 {
             return Err(if b.len() >= 8 && b[..8] != MAGIC {
                 FormatError::BadMagic
@@ -676,7 +765,7 @@ impl DataFile {
         if count > Section::ALL.len() {
             return Err(FormatError::Inconsistent(format!("{count} sections")));
         }
-        let mut spans: [Option<Span>; 7] = [None; 7];
+        let mut spans: [Option<Span>; 10] = [None; 10];
         for _ in 0..count {
             let kind = g.u32()?;
             let _ = g.u32()?;
@@ -778,7 +867,27 @@ impl DataFile {
                 ));
             }
         }
-        Ok((params, svc, vcf))
+        let ground = set(
+            Section::GroundOffsets,
+            Section::GroundPositions,
+            Section::GroundValues,
+        )?;
+        match (&ground, &params.ground) {
+            (Some(g), Some(h)) => {
+                if g.offsets.len != 8 * (h.params.point_count() + 1) {
+                    return Err(FormatError::Inconsistent(
+                        "ground-field offsets do not match the ground field".into(),
+                    ));
+                }
+            }
+            (None, None) => {}
+            _ => {
+                return Err(FormatError::Inconsistent(
+                    "ground-field sections and header disagree".into(),
+                ));
+            }
+        }
+        Ok((params, svc, vcf, ground))
     }
 
     /// The file's path.
@@ -820,6 +929,39 @@ impl DataFile {
             .map(|v| self.streams(v, self.params.vcf_values))
     }
 
+    /// The ground-field cuts, one per ground-field point.
+    pub fn ground_streams(&self) -> Option<CutStreamsRef<'_>> {
+        self.ground
+            .as_ref()
+            .map(|g| self.streams(g, self.params.vcf_values))
+    }
+
+    /// All cuts re-encoded: SVCs, VCF cuts and ground-field cuts (for `viscut convert`
+    /// and the benchmark's baseline data), with the parameters they go with.
+    pub fn reencode(
+        &self,
+        coding: CutCoding,
+        svc_values: ValueCoding,
+        vcf_values: ValueCoding,
+    ) -> Result<ReencodedData, CoreError> {
+        let mut params = self.params.clone();
+        params.coding = coding;
+        params.svc_values = svc_values;
+        params.vcf_values = vcf_values;
+        Ok(ReencodedData {
+            params,
+            svc: self.svc_streams().reencode(coding, svc_values)?,
+            vcf: self
+                .vcf_streams()
+                .map(|v| v.reencode(coding, vcf_values))
+                .transpose()?,
+            ground: self
+                .ground_streams()
+                .map(|g| g.reencode(coding, vcf_values))
+                .transpose()?,
+        })
+    }
+
     /// SVC of vertex i.
     pub fn svc(&self, i: usize) -> AnyCutRef<'_> {
         self.svc_streams().cut(i)
@@ -830,7 +972,7 @@ impl DataFile {
         self.map.len()
     }
 
-    /// Size figures of both sections in both codings.
+    /// Size figures of every set of cuts in both codings.
     pub fn stats(&self) -> DataStats {
         let big_h = self.big_h();
         let sec = |s: CutStreamsRef<'_>, values: ValueCoding| {
@@ -846,6 +988,9 @@ impl DataFile {
         DataStats {
             svc: sec(self.svc_streams(), self.params.svc_values),
             vcf: self.vcf_streams().map(|v| sec(v, self.params.vcf_values)),
+            ground: self
+                .ground_streams()
+                .map(|g| sec(g, self.params.vcf_values)),
         }
     }
 }
@@ -948,17 +1093,52 @@ pub struct DataStats {
     pub svc: SectionStats,
     /// The VCF cuts, if any.
     pub vcf: Option<SectionStats>,
+    /// The ground-field cuts, if any.
+    pub ground: Option<SectionStats>,
 }
 
 impl DataStats {
-    /// SVC + VCF bytes height-coded.
-    pub fn height_bytes(&self) -> usize {
-        self.svc.height_bytes + self.vcf.as_ref().map_or(0, |v| v.height_bytes)
+    fn sets(&self) -> impl Iterator<Item = &SectionStats> {
+        std::iter::once(&self.svc)
+            .chain(self.vcf.as_ref())
+            .chain(self.ground.as_ref())
     }
 
-    /// SVC + VCF bytes of the baseline (index-coded, f32 values).
+    /// Bytes of all cuts height-coded.
+    pub fn height_bytes(&self) -> usize {
+        self.sets().map(|s| s.height_bytes).sum()
+    }
+
+    /// Bytes of all cuts in the baseline's coding (index-coded, f32 values).
     pub fn baseline_bytes(&self) -> usize {
-        self.svc.baseline_bytes + self.vcf.as_ref().map_or(0, |v| v.baseline_bytes)
+        self.sets().map(|s| s.baseline_bytes).sum()
+    }
+}
+
+/// A data file's cuts re-encoded ([`DataFile::reencode`]), ready for
+/// [`write_data_file`].
+#[derive(Clone, Debug)]
+pub struct ReencodedData {
+    /// The parameters, with the new codings.
+    pub params: DataParams,
+    /// SVCs.
+    pub svc: CutStreams,
+    /// VCF cuts.
+    pub vcf: Option<CutStreams>,
+    /// Ground-field cuts.
+    pub ground: Option<CutStreams>,
+}
+
+impl ReencodedData {
+    /// Writes them to `path` (atomically).
+    pub fn write(&self, path: &Path) -> Result<(), CoreError> {
+        write_data_file(
+            path,
+            &self.params,
+            &self.svc,
+            self.vcf.as_ref(),
+            self.ground.as_ref(),
+        )
     }
 }
 
@@ -995,6 +1175,7 @@ mod tests {
                 centre: [0.0, 1.0, 0.0],
                 radius: 1.0,
             }),
+            ground: None,
             vertex_count: 3,
             source_hash: [7; 32],
             vcf_hash: [9; 32],
@@ -1021,7 +1202,7 @@ mod tests {
         for coding in [CutCoding::Height, CutCoding::Index] {
             let (params, svc, vcf) = sample(coding);
             let path = dir.path().join("a.vcut");
-            write_data_file(&path, &params, &svc, Some(&vcf)).unwrap();
+            write_data_file(&path, &params, &svc, Some(&vcf), None).unwrap();
             let f = DataFile::open(&path, Some(&[7; 32])).unwrap();
             assert_eq!(f.params(), &params);
             assert_eq!(
@@ -1036,6 +1217,52 @@ mod tests {
         }
     }
 
+    #[test]
+    fn round_trip_with_a_ground_field() {
+        let dir = tempfile::tempdir().unwrap();
+        let (mut params, svc, vcf) = sample(CutCoding::Height);
+        let gp = GroundFieldParams {
+            near_rings: 2,
+            far_rings: 1,
+            sectors: 3,
+            ..Default::default()
+        };
+        params.ground = Some(GroundHeader {
+            params: gp,
+            height: 0.25,
+        });
+        let cuts: Vec<Cut> = (0..9)
+            .map(|i| Cut::from_parts(6, vec![5, 5], vec![(i % 2) as f32, 1.0]).unwrap())
+            .collect();
+        let ground = CutStreams::pack(6, CutCoding::Height, ValueCoding::Bit, &cuts);
+        let path = dir.path().join("g.vcut");
+        // The ground cuts must come with the header and match its point count.
+        assert!(write_data_file(&path, &params, &svc, Some(&vcf), None).is_err());
+        let short = CutStreams::pack(6, CutCoding::Height, ValueCoding::Bit, &cuts[..8]);
+        assert!(write_data_file(&path, &params, &svc, Some(&vcf), Some(&short)).is_err());
+        write_data_file(&path, &params, &svc, Some(&vcf), Some(&ground)).unwrap();
+        let f = DataFile::open(&path, Some(&[7; 32])).unwrap();
+        assert_eq!(f.params(), &params);
+        let g = f.ground_streams().unwrap();
+        assert_eq!(g.len(), 9);
+        for (i, c) in cuts.iter().enumerate() {
+            assert_eq!(&g.cut(i).to_cut(6).unwrap(), c);
+        }
+        assert_eq!(f.stats().ground.unwrap().nodes, 18);
+        // Re-encoded to the baseline's coding and back, nothing changes.
+        let r = f
+            .reencode(CutCoding::Index, ValueCoding::F32, ValueCoding::F32)
+            .unwrap();
+        let p2 = dir.path().join("g2.vcut");
+        r.write(&p2).unwrap();
+        let f2 = DataFile::open(&p2, Some(&[7; 32])).unwrap();
+        assert_eq!(f2.params().ground, params.ground);
+        assert_eq!(
+            f2.ground_streams().unwrap().cut(3).to_cut(6).unwrap(),
+            cuts[3]
+        );
+    }
+
     fn expect_err(path: &Path, hash: Option<&[u8; 32]>) -> FormatError {
         match DataFile::open(path, hash) {
             Err(CoreError::Format { kind, .. }) => kind,
@@ -1048,7 +1275,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (params, svc, vcf) = sample(CutCoding::Height);
         let path = dir.path().join("a.vcut");
-        write_data_file(&path, &params, &svc, Some(&vcf)).unwrap();
+        write_data_file(&path, &params, &svc, Some(&vcf), None).unwrap();
         let good = std::fs::read(&path).unwrap();
         let bad = dir.path().join("b.vcut");
 
@@ -1099,7 +1326,7 @@ mod tests {
         // Heights of cut 0: 5, 4, 3, 3 → make the second 5 (overlaps the end).
         svc.positions[0] = 5 | (5 << 4);
         let path = dir.path().join("a.vcut");
-        write_data_file(&path, &params, &svc, Some(&vcf)).unwrap();
+        write_data_file(&path, &params, &svc, Some(&vcf), None).unwrap();
         assert!(matches!(
             expect_err(&path, None),
             FormatError::Inconsistent(_)

@@ -27,6 +27,8 @@ pub enum ChunkKind {
     Svc,
     /// VCF cuts of a run of field points.
     Vcf,
+    /// Ground-field cuts of a run of ground-field points.
+    Ground,
 }
 
 impl ChunkKind {
@@ -34,12 +36,14 @@ impl ChunkKind {
         match self {
             ChunkKind::Svc => 0,
             ChunkKind::Vcf => 1,
+            ChunkKind::Ground => 2,
         }
     }
     fn name(self) -> &'static str {
         match self {
             ChunkKind::Svc => "svc",
             ChunkKind::Vcf => "vcf",
+            ChunkKind::Ground => "ground",
         }
     }
 }

@@ -10,6 +10,8 @@
 //! | `vcf.max_error` | 0 | VCF error threshold: only regions of equal visibility merge (METHOD.md: "under 0.25") |
 //! | `vcf.max_solid_angle` | none | METHOD.md: no solid-angle threshold for VCFs |
 //! | `field` | 32 spheres, 6 × 32 × 32, 0.2 r .. 10 r, linear | VCF sample points |
+//! | `ground_field` | 96 + 32 rings × 256 sectors, even to 2 r | ground-field points (only with a `ground_height`) |
+//! | `ground_height` | none | the ground plane's height in the object's frame; a scene sets it for every object over a ground |
 //! | `coding` | height | cut positions: 4-bit heights (the paper), or indices (the baseline) |
 //! | `svc_values` | bit | SVC values: 1 bit (binary visibility); u8 (a step of 1/255) for V_s · cos |
 //! | `vcf_values` | bit | VCF values: 1 bit, exact for a zero error threshold |
@@ -21,7 +23,7 @@
 //! `svc_function = "visibility-cosine"`, `svc_error = 0.02`, `svc_values = "u8"`.
 
 use viscut_core::cut::{CutCoding, ValueCoding};
-use viscut_core::field::FieldParams;
+use viscut_core::field::{FieldParams, GroundFieldParams};
 use viscut_core::format::SvcFunction;
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::sphere::RepulsionParams;
@@ -45,6 +47,11 @@ pub struct PrecomputeParams {
     pub vcf: SelectParams,
     /// VCF sample points.
     pub field: FieldParams,
+    /// Ground-field sample points.
+    pub ground_field: GroundFieldParams,
+    /// Height of the ground plane in the object's frame: with one (and
+    /// `ground_field.enabled`) the object keeps a ground field on that plane.
+    pub ground_height: Option<f32>,
     /// How cut positions are stored.
     pub coding: CutCoding,
     /// How SVC values are stored.
@@ -72,6 +79,8 @@ impl Default for PrecomputeParams {
                 measure: ErrorMeasure::MeanAbsolute,
             },
             field: FieldParams::default(),
+            ground_field: GroundFieldParams::default(),
+            ground_height: None,
             coding: CutCoding::Height,
             svc_values: ValueCoding::Bit,
             vcf_values: ValueCoding::Bit,
@@ -81,6 +90,12 @@ impl Default for PrecomputeParams {
 }
 
 impl PrecomputeParams {
+    /// The ground height a ground field is made for: `ground_height` when the ground
+    /// field is enabled.
+    pub fn ground_field_height(&self) -> Option<f32> {
+        self.ground_height.filter(|_| self.ground_field.enabled)
+    }
+
     /// Small parameters for tests and quick looks: N = 2^k and a coarse field.
     pub fn small(log2_n: u32, spheres: u32, grid: u32) -> Self {
         let n = (1u64 << log2_n) as f32;
@@ -106,6 +121,12 @@ impl PrecomputeParams {
         self.svc.validate().map_err(core)?;
         self.vcf.validate().map_err(core)?;
         self.field.validate().map_err(core)?;
+        self.ground_field.validate().map_err(core)?;
+        if self.ground_height.is_some_and(|h| !h.is_finite()) {
+            return Err(PrecomputeError::Params(
+                "the ground height must be finite".into(),
+            ));
+        }
         if !(viscut_core::sphere::MIN_LOG2_N..=viscut_core::sphere::MAX_LOG2_N)
             .contains(&self.directions.log2_n)
         {

@@ -4,11 +4,13 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use viscut_core::cut::{Cut, CutStreamWriter, CutStreams};
 use viscut_core::field::FieldGeometry;
-use viscut_core::format::{DataFile, DataParams, FieldHeader, write_data_file};
+use viscut_core::field::GroundFieldParams;
+use viscut_core::format::{DataFile, DataParams, FieldHeader, GroundHeader, write_data_file};
 use viscut_core::tree::{DirectionTree, build_direction_tree};
 use viscut_mesh::Mesh;
 use viscut_trace::{Backend, RayOffset};
@@ -25,10 +27,18 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     let mut h = blake3::Hasher::new();
     h.update(b"viscut-precompute-v1");
     mesh.hash_into(&mut h);
+    let height = params.ground_field_height();
     let canonical = PrecomputeParams {
         coding: PrecomputeParams::default().coding,
         svc_values: PrecomputeParams::default().svc_values,
         vcf_values: PrecomputeParams::default().vcf_values,
+        // Without a ground field its parameters decide nothing.
+        ground_height: height,
+        ground_field: if height.is_some() {
+            params.ground_field
+        } else {
+            GroundFieldParams::default()
+        },
         ..params.clone()
     };
     // serde_json writes fields in declaration order and floats exactly.
@@ -102,6 +112,12 @@ pub struct PrecomputeReport {
     pub vcf_rays: u64,
     /// VCF rays culled in this run.
     pub vcf_culled: u64,
+    /// Ground-field points.
+    pub ground_points: usize,
+    /// Ground-field rays traced in this run.
+    pub ground_rays: u64,
+    /// Seconds spent on ground-field cuts in this run.
+    pub ground_seconds: f64,
     /// Seconds spent on SVCs in this run.
     pub svc_seconds: f64,
     /// Seconds spent on VCF cuts in this run.
@@ -157,6 +173,25 @@ impl<'a> Precomputer<'a> {
     pub fn data_params(&self) -> Result<DataParams, PrecomputeError> {
         let (centre, radius) = self.mesh.bounding_sphere();
         let p = self.params;
+        let field = FieldHeader {
+            params: p.field,
+            centre: centre.to_array(),
+            radius,
+        };
+        let ground = match p.ground_field_height() {
+            Some(height) => {
+                let h = GroundHeader {
+                    params: GroundFieldParams {
+                        enabled: true,
+                        ..p.ground_field
+                    },
+                    height,
+                };
+                h.geometry(&field.geometry()?)?;
+                Some(h)
+            }
+            None => None,
+        };
         Ok(DataParams {
             directions: p.directions,
             ordering: p.ordering,
@@ -166,11 +201,8 @@ impl<'a> Precomputer<'a> {
             svc_function: p.svc_function,
             svc: p.svc,
             vcf: p.vcf,
-            field: Some(FieldHeader {
-                params: p.field,
-                centre: centre.to_array(),
-                radius,
-            }),
+            field: Some(field),
+            ground,
             vertex_count: self.mesh.positions.len() as u64,
             source_hash: source_hash(self.mesh, p),
             vcf_hash: vcf_hash(self.mesh, p),
@@ -210,6 +242,8 @@ impl<'a> Precomputer<'a> {
 
         let verts = self.mesh.positions.len();
         let points = field.point_count();
+        let ground = dp.ground.as_ref().map(|g| g.geometry(&field)).transpose()?;
+        let ground_points = ground.as_ref().map_or(0, |g| g.point_count());
         let chunk_points = self
             .chunk_points
             .unwrap_or(field.params().points_per_sphere());
@@ -217,7 +251,7 @@ impl<'a> Precomputer<'a> {
         let vcf_chunks = points.div_ceil(chunk_points);
         let bar = if self.progress {
             ProgressBar::with_draw_target(
-                Some((verts + points) as u64),
+                Some((verts + points + ground_points) as u64),
                 ProgressDrawTarget::stderr_with_hz(4),
             )
         } else {
@@ -239,6 +273,7 @@ impl<'a> Precomputer<'a> {
             backend: self.backend.name().into(),
             vertices: verts,
             points,
+            ground_points,
             ..Default::default()
         };
         let rays = AtomicU64::new(0);
@@ -306,13 +341,64 @@ impl<'a> Precomputer<'a> {
         report.svc_rays = rays.swap(0, Ordering::Relaxed);
         report.svc_seconds = ts.elapsed().as_secs_f64();
 
-        // VCF cuts.
-        bar.set_message("VCF");
-        let tv = Instant::now();
+        // VCF cuts, then ground-field cuts: points traced in chunks of one sphere (one
+        // ring group), resumable, or taken over from a donor with the same VCF hash.
         let (centre, radius) = (field.centre(), field.radius());
         let donor = self
             .vcf_donor
             .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
+        let stage = |kind: ChunkKind,
+                     count: usize,
+                     size: usize,
+                     point: &(dyn Fn(usize) -> Vec3 + Sync),
+                     upper: bool,
+                     report: &mut PrecomputeReport|
+         -> Result<u64, PrecomputeError> {
+            let rays = AtomicU64::new(0);
+            for c in 0..count.div_ceil(size) {
+                let (a, b) = (c * size, ((c + 1) * size).min(count));
+                let path = chunk_path(&partial, kind, c);
+                let layout = ChunkLayout {
+                    big_h,
+                    coding,
+                    values: vv,
+                };
+                if read_chunk(&path, &hash, kind, a as u64, b - a, layout).is_some() {
+                    report.chunks_resumed += 1;
+                    bar.inc((b - a) as u64);
+                    continue;
+                }
+                let cuts: Vec<Cut> = (a..b)
+                    .into_par_iter()
+                    .map_init(
+                        || {
+                            let w = VcfWorker::new(tree, occluder.as_ref(), centre, radius, true);
+                            if upper { w.upper_only() } else { w }
+                        },
+                        |w, i| {
+                            let (r0, c0) = (w.rays, w.culled);
+                            let cut = w.cut(point(i), &self.params.vcf);
+                            rays.fetch_add(w.rays - r0, Ordering::Relaxed);
+                            culled.fetch_add(w.culled - c0, Ordering::Relaxed);
+                            bar.inc(1);
+                            cut
+                        },
+                    )
+                    .collect();
+                write_chunk(
+                    &path,
+                    &hash,
+                    kind,
+                    a as u64,
+                    &CutStreams::pack(big_h, coding, vv, &cuts),
+                )?;
+                report.chunks_computed += 1;
+            }
+            Ok(rays.into_inner())
+        };
+
+        bar.set_message("VCF");
+        let tv = Instant::now();
         let donated = match donor {
             Some(d) => {
                 report.vcf_from = Some(d.path().to_path_buf());
@@ -321,53 +407,45 @@ impl<'a> Precomputer<'a> {
             }
             None => None,
         };
-        for c in 0..if donated.is_some() { 0 } else { vcf_chunks } {
-            let (a, b) = (c * chunk_points, ((c + 1) * chunk_points).min(points));
-            let path = chunk_path(&partial, ChunkKind::Vcf, c);
-            if read_chunk(
-                &path,
-                &hash,
+        if donated.is_none() {
+            report.vcf_rays = stage(
                 ChunkKind::Vcf,
-                a as u64,
-                b - a,
-                ChunkLayout {
-                    big_h,
-                    coding,
-                    values: vv,
-                },
-            )
-            .is_some()
-            {
-                report.chunks_resumed += 1;
-                bar.inc((b - a) as u64);
-                continue;
-            }
-            let cuts: Vec<Cut> = (a..b)
-                .into_par_iter()
-                .map_init(
-                    || VcfWorker::new(tree, occluder.as_ref(), centre, radius, true),
-                    |w, i| {
-                        let (r0, c0) = (w.rays, w.culled);
-                        let cut = w.cut(field.point(i), &self.params.vcf);
-                        rays.fetch_add(w.rays - r0, Ordering::Relaxed);
-                        culled.fetch_add(w.culled - c0, Ordering::Relaxed);
-                        bar.inc(1);
-                        cut
-                    },
-                )
-                .collect();
-            write_chunk(
-                &path,
-                &hash,
-                ChunkKind::Vcf,
-                a as u64,
-                &CutStreams::pack(big_h, coding, vv, &cuts),
+                points,
+                chunk_points,
+                &|i| field.point(i),
+                false,
+                &mut report,
             )?;
-            report.chunks_computed += 1;
         }
-        report.vcf_rays = rays.load(Ordering::Relaxed);
-        report.vcf_culled = culled.load(Ordering::Relaxed);
+        report.vcf_culled = culled.swap(0, Ordering::Relaxed);
         report.vcf_seconds = tv.elapsed().as_secs_f64();
+
+        bar.set_message("ground field");
+        let tg = Instant::now();
+        let ground_donated = match (&ground, donor) {
+            (Some(_), Some(d)) if d.params().ground == dp.ground => d
+                .ground_streams()
+                .map(|g| g.reencode(coding, vv))
+                .transpose()?,
+            _ => None,
+        };
+        if let Some(g) = &ground {
+            if ground_donated.is_some() {
+                bar.inc(ground_points as u64);
+            } else {
+                // Lifted off the plane as a ground vertex's rays are.
+                let lift = Vec3::Y * offset.normal;
+                report.ground_rays = stage(
+                    ChunkKind::Ground,
+                    ground_points,
+                    g.params().sectors as usize * 8,
+                    &|i| g.point(i) + lift,
+                    true,
+                    &mut report,
+                )?;
+            }
+        }
+        report.ground_seconds = tg.elapsed().as_secs_f64();
         bar.set_message("assembling");
 
         // Assemble the chunks in order into the data file.
@@ -406,13 +484,27 @@ impl<'a> Precomputer<'a> {
             Some(v) => v,
             None => assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?,
         };
+        let ground_cuts = match (&ground, ground_donated) {
+            (_, Some(g)) => Some(g),
+            (Some(g), None) => {
+                let size = g.params().sectors as usize * 8;
+                Some(assemble(
+                    ChunkKind::Ground,
+                    ground_points.div_ceil(size),
+                    size,
+                    ground_points,
+                    vv,
+                )?)
+            }
+            (None, None) => None,
+        };
         if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io {
                 path: parent.to_path_buf(),
                 source: e,
             })?;
         }
-        write_data_file(out, &dp, &svc, Some(&vcf))?;
+        write_data_file(out, &dp, &svc, Some(&vcf), ground_cuts.as_ref())?;
         // Read it back once: what we hand over must open.
         DataFile::open(out, Some(&hash))?;
         std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io {

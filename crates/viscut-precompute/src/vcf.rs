@@ -11,6 +11,13 @@
 //! object; with a positive threshold the culled leaves are filled with 1 and the general
 //! selection runs. Both give exactly the cut that tracing every direction gives: culled
 //! directions cannot hit anything inside the sphere (a test checks it).
+//!
+//! # Ground fields
+//!
+//! A ground-field point serves receivers on the ground, whose SVC is 0 below the plane:
+//! with [`VcfWorker::upper_only`] the leaves below the horizon (direction y < 0) and the
+//! nodes whose cone lies wholly below it are not traced and hold 1, so they cost
+//! neither rays nor nodes; above the horizon the cut is the VCF cut at that point.
 
 use glam::Vec3;
 use viscut_core::cut::Cut;
@@ -25,6 +32,7 @@ pub struct VcfWorker<'a> {
     centre: Vec3,
     radius: f32,
     cull: bool,
+    upper: bool,
     selector: CutSelector,
     f: Vec<f32>,
     dirs: Vec<Vec3>,
@@ -54,6 +62,7 @@ impl<'a> VcfWorker<'a> {
             centre,
             radius,
             cull,
+            upper: false,
             selector: CutSelector::new(tree.height()),
             f: vec![1.0; n],
             dirs: Vec::with_capacity(n),
@@ -63,6 +72,34 @@ impl<'a> VcfWorker<'a> {
             rays: 0,
             culled: 0,
         }
+    }
+
+    /// Leaves the lower hemisphere untraced, at 1 (for ground-field points).
+    pub fn upper_only(mut self) -> Self {
+        self.upper = true;
+        self
+    }
+
+    /// Whether node i must be looked at: its cone can meet the bounding sphere, and
+    /// (for ground-field points) it reaches above the horizon.
+    #[inline]
+    fn wanted(&self, i: u32, u: Vec3, alpha: Option<f32>) -> bool {
+        if self.upper {
+            let n = self.tree.leaf_count() as u32;
+            let below = if i >= n - 1 {
+                self.tree.leaf_dirs()[(i - (n - 1)) as usize].y < 0.0
+            } else {
+                let a = self.tree.node_dirs()[i as usize];
+                let beta = self.tree.node_cone_cos()[i as usize]
+                    .clamp(-1.0, 1.0)
+                    .acos();
+                a.y.clamp(-1.0, 1.0).asin() + beta < -1e-4
+            };
+            if below {
+                return false;
+            }
+        }
+        self.may_hit(i, u, alpha)
     }
 
     /// Whether node i's cone can meet the bounding sphere seen from p, given the
@@ -102,7 +139,7 @@ impl<'a> VcfWorker<'a> {
         self.stack.push(0);
         let leaves = self.tree.leaf_dirs();
         while let Some(i) = self.stack.pop() {
-            if !self.may_hit(i, u, alpha) {
+            if !self.wanted(i, u, alpha) {
                 continue;
             }
             if i >= n - 1 {
@@ -139,7 +176,7 @@ impl<'a> VcfWorker<'a> {
             classifier_cut(
                 self.tree.height(),
                 |i| {
-                    if this.may_hit(i, u, alpha) {
+                    if this.wanted(i, u, alpha) {
                         NodeClass::Mixed
                     } else {
                         NodeClass::Uniform(1.0)

@@ -126,3 +126,62 @@ fn a_run_writes_a_file_that_opens() {
     assert!(DataFile::open(&out, Some(&source_hash(&m, &other))).is_err());
     let _ = Vec3::ZERO;
 }
+
+#[test]
+fn a_ground_field_holds_the_visibility_above_its_plane() {
+    // A teapot standing on y = 0; no shared data needed.
+    let mut m = primitives::teapot(4);
+    m.fit(1.0);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("teapot.vcut");
+    let mut params = PrecomputeParams::small(10, 4, 4);
+    params.ground_height = Some(0.0);
+    params.ground_field = viscut_core::field::GroundFieldParams {
+        near_rings: 6,
+        far_rings: 3,
+        sectors: 12,
+        ..Default::default()
+    };
+    let t = tree(10);
+    let mut job = Precomputer::new(&m, &params);
+    job.tree = Some(&t);
+    let report = job.run(&out).unwrap();
+    assert_eq!(report.ground_points, 9 * 12);
+    let f = DataFile::open(&out, Some(&source_hash(&m, &params))).unwrap();
+    let header = f.params().ground.expect("a ground field");
+    assert_eq!(header.height, 0.0);
+    let field = f.params().field.unwrap().geometry().unwrap();
+    let ground = header.geometry(&field).unwrap();
+    let cuts = f.ground_streams().unwrap();
+    assert_eq!(cuts.len(), ground.point_count());
+    // Each cut is the object's visibility from its point (lifted as a ground vertex's
+    // rays are) at every leaf above the horizon, traced without any culling.
+    let occ = build(Backend::best(), &m.positions, &m.triangles).unwrap();
+    let (c, r) = m.bounding_sphere();
+    let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, false);
+    let lift = Vec3::Y * params.ray_offset * r;
+    let (mut shadowed, mut compared) = (0usize, 0usize);
+    for i in 0..ground.point_count() {
+        let want = full.function(ground.point(i) + lift).to_vec();
+        let got = cuts.cut(i).to_cut(10).unwrap().expand(10);
+        for (s, d) in t.leaf_dirs().iter().enumerate() {
+            if d.y >= 0.0 {
+                assert_eq!(got[s], want[s], "point {i}, leaf {s}");
+                compared += 1;
+                shadowed += usize::from(want[s] == 0.0);
+            } else {
+                assert_eq!(got[s], 1.0, "below the horizon: untraced, 1");
+            }
+        }
+    }
+    assert!(shadowed > compared / 50, "{shadowed} of {compared}");
+    // Switched off, the ground field's settings no longer enter the data's identity.
+    params.ground_field.enabled = false;
+    let off = source_hash(&m, &params);
+    params.ground_height = None;
+    assert_eq!(off, source_hash(&m, &params));
+    // A plane that misses the field is refused.
+    params.ground_field.enabled = true;
+    params.ground_height = Some(100.0);
+    assert!(Precomputer::new(&m, &params).run(&out).is_err());
+}

@@ -231,11 +231,24 @@ pub fn build_engine(
                 (None, Some(p)) => format!("{p:?}").to_lowercase(),
                 (None, None) => name.clone(),
             };
-            let path = data_path(&cache, &source, &mesh, &params);
+            // An object over a ground keeps a ground field on its plane (the first
+            // ground whose plane cuts the object's field; grounds lie at y = 0 of
+            // their frame).
+            let field = viscut_precompute::run::field_geometry(&mesh, &params)?;
+            let mut params = params.clone();
+            params.ground_height = scene
+                .file
+                .objects
+                .iter()
+                .filter(|g| g.primitive == Some(Primitive::Ground))
+                .map(|g| g.translation[1] - spec.translation[1])
+                .find(|h| (h - field.centre().y).abs() < field.range());
+            let params = &params;
+            let path = data_path(&cache, &source, &mesh, params);
             let data = match files.get(&path) {
                 Some(d) => d.clone(),
                 None => {
-                    let hash = source_hash(&mesh, &params);
+                    let hash = source_hash(&mesh, params);
                     let current = !opts.force && DataFile::open(&path, Some(&hash)).is_ok();
                     if !current {
                         std::fs::create_dir_all(&cache).map_err(|e| RenderError::Io {
@@ -252,9 +265,9 @@ pub fn build_engine(
                         let donor = if opts.force {
                             None
                         } else {
-                            find_vcf_donor(&cache, &vcf_hash(&mesh, &params), &path)
+                            find_vcf_donor(&cache, &vcf_hash(&mesh, params), &path)
                         };
-                        let mut job = Precomputer::new(&mesh, &params);
+                        let mut job = Precomputer::new(&mesh, params);
                         job.backend = opts.backend;
                         job.progress = opts.progress;
                         job.tree = Some(&tree);
@@ -276,7 +289,17 @@ pub fn build_engine(
                 .as_ref()
                 .expect("mesh data has a field")
                 .geometry()?;
-            ObjectKind::Mesh { data, field }
+            let ground = data
+                .params()
+                .ground
+                .as_ref()
+                .map(|g| g.geometry(&field))
+                .transpose()?;
+            ObjectKind::Mesh {
+                data,
+                field,
+                ground,
+            }
         };
         objects.push(Object {
             name,

@@ -8,6 +8,11 @@
 //!    VCF cuts. A group whose cuts are all "visible everywhere" (the one-node cut with
 //!    value 1) is left out. Every ground j contributes its exact occlusion cut at X
 //!    ([`viscut_core::occluder::PlanarOccluder::cut`]).
+//!    **Ground receivers.** A vertex of a ground that lies on the plane of j's ground
+//!    field ([`viscut_core::field::GroundField`], made for the height at which j stands
+//!    on the ground) looks X − t_j up there instead: 4 points with bilinear weights, far
+//!    denser than the spheres beside j's base, where j's shadow on the ground changes
+//!    fastest. Off that plane (j lifted, or another ground) the spheres serve.
 //!    **Points inside the object (choice).** A sample point inside object j sees j in
 //!    every direction. The default, as the paper, interpolates all 8 points.
 //!    [`Engine::set_skip_inside`] leaves such points (whose cut shows at most 1/1,000 of
@@ -38,7 +43,7 @@ use viscut_core::brdf::Brdf;
 use viscut_core::cut::{
     AnyCutRef, Cut, CutCoding, CutStreams, HeightCutRef, IndexCutRef, ValueCoding,
 };
-use viscut_core::field::FieldGeometry;
+use viscut_core::field::{FieldGeometry, GroundField};
 use viscut_core::format::{DataFile, SvcFunction};
 use viscut_core::light::{EnvMap, EnvProjector, LightTree};
 use viscut_core::merge::{MergeOp, MergedCut, counter_merge, counter_merge_literal, overlap_merge};
@@ -108,6 +113,8 @@ pub enum ObjectKind {
         data: Arc<DataFile>,
         /// Its field's geometry (object frame).
         field: FieldGeometry,
+        /// Its ground field's geometry (object frame), if the data has one.
+        ground: Option<GroundField>,
     },
     /// A planar ground: exact occlusion, analytic SVC (no self-shadowing).
     Ground {
@@ -577,10 +584,41 @@ impl Engine {
             if j == i {
                 continue;
             }
-            let ObjectKind::Mesh { data, field } = &oj.kind else {
+            let ObjectKind::Mesh {
+                data,
+                field,
+                ground,
+            } = &oj.kind
+            else {
                 continue;
             };
-            let Some(l) = field.lookup(x - oj.translation) else {
+            let rel = x - oj.translation;
+            // A ground receiver on the plane of j's ground field looks it up there.
+            if let (ObjectKind::Ground { .. }, Some(g)) = (&obj.kind, ground)
+                && g.covers_height(rel.y)
+            {
+                let Some(l) = g.lookup(rel) else { continue };
+                let cuts = data.ground_streams().expect("data with a ground field");
+                let start = inputs.len();
+                let mut k = 0;
+                let mut all_visible = true;
+                for (p, w) in l.points.iter().zip(l.weights) {
+                    if w > 0.0 {
+                        let c = cuts.cut(*p as usize);
+                        all_visible &= is_visible_everywhere(&c);
+                        inputs.push(c);
+                        weights[k] = w;
+                        k += 1;
+                    }
+                }
+                if all_visible {
+                    inputs.truncate(start);
+                } else {
+                    op.push_group(&weights[..k]);
+                }
+                continue;
+            }
+            let Some(l) = field.lookup(rel) else {
                 continue;
             };
             let vcf = data.vcf_streams().expect("mesh data has a field");

@@ -68,6 +68,26 @@ pub struct PrecomputeOverrides {
     #[cfg_attr(feature = "clap", arg(long))]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spacing: Option<RadiusSpacing>,
+    /// Whether objects over a ground keep a ground field (default true).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "BOOL"))]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_field: Option<bool>,
+    /// Ground-field rings evenly spaced out to `ground_near` (default 96).
+    #[cfg_attr(feature = "clap", arg(long))]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_rings: Option<u32>,
+    /// Ground-field rings geometrically spaced beyond (default 32).
+    #[cfg_attr(feature = "clap", arg(long))]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_far_rings: Option<u32>,
+    /// Ground-field points per ring (default 256).
+    #[cfg_attr(feature = "clap", arg(long))]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_sectors: Option<u32>,
+    /// Radius of the evenly spaced rings in bounding radii (default 2).
+    #[cfg_attr(feature = "clap", arg(long))]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_near: Option<f32>,
     /// Cut coding: height (the paper) or index (the baseline).
     #[cfg_attr(feature = "clap", arg(long))]
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -119,6 +139,11 @@ impl PrecomputeOverrides {
             inner => p.field.inner,
             outer => p.field.outer,
             spacing => p.field.spacing,
+            ground_field => p.ground_field.enabled,
+            ground_rings => p.ground_field.near_rings,
+            ground_far_rings => p.ground_field.far_rings,
+            ground_sectors => p.ground_field.sectors,
+            ground_near => p.ground_field.near,
             coding => p.coding,
             svc_values => p.svc_values,
             vcf_values => p.vcf_values,
@@ -149,6 +174,11 @@ impl PrecomputeOverrides {
             inner,
             outer,
             spacing,
+            ground_field,
+            ground_rings,
+            ground_far_rings,
+            ground_sectors,
+            ground_near,
             coding,
             svc_values,
             vcf_values,

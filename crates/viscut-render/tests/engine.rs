@@ -17,6 +17,9 @@ log2_n = 12
 spheres = 8
 grid = 6
 outer = 4.0
+ground_rings = 24
+ground_far_rings = 8
+ground_sectors = 48
 cache = "{}"
 
 [environment]
@@ -199,5 +202,86 @@ fn the_three_merges_shade_alike() {
             assert_eq!(y, z, "the literal and the overlap merge give the same bits");
             assert_eq!(b.merged_cut(i, v), c.merged_cut(i, v));
         }
+    }
+}
+
+/// Mean absolute error against the reference of the ground's vertices within `delta`
+/// of the object, and of all vertices.
+fn ground_contact_error(e: &Engine, delta: f32) -> (f64, f64) {
+    use viscut_render::contact::contact_distances;
+    let eye = Vec3::new(3.0, 3.0, 3.0);
+    let (r, _) = viscut_render::reference::reference_colors(
+        e,
+        eye,
+        viscut_trace::Backend::best(),
+        1e-4,
+        false,
+    )
+    .unwrap();
+    let dist = contact_distances(e.objects(), delta);
+    let (mut near, mut n, mut all, mut m) = (0.0f64, 0usize, 0.0f64, 0usize);
+    for (i, rc) in r.iter().enumerate() {
+        for (v, (a, b)) in e.colors(i).iter().zip(rc).enumerate() {
+            let err = (*a - *b).length() as f64;
+            all += err;
+            m += 1;
+            if i == 1 && dist[i][v] < delta {
+                near += err;
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 8, "{n} ground vertices near contact");
+    (near / n as f64, all / m as f64)
+}
+
+#[test]
+fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
+    let d = tempfile::tempdir().unwrap();
+    let on_ground = |field: bool| {
+        let mut s = scene(d.path(), "");
+        // The ball stands on the ground, where its shadow meets it.
+        s.file.objects[0].translation = [0.0, 0.0, 0.0];
+        s.file.precompute.ground_field = Some(field);
+        s
+    };
+    let with = engine(&on_ground(true), MergeMethod::Counter);
+    let without = engine(&on_ground(false), MergeMethod::Counter);
+    let ball = match &with.objects()[0].kind {
+        viscut_render::engine::ObjectKind::Mesh { ground, .. } => ground.clone(),
+        _ => unreachable!(),
+    };
+    assert!(ball.is_some_and(|g| g.height() == 0.0));
+    let (near_with, all_with) = ground_contact_error(&with, 0.05);
+    let (near_without, _) = ground_contact_error(&without, 0.05);
+    // Measured: 20× lower (0.0099 against 0.20).
+    assert!(
+        near_with < 0.2 * near_without,
+        "near contact: {near_with} with a ground field, {near_without} without"
+    );
+    // The claim over every vertex near contact (the ball's own, exact against
+    // the analytic ground, and the ground's beside it): within twice the mean error.
+    let (r, _) = viscut_render::reference::reference_colors(
+        &with,
+        Vec3::new(3.0, 3.0, 3.0),
+        viscut_trace::Backend::best(),
+        1e-4,
+        false,
+    )
+    .unwrap();
+    let ours: Vec<Vec<Vec3>> = (0..2).map(|i| with.colors(i).to_vec()).collect();
+    for c in viscut_render::contact::contact_errors(with.objects(), &ours, &r, &[0.03, 0.05]) {
+        assert!(c.ratio <= 2.0, "{c:?} (mean over all: {all_with})");
+    }
+    // Lifted off the ground, the ball's shadow comes from its spheres again, and the
+    // cache still equals a full recompute.
+    let mut e = with;
+    e.move_object(0, Vec3::new(0.2, 0.3, 0.0));
+    e.update(Vec3::new(3.0, 3.0, 3.0));
+    let moved: Vec<Vec<Vec3>> = (0..2).map(|i| e.colors(i).to_vec()).collect();
+    e.invalidate_all();
+    e.update(Vec3::new(3.0, 3.0, 3.0));
+    for (i, c) in moved.iter().enumerate() {
+        assert_eq!(c.as_slice(), e.colors(i));
     }
 }

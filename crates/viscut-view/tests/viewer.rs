@@ -32,6 +32,9 @@ sky = {{ sun_elevation = 40.0, sun_azimuth = 40.0, width = 256 }}
 log2_n = 10
 spheres = 4
 grid = 4
+ground_rings = 16
+ground_far_rings = 8
+ground_sectors = 32
 cache = "{}"
 [[object]]
 name = "ball"

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use viscut_core::cut::{CutCoding, ValueCoding};
-use viscut_core::format::{DataFile, write_data_file};
+use viscut_core::format::DataFile;
 
 /// Arguments of `viscut convert`.
 #[derive(clap::Args, Debug)]
@@ -37,7 +37,7 @@ fn widens(from: ValueCoding, to: ValueCoding) -> bool {
 /// Runs `viscut convert`.
 pub fn run(a: Args) -> Result<()> {
     let f = DataFile::open(&a.input, None)?;
-    let mut p = f.params().clone();
+    let p = f.params().clone();
     let sv = a.svc_values.unwrap_or(p.svc_values);
     let vv = a.vcf_values.unwrap_or(p.vcf_values);
     if !widens(p.svc_values, sv) || !widens(p.vcf_values, vv) {
@@ -49,14 +49,6 @@ pub fn run(a: Args) -> Result<()> {
             vv.name()
         );
     }
-    let svc = f.svc_streams().reencode(a.coding, sv)?;
-    let vcf = f
-        .vcf_streams()
-        .map(|v| v.reencode(a.coding, vv))
-        .transpose()?;
-    p.coding = a.coding;
-    p.svc_values = sv;
-    p.vcf_values = vv;
-    write_data_file(&a.output, &p, &svc, vcf.as_ref())?;
+    f.reencode(a.coding, sv, vv)?.write(&a.output)?;
     Ok(())
 }

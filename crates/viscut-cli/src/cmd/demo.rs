@@ -18,7 +18,7 @@ use viscut_trace::Backend;
 use super::common::SceneArgs;
 
 /// The embedded scene. Its precomputation is lighter than the paper's (N = 2^14, fields
-/// of 24 spheres × 6 × 24 × 24) so that the whole demo takes about a minute and a half
+/// of 24 spheres × 6 × 24 × 24, ground fields of 64 rings × 128 sectors) so that the whole demo takes about a minute and a half
 /// on two cores without Embree.
 pub const DEMO_SCENE: &str = r#"
 [camera]
@@ -38,6 +38,9 @@ sky = { sun_elevation = 38.0, sun_azimuth = 35.0 }
 log2_n = 14
 spheres = 24
 grid = 24
+ground_rings = 48
+ground_far_rings = 16
+ground_sectors = 128
 
 [[object]]
 name = "teapot"

@@ -71,6 +71,12 @@ pub fn run(a: Args) -> Result<()> {
             field.radius
         );
     }
+    if let Some(g) = &p.ground {
+        println!(
+            "  ground field: plane y = {}, {} + {} rings × {} sectors, evenly spaced to {} × r",
+            g.height, g.params.near_rings, g.params.far_rings, g.params.sectors, g.params.near
+        );
+    }
     let show = |name: &str, s: &SectionStats| {
         println!(
             "  {name}: {} cuts, {} nodes; size min {} median {} mean {:.1} p95 {} max {}",
@@ -109,8 +115,11 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(v) = &r.stats.vcf {
         show("VCF", v);
     }
+    if let Some(g) = &r.stats.ground {
+        show("ground field", g);
+    }
     println!(
-        "  SVC + VCF: height-coded {:.2} MB, baseline {:.2} MB, ratio {:.3}",
+        "  all cuts: height-coded {:.2} MB, baseline {:.2} MB, ratio {:.3}",
         hb as f64 / 1e6,
         bb as f64 / 1e6,
         r.ratio

@@ -29,6 +29,10 @@ pub struct Args {
     pub fit: Option<f32>,
     #[command(flatten)]
     pub params: PrecomputeOverrides,
+    /// Keep a ground field on the plane y = H of the mesh's frame (after --fit, the
+    /// ground under it is y = 0), for receivers on a ground the mesh stands on.
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub ground_height: Option<f32>,
     /// Ray tracing back end: bvh or embree (default: the fastest compiled in).
     #[arg(long)]
     pub backend: Option<Backend>,
@@ -65,6 +69,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut params = PrecomputeParams::default();
     a.params.apply(&mut params);
+    params.ground_height = a.ground_height;
     let mut job = Precomputer::new(&mesh, &params);
     if let Some(b) = a.backend {
         job.backend = b;
@@ -80,16 +85,19 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         let mrays = |r: u64, s: f64| if s > 0.0 { r as f64 / s / 1e6 } else { 0.0 };
         println!(
-            "{}: {} vertices, {} field points, back end {}\n  SVC {:.1} s ({:.1} Mrays/s), VCF {:.1} s ({:.1} Mrays/s, {:.1}% of rays culled), total {:.1} s; {} chunks resumed, {} computed",
+            "{}: {} vertices, {} field points, {} ground-field points, back end {}\n  SVC {:.1} s ({:.1} Mrays/s), VCF {:.1} s ({:.1} Mrays/s, {:.1}% of rays culled), ground field {:.1} s ({:.1} Mrays/s), total {:.1} s; {} chunks resumed, {} computed",
             a.output.display(),
             report.vertices,
             report.points,
+            report.ground_points,
             report.backend,
             report.svc_seconds,
             mrays(report.svc_rays, report.svc_seconds),
             report.vcf_seconds,
             mrays(report.vcf_rays, report.vcf_seconds),
             100.0 * report.vcf_culled as f64 / (report.vcf_culled + report.vcf_rays).max(1) as f64,
+            report.ground_seconds,
+            mrays(report.ground_rays, report.ground_seconds),
             report.total_seconds,
             report.chunks_resumed,
             report.chunks_computed

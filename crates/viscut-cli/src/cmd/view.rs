@@ -17,7 +17,7 @@ pub struct Args {
     /// Render one frame of the viewer, save it as PNG and exit.
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
-    /// Lighter precomputation (N = 2^12, fields of 8 × 6 × 8 × 8), for a quick look.
+    /// Lighter precomputation (N = 2^12, fields of 8 × 6 × 8 × 8, ground fields of 40 × 64), for a quick look.
     #[arg(long)]
     pub quick: bool,
     /// Folder for the demo scene's data (default viscut-demo).
@@ -49,6 +49,9 @@ pub fn run(a: Args) -> Result<()> {
         p.log2_n = Some(12);
         p.spheres = Some(8);
         p.grid = Some(8);
+        p.ground_rings = Some(32);
+        p.ground_far_rings = Some(8);
+        p.ground_sectors = Some(64);
     }
     let (w, h) = a
         .size
