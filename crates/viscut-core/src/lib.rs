@@ -14,7 +14,7 @@
 //! | [`light`] | projecting an environment map onto the directions, the light tree | "Rendering" 1 |
 //! | [`brdf`] | BRDF models with a parameter visitor | "Shading" |
 //! | [`shade`] | vertex colour from a merged cut, equation (3) | "Rendering" 3 |
-//! | [`field`] | VCF sample points, lookup and trilinear weights | "Cuts", "Rendering" 2 |
+//! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
 //! | [`format`] | the cut data file | "The compact cut" |
 //! | [`synth`] | SVC- and VCF-like synthetic cuts for benchmarks | — |
