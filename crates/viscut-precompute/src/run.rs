@@ -7,7 +7,7 @@ use std::time::Instant;
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use viscut_core::cut::{Cut, CutStreamWriter, CutStreams};
+use viscut_core::cut::{Cut, CutCoding, CutStreamWriter, CutStreams, ValueCoding};
 use viscut_core::field::FieldGeometry;
 use viscut_core::field::GroundFieldParams;
 use viscut_core::format::{DataFile, DataParams, FieldHeader, GroundHeader, write_data_file};
@@ -247,8 +247,6 @@ impl<'a> Precomputer<'a> {
         let chunk_points = self
             .chunk_points
             .unwrap_or(field.params().points_per_sphere());
-        let svc_chunks = verts.div_ceil(self.chunk_vertices);
-        let vcf_chunks = points.div_ceil(chunk_points);
         let bar = if self.progress {
             ProgressBar::with_draw_target(
                 Some((verts + points + ground_points) as u64),
@@ -279,153 +277,94 @@ impl<'a> Precomputer<'a> {
         let rays = AtomicU64::new(0);
         let culled = AtomicU64::new(0);
         let big_h = tree.height();
-        let (coding, sv, vv) = (
-            self.params.coding,
-            self.params.svc_values,
-            self.params.vcf_values,
-        );
+        let (sv, vv) = (self.params.svc_values, self.params.vcf_values);
+        let stages = Stages {
+            partial: &partial,
+            hash: &hash,
+            bar: &bar,
+            big_h,
+            coding: self.params.coding,
+        };
 
         // SVCs.
         bar.set_message("SVC");
         let ts = Instant::now();
-        for c in 0..svc_chunks {
-            let (a, b) = (
-                c * self.chunk_vertices,
-                ((c + 1) * self.chunk_vertices).min(verts),
-            );
-            let path = chunk_path(&partial, ChunkKind::Svc, c);
-            if read_chunk(
-                &path,
-                &hash,
-                ChunkKind::Svc,
-                a as u64,
-                b - a,
-                ChunkLayout {
-                    big_h,
-                    coding,
-                    values: sv,
-                },
-            )
-            .is_some()
-            {
-                report.chunks_resumed += 1;
-                bar.inc((b - a) as u64);
-                continue;
-            }
-            let cuts: Vec<Cut> = (a..b)
-                .into_par_iter()
-                .map_init(
-                    || SvcWorker::new(tree, occluder.as_ref(), offset, self.params.svc_function),
-                    |w, v| {
-                        let before = w.rays;
-                        let cut = w.cut(
-                            self.mesh.positions[v],
-                            self.mesh.normals[v],
-                            &self.params.svc,
-                        );
-                        rays.fetch_add(w.rays - before, Ordering::Relaxed);
-                        bar.inc(1);
-                        cut
-                    },
-                )
-                .collect();
-            write_chunk(
-                &path,
-                &hash,
-                ChunkKind::Svc,
-                a as u64,
-                &CutStreams::pack(big_h, coding, sv, &cuts),
-            )?;
-            report.chunks_computed += 1;
-        }
+        let svc_size = self.chunk_vertices;
+        stages.compute(
+            ChunkKind::Svc,
+            (verts, svc_size, sv),
+            || SvcWorker::new(tree, occluder.as_ref(), offset, self.params.svc_function),
+            |w, v| {
+                let before = w.rays;
+                let cut = w.cut(
+                    self.mesh.positions[v],
+                    self.mesh.normals[v],
+                    &self.params.svc,
+                );
+                rays.fetch_add(w.rays - before, Ordering::Relaxed);
+                cut
+            },
+            &mut report,
+        )?;
         report.svc_rays = rays.swap(0, Ordering::Relaxed);
         report.svc_seconds = ts.elapsed().as_secs_f64();
 
-        // VCF cuts, then ground-field cuts: points traced in chunks of one sphere (one
-        // ring group), resumable, or taken over from a donor with the same VCF hash.
+        // VCF cuts, then ground-field cuts: points traced in chunks (a VCF sphere, 8
+        // ground-field rings), resumable, or taken over from a donor with the same VCF
+        // hash.
         let (centre, radius) = (field.centre(), field.radius());
         let donor = self
             .vcf_donor
             .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
-        let stage = |kind: ChunkKind,
-                     count: usize,
-                     size: usize,
-                     point: &(dyn Fn(usize) -> Vec3 + Sync),
-                     upper: bool,
-                     report: &mut PrecomputeReport|
-         -> Result<u64, PrecomputeError> {
-            let rays = AtomicU64::new(0);
-            for c in 0..count.div_ceil(size) {
-                let (a, b) = (c * size, ((c + 1) * size).min(count));
-                let path = chunk_path(&partial, kind, c);
-                let layout = ChunkLayout {
-                    big_h,
-                    coding,
-                    values: vv,
-                };
-                if read_chunk(&path, &hash, kind, a as u64, b - a, layout).is_some() {
-                    report.chunks_resumed += 1;
-                    bar.inc((b - a) as u64);
-                    continue;
-                }
-                let cuts: Vec<Cut> = (a..b)
-                    .into_par_iter()
-                    .map_init(
-                        || {
-                            let w = VcfWorker::new(tree, occluder.as_ref(), centre, radius, true);
-                            if upper { w.upper_only() } else { w }
-                        },
-                        |w, i| {
-                            let (r0, c0) = (w.rays, w.culled);
-                            let cut = w.cut(point(i), &self.params.vcf);
-                            rays.fetch_add(w.rays - r0, Ordering::Relaxed);
-                            culled.fetch_add(w.culled - c0, Ordering::Relaxed);
-                            bar.inc(1);
-                            cut
-                        },
-                    )
-                    .collect();
-                write_chunk(
-                    &path,
-                    &hash,
-                    kind,
-                    a as u64,
-                    &CutStreams::pack(big_h, coding, vv, &cuts),
-                )?;
-                report.chunks_computed += 1;
-            }
-            Ok(rays.into_inner())
+        let vcf_worker = |upper: bool| {
+            let w = VcfWorker::new(tree, occluder.as_ref(), centre, radius, true);
+            if upper { w.upper_only() } else { w }
+        };
+        let vcf_cut = |w: &mut VcfWorker<'_>, p: Vec3| {
+            let (r0, c0) = (w.rays, w.culled);
+            let cut = w.cut(p, &self.params.vcf);
+            rays.fetch_add(w.rays - r0, Ordering::Relaxed);
+            culled.fetch_add(w.culled - c0, Ordering::Relaxed);
+            cut
         };
 
         bar.set_message("VCF");
         let tv = Instant::now();
+        let vcf_size = chunk_points;
         let donated = match donor {
             Some(d) => {
                 report.vcf_from = Some(d.path().to_path_buf());
                 bar.inc(points as u64);
-                Some(d.vcf_streams().expect("checked").reencode(coding, vv)?)
+                Some(
+                    d.vcf_streams()
+                        .expect("checked")
+                        .reencode(stages.coding, vv)?,
+                )
             }
-            None => None,
+            None => {
+                stages.compute(
+                    ChunkKind::Vcf,
+                    (points, vcf_size, vv),
+                    || vcf_worker(false),
+                    |w, i| vcf_cut(w, field.point(i)),
+                    &mut report,
+                )?;
+                None
+            }
         };
-        if donated.is_none() {
-            report.vcf_rays = stage(
-                ChunkKind::Vcf,
-                points,
-                chunk_points,
-                &|i| field.point(i),
-                false,
-                &mut report,
-            )?;
-        }
+        report.vcf_rays = rays.swap(0, Ordering::Relaxed);
         report.vcf_culled = culled.swap(0, Ordering::Relaxed);
         report.vcf_seconds = tv.elapsed().as_secs_f64();
 
         bar.set_message("ground field");
         let tg = Instant::now();
+        let ground_size = ground
+            .as_ref()
+            .map_or(1, |g| g.params().sectors as usize * 8);
         let ground_donated = match (&ground, donor) {
             (Some(_), Some(d)) if d.params().ground == dp.ground => d
                 .ground_streams()
-                .map(|g| g.reencode(coding, vv))
+                .map(|g| g.reencode(stages.coding, vv))
                 .transpose()?,
             _ => None,
         };
@@ -435,66 +374,29 @@ impl<'a> Precomputer<'a> {
             } else {
                 // Lifted off the plane as a ground vertex's rays are.
                 let lift = Vec3::Y * offset.normal;
-                report.ground_rays = stage(
+                stages.compute(
                     ChunkKind::Ground,
-                    ground_points,
-                    g.params().sectors as usize * 8,
-                    &|i| g.point(i) + lift,
-                    true,
+                    (ground_points, ground_size, vv),
+                    || vcf_worker(true),
+                    |w, i| vcf_cut(w, g.point(i) + lift),
                     &mut report,
                 )?;
             }
         }
+        report.ground_rays = rays.swap(0, Ordering::Relaxed);
         report.ground_seconds = tg.elapsed().as_secs_f64();
-        bar.set_message("assembling");
 
         // Assemble the chunks in order into the data file.
-        let assemble =
-            |kind: ChunkKind,
-             chunks: usize,
-             size: usize,
-             total: usize,
-             values|
-             -> Result<CutStreams, PrecomputeError> {
-                let mut w = CutStreamWriter::new(big_h, coding, values);
-                for c in 0..chunks {
-                    let (a, b) = (c * size, ((c + 1) * size).min(total));
-                    let s = read_chunk(
-                    &chunk_path(&partial, kind, c),
-                    &hash,
-                    kind,
-                    a as u64,
-                    b - a,
-                    ChunkLayout { big_h, coding, values },
-                )
-                .ok_or_else(|| {
-                    PrecomputeError::Params(format!(
-                        "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
-                    ))
-                })?;
-                    let v = s.view();
-                    for i in 0..v.len() {
-                        w.push(&v.cut(i).to_cut(big_h)?);
-                    }
-                }
-                Ok(w.finish())
-            };
-        let svc = assemble(ChunkKind::Svc, svc_chunks, self.chunk_vertices, verts, sv)?;
+        bar.set_message("assembling");
+        let svc = stages.assemble(ChunkKind::Svc, (verts, svc_size, sv))?;
         let vcf = match donated {
             Some(v) => v,
-            None => assemble(ChunkKind::Vcf, vcf_chunks, chunk_points, points, vv)?,
+            None => stages.assemble(ChunkKind::Vcf, (points, vcf_size, vv))?,
         };
         let ground_cuts = match (&ground, ground_donated) {
             (_, Some(g)) => Some(g),
-            (Some(g), None) => {
-                let size = g.params().sectors as usize * 8;
-                Some(assemble(
-                    ChunkKind::Ground,
-                    ground_points.div_ceil(size),
-                    size,
-                    ground_points,
-                    vv,
-                )?)
+            (Some(_), None) => {
+                Some(stages.assemble(ChunkKind::Ground, (ground_points, ground_size, vv))?)
             }
             (None, None) => None,
         };
@@ -514,6 +416,87 @@ impl<'a> Precomputer<'a> {
         bar.finish_and_clear();
         report.total_seconds = t0.elapsed().as_secs_f64();
         Ok(report)
+    }
+}
+
+/// What the chunked stages of a run share: where the chunks go, whose they are, the
+/// progress bar and the coding.
+struct Stages<'s> {
+    partial: &'s Path,
+    hash: &'s [u8; 32],
+    bar: &'s ProgressBar,
+    big_h: u32,
+    coding: CutCoding,
+}
+
+/// A stage's items: (count, items per chunk, value coding).
+type Items = (usize, usize, ValueCoding);
+
+impl Stages<'_> {
+    fn layout(&self, values: ValueCoding) -> ChunkLayout {
+        ChunkLayout {
+            big_h: self.big_h,
+            coding: self.coding,
+            values,
+        }
+    }
+
+    /// Computes the cuts of items [0, count) chunk by chunk, on per-thread workers made
+    /// by `init`, skipping the chunks an earlier run left whole.
+    fn compute<W>(
+        &self,
+        kind: ChunkKind,
+        (count, size, values): Items,
+        init: impl Fn() -> W + Sync + Send,
+        cut: impl Fn(&mut W, usize) -> Cut + Sync + Send,
+        report: &mut PrecomputeReport,
+    ) -> Result<(), PrecomputeError> {
+        for c in 0..count.div_ceil(size) {
+            let (a, b) = (c * size, ((c + 1) * size).min(count));
+            let path = chunk_path(self.partial, kind, c);
+            let layout = self.layout(values);
+            if read_chunk(&path, self.hash, kind, a as u64, b - a, layout).is_some() {
+                report.chunks_resumed += 1;
+                self.bar.inc((b - a) as u64);
+                continue;
+            }
+            let cuts: Vec<Cut> = (a..b)
+                .into_par_iter()
+                .map_init(&init, |w, i| {
+                    let c = cut(w, i);
+                    self.bar.inc(1);
+                    c
+                })
+                .collect();
+            let streams = CutStreams::pack(self.big_h, self.coding, values, &cuts);
+            write_chunk(&path, self.hash, kind, a as u64, &streams)?;
+            report.chunks_computed += 1;
+        }
+        Ok(())
+    }
+
+    /// The chunks of a stage, read back in order into one set of cuts.
+    fn assemble(
+        &self,
+        kind: ChunkKind,
+        (count, size, values): Items,
+    ) -> Result<CutStreams, PrecomputeError> {
+        let mut w = CutStreamWriter::new(self.big_h, self.coding, values);
+        for c in 0..count.div_ceil(size) {
+            let (a, b) = (c * size, ((c + 1) * size).min(count));
+            let path = chunk_path(self.partial, kind, c);
+            let s = read_chunk(&path, self.hash, kind, a as u64, b - a, self.layout(values))
+                .ok_or_else(|| {
+                    PrecomputeError::Params(format!(
+                        "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
+                    ))
+                })?;
+            let v = s.view();
+            for i in 0..v.len() {
+                w.push(&v.cut(i).to_cut(self.big_h)?);
+            }
+        }
+        Ok(w.finish())
     }
 }
 

@@ -145,6 +145,8 @@ fn a_ground_field_holds_the_visibility_above_its_plane() {
     let t = tree(10);
     let mut job = Precomputer::new(&m, &params);
     job.tree = Some(&t);
+    // One back end on both sides: batches of other sizes must not change a ray.
+    job.backend = Backend::Bvh;
     let report = job.run(&out).unwrap();
     assert_eq!(report.ground_points, 9 * 12);
     let f = DataFile::open(&out, Some(&source_hash(&m, &params))).unwrap();
@@ -156,7 +158,7 @@ fn a_ground_field_holds_the_visibility_above_its_plane() {
     assert_eq!(cuts.len(), ground.point_count());
     // Each cut is the object's visibility from its point (lifted as a ground vertex's
     // rays are) at every leaf above the horizon, traced without any culling.
-    let occ = build(Backend::best(), &m.positions, &m.triangles).unwrap();
+    let occ = build(Backend::Bvh, &m.positions, &m.triangles).unwrap();
     let (c, r) = m.bounding_sphere();
     let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, false);
     let lift = Vec3::Y * params.ray_offset * r;

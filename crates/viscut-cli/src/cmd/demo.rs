@@ -125,8 +125,14 @@ pub fn run(a: Args) -> Result<()> {
     ));
     for r in &b.report.precomputed {
         say(format!(
-            "  precomputed {} vertices + {} field points in {:.1} s (SVC {:.1} s, VCF {:.1} s)",
-            r.vertices, r.points, r.total_seconds, r.svc_seconds, r.vcf_seconds
+            "  precomputed {} vertices + {} field points + {} ground-field points in {:.1} s (SVC {:.1} s, VCF {:.1} s, ground field {:.1} s)",
+            r.vertices,
+            r.points,
+            r.ground_points,
+            r.total_seconds,
+            r.svc_seconds,
+            r.vcf_seconds,
+            r.ground_seconds
         ));
     }
     say(format!(
