@@ -205,34 +205,27 @@ fn the_three_merges_shade_alike() {
     }
 }
 
-/// Mean absolute error against the reference of the ground's vertices within `delta`
-/// of the object, and of all vertices.
-fn ground_contact_error(e: &Engine, delta: f32) -> (f64, f64) {
-    use viscut_render::contact::contact_distances;
+/// The brute-force reference's colours of an engine's scene, per object.
+fn reference(e: &Engine) -> Vec<Vec<Vec3>> {
     let eye = Vec3::new(3.0, 3.0, 3.0);
-    let (r, _) = viscut_render::reference::reference_colors(
-        e,
-        eye,
-        viscut_trace::Backend::best(),
-        1e-4,
-        false,
-    )
-    .unwrap();
-    let dist = contact_distances(e.objects(), delta);
-    let (mut near, mut n, mut all, mut m) = (0.0f64, 0usize, 0.0f64, 0usize);
-    for (i, rc) in r.iter().enumerate() {
-        for (v, (a, b)) in e.colors(i).iter().zip(rc).enumerate() {
-            let err = (*a - *b).length() as f64;
-            all += err;
-            m += 1;
-            if i == 1 && dist[i][v] < delta {
-                near += err;
-                n += 1;
-            }
+    viscut_render::reference::reference_colors(e, eye, viscut_trace::Backend::best(), 1e-4, false)
+        .unwrap()
+        .0
+}
+
+/// Mean absolute error against the reference `r` of the ground's vertices within
+/// `delta` of the object.
+fn ground_contact_error(e: &Engine, r: &[Vec<Vec3>], delta: f32) -> f64 {
+    let dist = viscut_render::contact::contact_distances(e.objects(), delta);
+    let (mut near, mut n) = (0.0f64, 0usize);
+    for (v, (a, b)) in e.colors(1).iter().zip(&r[1]).enumerate() {
+        if dist[1][v] < delta {
+            near += (*a - *b).length() as f64;
+            n += 1;
         }
     }
     assert!(n >= 8, "{n} ground vertices near contact");
-    (near / n as f64, all / m as f64)
+    near / n as f64
 }
 
 #[test]
@@ -252,8 +245,9 @@ fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
         _ => unreachable!(),
     };
     assert!(ball.is_some_and(|g| g.height() == 0.0));
-    let (near_with, all_with) = ground_contact_error(&with, 0.05);
-    let (near_without, _) = ground_contact_error(&without, 0.05);
+    let (r_with, r_without) = (reference(&with), reference(&without));
+    let near_with = ground_contact_error(&with, &r_with, 0.05);
+    let near_without = ground_contact_error(&without, &r_without, 0.05);
     // Measured: 20× lower (0.0099 against 0.20).
     assert!(
         near_with < 0.2 * near_without,
@@ -261,17 +255,9 @@ fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
     );
     // The claim over every vertex near contact (the ball's own, exact against
     // the analytic ground, and the ground's beside it): within twice the mean error.
-    let (r, _) = viscut_render::reference::reference_colors(
-        &with,
-        Vec3::new(3.0, 3.0, 3.0),
-        viscut_trace::Backend::best(),
-        1e-4,
-        false,
-    )
-    .unwrap();
     let ours: Vec<Vec<Vec3>> = (0..2).map(|i| with.colors(i).to_vec()).collect();
-    for c in viscut_render::contact::contact_errors(with.objects(), &ours, &r, &[0.03, 0.05]) {
-        assert!(c.ratio <= 2.0, "{c:?} (mean over all: {all_with})");
+    for c in viscut_render::contact::contact_errors(with.objects(), &ours, &r_with, &[0.03, 0.05]) {
+        assert!(c.ratio <= 2.0, "{c:?}");
     }
     // Lifted off the ground, the ball's shadow comes from its spheres again, and the
     // cache still equals a full recompute.
