@@ -1249,6 +1249,19 @@ mod tests {
             assert_eq!(&g.cut(i).to_cut(6).unwrap(), c);
         }
         assert_eq!(f.stats().ground.unwrap().nodes, 18);
+        // The ground sections are checked like the others: the file's last byte is the
+        // ground values'.
+        let mut bytes = std::fs::read(&path).unwrap();
+        *bytes.last_mut().unwrap() ^= 0x01;
+        let bad = dir.path().join("bad.vcut");
+        std::fs::write(&bad, &bytes).unwrap();
+        assert!(matches!(
+            expect_err(&bad, None),
+            FormatError::Corrupted {
+                section: "ground values",
+                ..
+            }
+        ));
         // Re-encoded to the baseline's coding and back, nothing changes.
         let r = f
             .reencode(CutCoding::Index, ValueCoding::F32, ValueCoding::F32)

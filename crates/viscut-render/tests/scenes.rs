@@ -82,6 +82,14 @@ fn refusals_name_file_line_and_key() {
             "precompute",
         ),
         (
+            "[precompute]\nground_sectors = 2\n[[object]]\nprimitive = \"sphere\"\n",
+            "sectors",
+        ),
+        (
+            "[precompute]\nground_near = -1\n[[object]]\nprimitive = \"sphere\"\n",
+            "near radius",
+        ),
+        (
             "[[object]]\nprimitive = \"sphere\"\nfit = -1\n",
             "object[0]",
         ),
