@@ -436,9 +436,7 @@ fn data_bytes(e: &Engine) -> (u64, u64) {
 
 /// Every vertex colour of the scene, object after object.
 pub(crate) fn colors(e: &Engine) -> Vec<Vec3> {
-    (0..e.objects().len())
-        .flat_map(|i| e.colors(i).to_vec())
-        .collect()
+    e.all_colors().iter().flatten().copied().collect()
 }
 
 struct Contender {
@@ -523,12 +521,9 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
                 (hi - lo).max_element()
             })
             .fold(f32::INFINITY, f32::min);
-        let per_object: Vec<Vec<Vec3>> = (0..e.objects().len())
-            .map(|i| e.colors(i).to_vec())
-            .collect();
         contact_errors(
             e.objects(),
-            &per_object,
+            e.all_colors(),
             &refc,
             &[0.02 * extent, 0.05 * extent, 0.1 * extent],
         )

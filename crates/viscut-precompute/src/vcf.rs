@@ -86,14 +86,15 @@ impl<'a> VcfWorker<'a> {
     fn wanted(&self, i: u32, u: Vec3, alpha: Option<f32>) -> bool {
         if self.upper {
             let n = self.tree.leaf_count() as u32;
+            // A cone of half-angle β about a lies wholly below the horizon when
+            // a_y < −sin β (β < 90°); a margin keeps rounding on the safe side, and
+            // siblings that come out alike merge again, so it cannot change the cut.
             let below = if i >= n - 1 {
                 self.tree.leaf_dirs()[(i - (n - 1)) as usize].y < 0.0
             } else {
-                let a = self.tree.node_dirs()[i as usize];
-                let beta = self.tree.node_cone_cos()[i as usize]
-                    .clamp(-1.0, 1.0)
-                    .acos();
-                a.y.clamp(-1.0, 1.0).asin() + beta < -1e-4
+                let k = i as usize;
+                self.tree.node_cone_cos()[k] > 0.0
+                    && self.tree.node_dirs()[k].y < -self.tree.node_cone_sin()[k] - 1e-4
             };
             if below {
                 return false;

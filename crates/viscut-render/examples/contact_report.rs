@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p viscut-render --example contact_report -- SCENE [delta] [skip-inside]`
 use viscut_render::build::{BuildOptions, build_engine, scene_camera};
-use viscut_render::contact::{contact_distances, contact_errors};
+use viscut_render::contact::{contact_distances, contact_errors_at, near_contact_by_object};
 use viscut_render::reference::reference_colors;
 use viscut_render::scene::Scene;
 
@@ -28,29 +28,22 @@ fn main() {
         false,
     )
     .expect("a reference");
-    let dist = contact_distances(e.objects(), delta);
-    let mut all = (0.0f64, 0usize);
-    for i in 0..e.objects().len() {
-        for (a, b) in e.colors(i).iter().zip(&r[i]) {
-            all.0 += (*a - *b).length() as f64;
-            all.1 += 1;
-        }
-    }
+    let deltas = [delta, 2.5 * delta, 5.0 * delta];
+    let dist = contact_distances(e.objects(), deltas[2]);
+    let ours = e.all_colors();
     let flat = |c: &[Vec<glam::Vec3>]| c.iter().flatten().copied().collect::<Vec<_>>();
-    let ours_all: Vec<Vec<glam::Vec3>> = (0..e.objects().len())
-        .map(|i| e.colors(i).to_vec())
-        .collect();
-    let s = viscut_render::compare::error_stats(&flat(&ours_all), &flat(&r));
+    let s = viscut_render::compare::error_stats(&flat(ours), &flat(&r));
     println!("rel RMS error, all vertices: {:.3}%", 100.0 * s.rel_rms);
     for (i, o) in e.objects().iter().enumerate() {
-        let s = viscut_render::compare::error_stats(e.colors(i), &r[i]);
+        let s = viscut_render::compare::error_stats(&ours[i], &r[i]);
         println!("  {}: rel RMS {:.3}%", o.name, 100.0 * s.rel_rms);
     }
-    println!("mean abs error, all vertices: {:.5}", all.0 / all.1 as f64);
-    let ours: Vec<Vec<glam::Vec3>> = (0..e.objects().len())
-        .map(|i| e.colors(i).to_vec())
-        .collect();
-    for c in contact_errors(e.objects(), &ours, &r, &[delta, 2.5 * delta, 5.0 * delta]) {
+    let errors = contact_errors_at(&dist, ours, &r, &deltas);
+    println!(
+        "mean abs error, all vertices: {:.5}",
+        errors[0].mean_abs_all
+    );
+    for c in &errors {
         println!(
             "delta {:.3}: {} vertices, mean abs error {:.5} (all {:.5}), ratio {:.2}, rel RMS {:.3}%",
             c.delta,
@@ -61,18 +54,18 @@ fn main() {
             100.0 * c.rel_rms
         );
     }
+    let per_object = near_contact_by_object(&dist, ours, &r, delta);
     for (i, o) in e.objects().iter().enumerate() {
-        let c = e.colors(i);
-        let mut near: Vec<(f32, usize)> = (0..c.len())
-            .filter(|&v| dist[i][v] < delta)
-            .map(|v| ((c[v] - r[i][v]).length(), v))
-            .collect();
-        let n = near.len();
-        let mean = near.iter().map(|x| x.0 as f64).sum::<f64>() / n.max(1) as f64;
+        let c = &ours[i];
+        let (n, mean) = per_object[i];
         println!(
             "{}: {n} vertices near contact, mean abs error {mean:.5}",
             o.name
         );
+        let mut near: Vec<(f32, usize)> = (0..c.len())
+            .filter(|&v| dist[i][v] < delta)
+            .map(|v| ((c[v] - r[i][v]).length(), v))
+            .collect();
         near.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (err, v) in near.iter().take(8) {
             let x = o.mesh.positions[*v] + o.translation;

@@ -141,7 +141,17 @@ pub fn contact_errors(
     deltas: &[f32],
 ) -> Vec<ContactError> {
     let dmax = deltas.iter().copied().fold(0.0f32, f32::max);
-    let dist = contact_distances(objects, dmax);
+    contact_errors_at(&contact_distances(objects, dmax), a, b, deltas)
+}
+
+/// [`contact_errors`] from distances already found by [`contact_distances`] (with a
+/// `max_distance` of at least every δ).
+pub fn contact_errors_at(
+    dist: &[Vec<f32>],
+    a: &[Vec<Vec3>],
+    b: &[Vec<Vec3>],
+    deltas: &[f32],
+) -> Vec<ContactError> {
     let all: Vec<f64> = a
         .iter()
         .zip(b)
@@ -176,6 +186,30 @@ pub fn contact_errors(
                 },
                 rel_rms: if r2 > 0.0 { (e2 / r2).sqrt() } else { 0.0 },
             }
+        })
+        .collect()
+}
+
+/// For each object, its vertices nearer than `delta` to another object: their number and
+/// mean absolute error of `a` against `b`.
+pub fn near_contact_by_object(
+    dist: &[Vec<f32>],
+    a: &[Vec<Vec3>],
+    b: &[Vec<Vec3>],
+    delta: f32,
+) -> Vec<(usize, f64)> {
+    dist.iter()
+        .zip(a)
+        .zip(b)
+        .map(|((ds, x), y)| {
+            let (n, sum) = ds
+                .iter()
+                .zip(x.iter().zip(y))
+                .filter(|(d, _)| **d < delta)
+                .fold((0usize, 0.0f64), |(n, s), (_, (p, q))| {
+                    (n + 1, s + (*p - *q).as_dvec3().length())
+                });
+            (n, sum / n.max(1) as f64)
         })
         .collect()
 }

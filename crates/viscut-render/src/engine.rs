@@ -41,7 +41,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 use viscut_core::brdf::Brdf;
 use viscut_core::cut::{
-    AnyCutRef, Cut, CutCoding, CutStreams, HeightCutRef, IndexCutRef, ValueCoding,
+    AnyCutRef, Cut, CutCoding, CutStreams, CutStreamsRef, HeightCutRef, IndexCutRef, ValueCoding,
 };
 use viscut_core::field::{FieldGeometry, GroundField};
 use viscut_core::format::{DataFile, SvcFunction};
@@ -359,6 +359,11 @@ impl Engine {
         &self.colors[i]
     }
 
+    /// Vertex colours of every object, one list per object.
+    pub fn all_colors(&self) -> &[Vec<Vec3>] {
+        &self.colors
+    }
+
     /// The cached merged cut of vertex v of object i.
     pub fn merged_cut(&self, i: usize, v: usize) -> &MergedCut {
         &self.merged[i][v]
@@ -579,7 +584,6 @@ impl Engine {
             ObjectKind::Mesh { data, .. } => data.svc(v),
             ObjectKind::Ground { .. } => self.ground_svc.view().cut(0),
         });
-        let mut weights = [0.0f32; 8];
         for (j, oj) in self.objects.iter().enumerate() {
             if j == i {
                 continue;
@@ -597,62 +601,21 @@ impl Engine {
             if let (ObjectKind::Ground { .. }, Some(g)) = (&obj.kind, ground)
                 && g.covers_height(rel.y)
             {
-                let Some(l) = g.lookup(rel) else { continue };
-                let cuts = data.ground_streams().expect("data with a ground field");
-                let start = inputs.len();
-                let mut k = 0;
-                let mut all_visible = true;
-                for (p, w) in l.points.iter().zip(l.weights) {
-                    if w > 0.0 {
-                        let c = cuts.cut(*p as usize);
-                        all_visible &= is_visible_everywhere(&c);
-                        inputs.push(c);
-                        weights[k] = w;
-                        k += 1;
-                    }
+                if let Some(l) = g.lookup(rel) {
+                    let cuts = data.ground_streams().expect("data with a ground field");
+                    push_field_group(big_h, cuts, &l.points, &l.weights, false, &mut inputs, op);
                 }
-                if all_visible {
-                    inputs.truncate(start);
-                } else {
-                    op.push_group(&weights[..k]);
-                }
-                continue;
-            }
-            let Some(l) = field.lookup(rel) else {
-                continue;
-            };
-            let vcf = data.vcf_streams().expect("mesh data has a field");
-            let start = inputs.len();
-            let mut k = 0;
-            let mut all_visible = true;
-            let (mut kept, mut inside) = (0.0f32, 0.0f32);
-            for (p, w) in l.points.iter().zip(l.weights) {
-                if w > 0.0 {
-                    let c = vcf.cut(*p as usize);
-                    if self.skip_inside && is_inside(big_h, &c) {
-                        inside += w;
-                        continue;
-                    }
-                    all_visible &= is_visible_everywhere(&c);
-                    inputs.push(c);
-                    weights[k] = w;
-                    kept += w;
-                    k += 1;
-                }
-            }
-            if k == 0 && inside > 0.0 {
-                // Every neighbour is inside the object: so is x, in effect.
-                inputs.push(vcf.cut(l.points[0] as usize));
-                op.push_group(&[1.0]);
-            } else if all_visible || k == 0 {
-                inputs.truncate(start);
-            } else {
-                if inside > 0.0 {
-                    for w in &mut weights[..k] {
-                        *w /= kept;
-                    }
-                }
-                op.push_group(&weights[..k]);
+            } else if let Some(l) = field.lookup(rel) {
+                let vcf = data.vcf_streams().expect("mesh data has a field");
+                push_field_group(
+                    big_h,
+                    vcf,
+                    &l.points,
+                    &l.weights,
+                    self.skip_inside,
+                    &mut inputs,
+                    op,
+                );
             }
         }
         for g in &scratch.ground {
@@ -804,6 +767,54 @@ impl Engine {
                 .max((b + o.translation - c).length());
         }
         r.max(1e-3)
+    }
+}
+
+/// Adds one weighted group of field cuts — the sample points around a vertex with
+/// positive weight — to a merge's inputs. A group visible everywhere is left out. With
+/// `skip_inside`, points inside the object are left out and the other weights
+/// renormalised; if every point is inside, the vertex is taken to be inside too.
+fn push_field_group<'a>(
+    big_h: u32,
+    cuts: CutStreamsRef<'a>,
+    points: &[u32],
+    weights: &[f32],
+    skip_inside: bool,
+    inputs: &mut Vec<AnyCutRef<'a>>,
+    op: &mut MergeOp,
+) {
+    let mut kept_weights = [0.0f32; 8];
+    let start = inputs.len();
+    let mut k = 0;
+    let mut all_visible = true;
+    let (mut kept, mut inside) = (0.0f32, 0.0f32);
+    for (p, &w) in points.iter().zip(weights) {
+        if w > 0.0 {
+            let c = cuts.cut(*p as usize);
+            if skip_inside && is_inside(big_h, &c) {
+                inside += w;
+                continue;
+            }
+            all_visible &= is_visible_everywhere(&c);
+            inputs.push(c);
+            kept_weights[k] = w;
+            kept += w;
+            k += 1;
+        }
+    }
+    if k == 0 && inside > 0.0 {
+        // Every neighbour is inside the object: so is x, in effect.
+        inputs.push(cuts.cut(points[0] as usize));
+        op.push_group(&[1.0]);
+    } else if all_visible || k == 0 {
+        inputs.truncate(start);
+    } else {
+        if inside > 0.0 {
+            for w in &mut kept_weights[..k] {
+                *w /= kept;
+            }
+        }
+        op.push_group(&kept_weights[..k]);
     }
 }
 

@@ -216,16 +216,11 @@ fn reference(e: &Engine) -> Vec<Vec<Vec3>> {
 /// Mean absolute error against the reference `r` of the ground's vertices within
 /// `delta` of the object.
 fn ground_contact_error(e: &Engine, r: &[Vec<Vec3>], delta: f32) -> f64 {
-    let dist = viscut_render::contact::contact_distances(e.objects(), delta);
-    let (mut near, mut n) = (0.0f64, 0usize);
-    for (v, (a, b)) in e.colors(1).iter().zip(&r[1]).enumerate() {
-        if dist[1][v] < delta {
-            near += (*a - *b).length() as f64;
-            n += 1;
-        }
-    }
+    use viscut_render::contact::{contact_distances, near_contact_by_object};
+    let dist = contact_distances(e.objects(), delta);
+    let (n, mean) = near_contact_by_object(&dist, e.all_colors(), r, delta)[1];
     assert!(n >= 8, "{n} ground vertices near contact");
-    near / n as f64
+    mean
 }
 
 #[test]
@@ -255,8 +250,8 @@ fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
     );
     // The claim over every vertex near contact (the ball's own, exact against
     // the analytic ground, and the ground's beside it): within twice the mean error.
-    let ours: Vec<Vec<Vec3>> = (0..2).map(|i| with.colors(i).to_vec()).collect();
-    for c in viscut_render::contact::contact_errors(with.objects(), &ours, &r_with, &[0.03, 0.05]) {
+    let ours = with.all_colors();
+    for c in viscut_render::contact::contact_errors(with.objects(), ours, &r_with, &[0.03, 0.05]) {
         assert!(c.ratio <= 2.0, "{c:?}");
     }
     // Lifted off the ground, the ball's shadow comes from its spheres again, and the
@@ -264,7 +259,7 @@ fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
     let mut e = with;
     e.move_object(0, Vec3::new(0.2, 0.3, 0.0));
     e.update(Vec3::new(3.0, 3.0, 3.0));
-    let moved: Vec<Vec<Vec3>> = (0..2).map(|i| e.colors(i).to_vec()).collect();
+    let moved = e.all_colors().to_vec();
     e.invalidate_all();
     e.update(Vec3::new(3.0, 3.0, 3.0));
     for (i, c) in moved.iter().enumerate() {

@@ -118,9 +118,7 @@ pub struct Worker {
 fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
     Arc::new(Shaded {
         version,
-        colors: (0..e.objects().len())
-            .map(|i| e.colors(i).to_vec())
-            .collect(),
+        colors: e.all_colors().to_vec(),
         translations: e.objects().iter().map(|o| o.translation).collect(),
         times: t,
         mean_cut: e.mean_cut_size(),

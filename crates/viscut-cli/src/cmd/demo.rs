@@ -153,9 +153,7 @@ pub fn run(a: Args) -> Result<()> {
     // The reference, then the errors.
     let offset = b.scene.precompute_params().ray_offset;
     let (ref_colors, rep) = reference_colors(&b.engine, b.camera.position, backend, offset, false)?;
-    let ours: Vec<Vec3> = (0..b.engine.objects().len())
-        .flat_map(|i| b.engine.colors(i).to_vec())
-        .collect();
+    let ours: Vec<Vec3> = b.engine.all_colors().iter().flatten().copied().collect();
     let theirs: Vec<Vec3> = ref_colors.iter().flatten().copied().collect();
     let err = error_stats(&ours, &theirs);
     let ref_img = b
