@@ -8,7 +8,7 @@ use std::process::Command;
 
 #[test]
 fn the_small_bench_runs_and_the_methods_agree() {
-    let Some(data) = viscut_core::data_dir::shared_data() else {
+    let Some(data) = viscut_testkit::data_dir::shared_data() else {
         eprintln!("skipped: ../shared/data is absent (set VISCUT_DATA); the bench scenes need it");
         return;
     };

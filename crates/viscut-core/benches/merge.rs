@@ -16,8 +16,8 @@ use viscut_core::cut::{Cut, CutCoding, CutStreams, HeightCutRef, IndexCutRef, Va
 use viscut_core::merge::{MergeOp, MergedCut, counter_merge, counter_merge_literal, overlap_merge};
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::sphere::{RepulsionParams, generate_directions};
-use viscut_core::synth::Synth;
 use viscut_core::tree::{DirectionTree, LeafOrdering};
+use viscut_testkit::synth::Synth;
 
 const BIG_H: u32 = 15;
 const POOL: usize = 64;

@@ -4,8 +4,8 @@
 //! `cargo run --release -p viscut-core --example orderings -- [log2 N] [samples]`
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::sphere::{RepulsionParams, generate_directions};
-use viscut_core::synth::Synth;
 use viscut_core::tree::{DirectionTree, LeafOrdering};
+use viscut_testkit::synth::Synth;
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -16,16 +16,18 @@
 //! | [`shade`] | vertex colour from a merged cut, equation (3) | "Rendering" 3 |
 //! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
+//! | [`svc`] | what an SVC is a cut of, its leaf function (the ground's analytic SVC) | "Shading" (2), "Cuts" |
 //! | [`format`] | the cut data file | "The compact cut" |
-//! | [`synth`] | SVC- and VCF-like synthetic cuts for benchmarks | — |
+//! | [`atomic`] | atomic file writes (temporary file, sync, rename) | — |
 //!
-//! The crate depends on no GPU, window or ray-tracing library.
+//! The crate depends on no GPU, window or ray-tracing library. Test data lookup and
+//! synthetic cuts for tests and benchmarks are in `viscut-testkit`.
 
 #![warn(missing_docs)]
 
+pub mod atomic;
 pub mod brdf;
 pub mod cut;
-pub mod data_dir;
 pub mod error;
 pub mod field;
 pub mod format;
@@ -35,7 +37,7 @@ pub mod occluder;
 pub mod select;
 pub mod shade;
 pub mod sphere;
-pub mod synth;
+pub mod svc;
 pub mod tree;
 
 pub use error::{CoreError, FormatError};

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use viscut_mesh::{LoadOptions, MeshErrorKind, NormalMode, Weld, load};
 
 fn shared(name: &str) -> Option<PathBuf> {
-    viscut_core::data_dir::shared_file(&format!("models/{name}"))
+    viscut_testkit::data_dir::shared_file(&format!("models/{name}"))
 }
 
 #[test]

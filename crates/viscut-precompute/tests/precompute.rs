@@ -18,7 +18,7 @@ fn tree(k: u32) -> DirectionTree {
 }
 
 fn small_bunny() -> Option<Mesh> {
-    let p = viscut_core::data_dir::shared_file("models/bunny_npm_1839v.ply")?;
+    let p = viscut_testkit::data_dir::shared_file("models/bunny_npm_1839v.ply")?;
     let mut m = load(&p, &LoadOptions::default()).unwrap().mesh;
     m.fit(1.0);
     Some(m)

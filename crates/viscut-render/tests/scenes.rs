@@ -135,7 +135,7 @@ fn bad_maps_are_refused_with_a_reason() {
 
 #[test]
 fn every_shared_map_reads_and_dwab_matches_its_hdr() {
-    let Some(dir) = viscut_core::data_dir::shared_data() else {
+    let Some(dir) = viscut_testkit::data_dir::shared_data() else {
         eprintln!("skipped: ../shared/data is absent");
         return;
     };

@@ -69,7 +69,7 @@ fn a_sphere_blocks_exactly_its_cap() {
 
 #[test]
 fn back_ends_agree_on_the_bunny() {
-    let Some(path) = viscut_core::data_dir::shared_file("models/bunny_npm_1839v.ply") else {
+    let Some(path) = viscut_testkit::data_dir::shared_file("models/bunny_npm_1839v.ply") else {
         return;
     };
     let m = load(&path, &LoadOptions::default()).unwrap().mesh;

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use viscut_bench::{
     BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots,
 };
-use viscut_core::format::write_atomic;
+use viscut_core::atomic::write_atomic;
 use viscut_trace::Backend;
 
 /// Arguments of `viscut bench`.

@@ -12,9 +12,10 @@
 use glam::Vec3;
 use rand::{RngExt, SeedableRng};
 
-use crate::cut::Cut;
-use crate::select::{CutSelector, ErrorMeasure, SelectParams};
-use crate::tree::DirectionTree;
+use viscut_core::cut::Cut;
+use viscut_core::select::{CutSelector, ErrorMeasure, SelectParams};
+use viscut_core::svc::SvcFunction;
+use viscut_core::tree::DirectionTree;
 
 /// A generator of SVC- and VCF-like cuts over a tree.
 #[derive(Debug)]
@@ -53,15 +54,15 @@ impl<'t> Synth<'t> {
     /// An SVC-like cut of V·cos under `params`, with a random normal and 0..=3
     /// occluding caps.
     pub fn svc(&mut self, params: &SelectParams) -> Cut {
-        self.svc_of(params, true)
+        self.svc_of(params, SvcFunction::VisibilityCosine)
     }
 
     /// The same of visibility alone (0 below the tangent plane).
     pub fn svc_visibility(&mut self, params: &SelectParams) -> Cut {
-        self.svc_of(params, false)
+        self.svc_of(params, SvcFunction::Visibility)
     }
 
-    fn svc_of(&mut self, params: &SelectParams, cosine: bool) -> Cut {
+    fn svc_of(&mut self, params: &SelectParams, function: SvcFunction) -> Cut {
         let n = random_unit(&mut self.rng);
         let caps: Vec<(Vec3, f32)> = (0..self.rng.random_range(0..=3))
             .map(|_| {
@@ -76,11 +77,7 @@ impl<'t> Synth<'t> {
             .collect();
         for (v, d) in self.f.iter_mut().zip(self.tree.leaf_dirs()) {
             let c = n.dot(*d);
-            let cos = if cosine {
-                c.max(0.0)
-            } else {
-                f32::from(c > 0.0)
-            };
+            let cos = function.unoccluded(c);
             *v = if caps.iter().any(|(c, cr)| c.dot(*d) > *cr) {
                 0.0
             } else {
