@@ -17,7 +17,7 @@
 //! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
 //! | [`svc`] | what an SVC is a cut of, its leaf function (the ground's analytic SVC) | "Shading" (2), "Cuts" |
-//! | [`format`] | the cut data file | "The compact cut" |
+//! | [`format`](mod@format) | the cut data file | "The compact cut" |
 //! | [`atomic`] | atomic file writes (temporary file, sync, rename) | — |
 //!
 //! The crate depends on no GPU, window or ray-tracing library. Test data lookup and
