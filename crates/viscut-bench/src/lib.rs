@@ -30,15 +30,15 @@ use serde::Serialize;
 use viscut_core::brdf::{BlinnPhong, Brdf};
 use viscut_core::cut::{CutCoding, ValueCoding};
 use viscut_core::format::DataFile;
-use viscut_render::RenderError;
-use viscut_render::build::{BuildOptions, build_engine, scene_camera};
 use viscut_render::camera::Camera;
 use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::contact::{ContactError, contact_errors};
 use viscut_render::engine::{Engine, MergeMethod, Object, ObjectKind};
 use viscut_render::image_io::to_srgb8;
-use viscut_render::reference::reference_colors;
-use viscut_render::scene::Scene;
+use viscut_scene::BuildError as RenderError; // moved: scene, build and reference errors are viscut_scene::BuildError
+use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
+use viscut_scene::reference::reference_colors;
+use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
 pub use figures::write_figures;
@@ -369,7 +369,7 @@ pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, Bench
         if opts.quick { "-quick" } else { "" }
     ));
     let cache = std::path::absolute(&cache).map_err(|e| BenchError::Io(cache.clone(), e))?;
-    s.file.precompute.cache = Some(cache);
+    s.file.precompute.data_dir = Some(cache);
     if opts.quick {
         let p = &mut s.file.precompute;
         p.log2_n = Some(10);

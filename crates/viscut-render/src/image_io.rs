@@ -4,7 +4,33 @@
 use std::path::{Path, PathBuf};
 
 use crate::raster::HdrImage;
-use crate::scene::Tonemap;
+
+/// Tone mapping of PNG output (choice).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Tonemap {
+    /// Narkowicz's fit of the ACES filmic curve: highlights roll off, as film does.
+    #[default]
+    Aces,
+    /// x / (1 + x).
+    Reinhard,
+    /// Clamp to [0, 1].
+    Clamp,
+}
+
+impl std::str::FromStr for Tonemap {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "aces" => Ok(Tonemap::Aces),
+            "reinhard" => Ok(Tonemap::Reinhard),
+            "clamp" => Ok(Tonemap::Clamp),
+            _ => Err(format!(
+                "unknown tone mapping {s:?} (expected aces, reinhard or clamp)"
+            )),
+        }
+    }
+}
 
 /// An image I/O error with the file.
 #[derive(Debug, thiserror::Error)]

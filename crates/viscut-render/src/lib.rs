@@ -1,24 +1,21 @@
 //! # viscut-render
 //!
-//! The program users run, as a library: scene files ([`scene`]), environment maps
-//! ([`envmap`]), the run-time engine of fields, merged cuts and shading ([`engine`]),
-//! building an engine from a scene with precomputation on demand ([`build`]), a
-//! software rasteriser ([`raster`]), image output ([`image_io`]), the brute-force
-//! reference ([`reference`]) and error figures ([`compare`]).
+//! The run-time part of the method (`../shared/design/METHOD.md`), without a ray
+//! tracer: environment maps ([`envmap`]), the engine of fields, merged cuts and shading
+//! ([`engine`]), the camera ([`camera`]), a software rasteriser ([`raster`]), image
+//! output and tone mapping ([`image_io`]), error figures ([`compare`]) and contact
+//! errors ([`contact`]). Scene files, data-file precomputation and the brute-force
+//! reference live in `viscut-scene`.
 
 #![warn(missing_docs)]
 
-pub mod build;
 pub mod camera;
 pub mod compare;
 pub mod contact;
 pub mod engine;
 pub mod envmap;
 pub mod image_io;
-pub mod options;
 pub mod raster;
-pub mod reference;
-pub mod scene;
 
 use std::path::PathBuf;
 
@@ -26,9 +23,6 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RenderError {
-    /// A scene file is wrong.
-    #[error(transparent)]
-    Scene(#[from] scene::SceneError),
     /// A mesh file is wrong.
     #[error(transparent)]
     Mesh(#[from] viscut_mesh::MeshError),
@@ -38,12 +32,6 @@ pub enum RenderError {
     /// The core refused something.
     #[error(transparent)]
     Core(#[from] viscut_core::CoreError),
-    /// Precomputation failed.
-    #[error(transparent)]
-    Precompute(#[from] viscut_precompute::PrecomputeError),
-    /// The ray tracer failed.
-    #[error(transparent)]
-    Trace(#[from] viscut_trace::TraceError),
     /// An image could not be written or read.
     #[error(transparent)]
     Image(#[from] image_io::ImageError),

@@ -29,9 +29,10 @@ use eframe::egui;
 use glam::Vec3;
 use viscut_core::brdf::{Brdf, ParamVisitor, ScalarParam};
 use viscut_core::light::EnvMap;
-use viscut_render::build::BuildOptions;
 use viscut_render::camera::Camera;
-use viscut_render::scene::{Scene, Tonemap};
+use viscut_render::image_io::Tonemap;
+use viscut_scene::build::BuildOptions;
+use viscut_scene::scene::Scene;
 
 use crate::gpu::{DrawObject, ViewFrame, ViewGpu};
 use crate::worker::{Command, Event, SceneInfo, Shaded, Worker};
@@ -500,12 +501,12 @@ impl ViewerApp {
                 .map_err(|e| e.to_string())?,
             );
         }
-        if let Some(c) = &s.file.precompute.cache {
-            s.file.precompute.cache =
+        if let Some(c) = &s.file.precompute.data_dir {
+            s.file.precompute.data_dir =
                 Some(std::path::absolute(s.base.join(c)).map_err(|e| e.to_string())?);
         } else {
-            s.file.precompute.cache =
-                Some(std::path::absolute(s.cache_dir()).map_err(|e| e.to_string())?);
+            s.file.precompute.data_dir =
+                Some(std::path::absolute(s.data_dir()).map_err(|e| e.to_string())?);
         }
         let text = s.to_toml();
         viscut_core::format::write_atomic(path, text.as_bytes())

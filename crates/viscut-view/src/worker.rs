@@ -17,11 +17,11 @@ use glam::Vec3;
 use viscut_core::brdf::Brdf;
 use viscut_core::light::EnvMap;
 use viscut_mesh::Mesh;
-use viscut_render::build::{BuildOptions, build_engine, scene_camera};
 use viscut_render::camera::Camera;
 use viscut_render::engine::{Engine, ObjectKind, UpdateTimes};
 use viscut_render::envmap::load_envmap;
-use viscut_render::scene::Scene;
+use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
+use viscut_scene::scene::Scene;
 
 /// What the interface asks of the engine.
 #[derive(Clone, Debug)]

@@ -12,8 +12,8 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use glam::Vec3;
 use viscut_core::brdf::Brdf;
-use viscut_render::build::BuildOptions;
-use viscut_render::scene::Scene;
+use viscut_scene::build::BuildOptions;
+use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 use viscut_view::{ViewOptions, ViewerApp};
 

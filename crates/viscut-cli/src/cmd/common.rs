@@ -4,11 +4,11 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use viscut_render::build::{BuildOptions, BuildReport, build_engine, scene_camera};
 use viscut_render::camera::Camera;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
-use viscut_render::options::PrecomputeOverrides;
-use viscut_render::scene::Scene;
+use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera};
+use viscut_scene::overrides::PrecomputeOverrides;
+use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
 use super::edits::Edits;
@@ -74,9 +74,9 @@ impl SceneArgs {
         let mut scene = Scene::load(&self.scene)?;
         self.edits.apply(&mut scene)?;
         let mut over = self.params.clone();
-        if let Some(c) = &over.cache {
+        if let Some(c) = &over.data_dir {
             // A cache given on the command line is relative to the working directory.
-            over.cache = Some(
+            over.data_dir = Some(
                 std::path::absolute(c).with_context(|| format!("cache folder {}", c.display()))?,
             );
         }

@@ -7,8 +7,8 @@ use anyhow::{Result, bail};
 use viscut_render::compare::{
     ErrorStats, VertexColors, error_stats, heat, image_heatmap, relative_errors,
 };
+use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::{read_image, write_image};
-use viscut_render::scene::Tonemap;
 
 use super::common::SceneArgs;
 

@@ -10,9 +10,10 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 use viscut_core::brdf::ParamValue;
 use viscut_render::compare::{error_stats, heat, relative_errors};
+use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::write_image;
-use viscut_render::reference::reference_colors;
-use viscut_render::scene::{Scene, Tonemap};
+use viscut_scene::reference::reference_colors;
+use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
 use super::common::SceneArgs;
@@ -86,7 +87,7 @@ pub struct Args {
 /// The embedded scene with its cache in `out`.
 pub fn demo_scene(out: &std::path::Path) -> Result<Scene> {
     let mut s = Scene::parse(DEMO_SCENE, std::path::Path::new("<demo>"), out)?;
-    s.file.precompute.cache = Some(std::path::absolute(out.join("cache"))?);
+    s.file.precompute.data_dir = Some(std::path::absolute(out.join("cache"))?);
     Ok(s)
 }
 

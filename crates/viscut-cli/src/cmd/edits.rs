@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use viscut_core::brdf::ParamValue;
-use viscut_render::scene::Scene;
+use viscut_scene::scene::Scene;
 
 /// Edits of a scene.
 #[derive(clap::Args, Debug, Clone, Default)]

@@ -8,7 +8,7 @@ use viscut_precompute::{PrecomputeParams, Precomputer};
 use viscut_trace::Backend;
 
 use viscut_mesh::NormalMode;
-use viscut_render::options::PrecomputeOverrides;
+use viscut_scene::overrides::PrecomputeOverrides;
 
 /// Arguments of `viscut precompute`.
 #[derive(clap::Args, Debug)]

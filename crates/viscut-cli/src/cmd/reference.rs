@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use viscut_render::compare::VertexColors;
 use viscut_render::image_io::write_image;
-use viscut_render::reference::reference_colors;
+use viscut_scene::reference::reference_colors;
 use viscut_trace::Backend;
 
 use super::common::SceneArgs;

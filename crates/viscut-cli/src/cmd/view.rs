@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, anyhow};
-use viscut_render::build::BuildOptions;
-use viscut_render::scene::Scene;
+use viscut_scene::build::BuildOptions;
+use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
 use super::demo::demo_scene;

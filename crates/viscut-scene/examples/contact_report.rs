@@ -1,11 +1,11 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-render --example contact_report -- SCENE [delta] [skip-inside]`
-use viscut_render::build::{BuildOptions, build_engine, scene_camera};
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside]`
 use viscut_render::contact::{contact_distances, contact_errors_at, near_contact_by_object};
-use viscut_render::reference::reference_colors;
-use viscut_render::scene::Scene;
+use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
+use viscut_scene::reference::reference_colors;
+use viscut_scene::scene::Scene;
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -5,9 +5,9 @@ use std::path::Path;
 
 use glam::Vec3;
 use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
-use viscut_render::build::{BuildOptions, build_engine};
 use viscut_render::engine::{Engine, MergeMethod};
-use viscut_render::scene::Scene;
+use viscut_scene::build::{BuildOptions, build_engine};
+use viscut_scene::scene::Scene;
 
 fn scene(cache: &Path, extra: &str) -> Scene {
     let text = format!(
@@ -208,7 +208,7 @@ fn the_three_merges_shade_alike() {
 /// The brute-force reference's colours of an engine's scene, per object.
 fn reference(e: &Engine) -> Vec<Vec<Vec3>> {
     let eye = Vec3::new(3.0, 3.0, 3.0);
-    viscut_render::reference::reference_colors(e, eye, viscut_trace::Backend::best(), 1e-4, false)
+    viscut_scene::reference::reference_colors(e, eye, viscut_trace::Backend::best(), 1e-4, false)
         .unwrap()
         .0
 }

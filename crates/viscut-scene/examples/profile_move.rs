@@ -1,13 +1,13 @@
 //! Where an object move's merge time goes, on a scene: ground cuts, field lookups,
 //! packing and the merge traversal, each timed alone on one thread.
 //!
-//! `cargo run --release -p viscut-render --example profile_move -- scenes/bunny.toml`
+//! `cargo run --release -p viscut-scene --example profile_move -- scenes/bunny.toml`
 use std::time::Instant;
 
 use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
-use viscut_render::build::{BuildOptions, build_engine};
 use viscut_render::engine::ObjectKind;
-use viscut_render::scene::Scene;
+use viscut_scene::build::{BuildOptions, build_engine};
+use viscut_scene::scene::Scene;
 
 fn main() {
     let path = std::env::args().nth(1).expect("usage: profile_move SCENE");

@@ -1,0 +1,311 @@
+//! The objects of a scene file (`[[object]]`): a mesh file or a built-in shape, placed
+//! by a translation, with a material.
+//!
+//! The file's keys are flat ([`ObjectKeys`]: `mesh`, `primitive`, `size`,
+//! `resolution`, …) and mean different things per shape; a checked object
+//! ([`ObjectSpec`]) holds each primitive kind's own typed fields ([`PrimitiveSpec`]).
+//!
+//! A `ground` is a planar object: a `size` × `size` grid of `resolution`² vertices in the
+//! plane y = 0 (moved by its translation) that shadows the objects above it exactly
+//! ([`viscut_core::occluder`]) and receives their shadows through their fields.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use viscut_core::brdf::Brdf;
+use viscut_mesh::NormalMode;
+
+/// Default ground size (the paper's bunny scene: a 65 × 65 ground grid).
+pub const GROUND_SIZE: f32 = 6.0;
+/// Default ground grid vertices per side.
+pub const GROUND_RESOLUTION: u32 = 65;
+/// Default teapot segments per patch.
+pub const TEAPOT_SEGMENTS: u32 = 8;
+/// Default sphere diameter.
+pub const SPHERE_DIAMETER: f32 = 1.0;
+/// Default sphere subdivisions.
+pub const SPHERE_SUBDIVISIONS: u32 = 4;
+
+/// Built-in shapes (the `primitive` key).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Primitive {
+    /// The Newell teapot.
+    Teapot,
+    /// An icosphere.
+    Sphere,
+    /// A ground plane (planar occluder).
+    Ground,
+}
+
+impl Primitive {
+    /// The shape's stable name: objects without a name are called by it, and data
+    /// files of primitives are named after it. Spelled out rather than derived from
+    /// the variant (`{:?}`), so that renaming a variant keeps users' data files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Primitive::Teapot => "teapot",
+            Primitive::Sphere => "sphere",
+            Primitive::Ground => "ground",
+        }
+    }
+}
+
+/// The teapot's fields.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TeapotSpec {
+    /// Segments per patch (key `resolution`; default [`TEAPOT_SEGMENTS`]).
+    pub segments: Option<u32>,
+}
+
+/// The sphere's fields.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SphereSpec {
+    /// Diameter (key `size`; default [`SPHERE_DIAMETER`]).
+    pub diameter: Option<f32>,
+    /// Icosphere subdivisions (key `resolution`; default [`SPHERE_SUBDIVISIONS`]).
+    pub subdivisions: Option<u32>,
+}
+
+/// The ground's fields.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroundSpec {
+    /// Edge length of the square (key `size`; default [`GROUND_SIZE`]).
+    pub size: Option<f32>,
+    /// Grid vertices per side (key `resolution`; default [`GROUND_RESOLUTION`]).
+    pub resolution: Option<u32>,
+}
+
+/// A built-in shape with its own fields.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PrimitiveSpec {
+    /// The Newell teapot.
+    Teapot(TeapotSpec),
+    /// An icosphere standing on y = 0.
+    Sphere(SphereSpec),
+    /// A ground plane (planar occluder).
+    Ground(GroundSpec),
+}
+
+impl PrimitiveSpec {
+    /// Which shape this is.
+    pub fn kind(&self) -> Primitive {
+        match self {
+            PrimitiveSpec::Teapot(_) => Primitive::Teapot,
+            PrimitiveSpec::Sphere(_) => Primitive::Sphere,
+            PrimitiveSpec::Ground(_) => Primitive::Ground,
+        }
+    }
+
+    /// The shape of `kind` from the file's `size` and `resolution` keys (a key the
+    /// shape has no use for is dropped).
+    fn from_keys(kind: Primitive, size: Option<f32>, resolution: Option<u32>) -> Self {
+        match kind {
+            Primitive::Teapot => PrimitiveSpec::Teapot(TeapotSpec {
+                segments: resolution,
+            }),
+            Primitive::Sphere => PrimitiveSpec::Sphere(SphereSpec {
+                diameter: size,
+                subdivisions: resolution,
+            }),
+            Primitive::Ground => PrimitiveSpec::Ground(GroundSpec { size, resolution }),
+        }
+    }
+
+    /// The file's `size` and `resolution` keys of this shape.
+    fn keys(&self) -> (Option<f32>, Option<u32>) {
+        match *self {
+            PrimitiveSpec::Teapot(t) => (None, t.segments),
+            PrimitiveSpec::Sphere(s) => (s.diameter, s.subdivisions),
+            PrimitiveSpec::Ground(g) => (g.size, g.resolution),
+        }
+    }
+}
+
+/// One object, checked: exactly one of `mesh` and `primitive` is given.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(into = "ObjectKeys")]
+pub struct ObjectSpec {
+    /// Name shown in the viewer and in messages.
+    pub name: Option<String>,
+    /// A mesh file, relative to the scene.
+    pub mesh: Option<PathBuf>,
+    /// A built-in shape.
+    pub primitive: Option<PrimitiveSpec>,
+    /// Uniform scale to this largest extent, base on y = 0 (meshes, teapot, sphere).
+    pub fit: Option<f32>,
+    /// Weld tolerance (fraction of the bbox diagonal).
+    pub weld: Option<f32>,
+    /// Normals of a mesh file.
+    pub normals: Option<NormalMode>,
+    /// Translation.
+    pub translation: [f32; 3],
+    /// Material.
+    pub material: Brdf,
+}
+
+impl ObjectSpec {
+    /// Whether this is a ground plane.
+    pub fn is_ground(&self) -> bool {
+        matches!(self.primitive, Some(PrimitiveSpec::Ground(_)))
+    }
+
+    /// The stable name of the object's source: the mesh file's stem, or the
+    /// primitive's [`Primitive::name`].
+    pub fn source_name(&self) -> Option<String> {
+        match (&self.mesh, &self.primitive) {
+            (Some(m), _) => m.file_stem().map(|s| s.to_string_lossy().into_owned()),
+            (_, Some(p)) => Some(p.kind().name().to_string()),
+            _ => None,
+        }
+    }
+}
+
+/// One object's keys as written in the scene file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectKeys {
+    /// Name shown in the viewer and in messages.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// A mesh file, relative to the scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
+    /// A built-in shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub primitive: Option<Primitive>,
+    /// Uniform scale to this largest extent, base on y = 0 (meshes, teapot, sphere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<f32>,
+    /// Weld tolerance (fraction of the bbox diagonal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weld: Option<f32>,
+    /// Normals: angle, area or file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normals: Option<String>,
+    /// Ground size, or sphere diameter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<f32>,
+    /// Ground grid vertices per side, teapot segments per patch, sphere subdivisions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<u32>,
+    /// Translation.
+    #[serde(default)]
+    pub translation: [f32; 3],
+    /// Material.
+    #[serde(default)]
+    pub material: Brdf,
+}
+
+/// What is wrong with an object's keys, and under which key (below the object's).
+#[derive(Debug)]
+pub struct ObjectFault {
+    /// The key below the object's (`material`, `mesh`), or `None` for the object.
+    pub key: Option<&'static str>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ObjectFault {
+    fn of_object(message: &str) -> Self {
+        Self {
+            key: None,
+            message: message.to_string(),
+        }
+    }
+}
+
+/// The scene-file word of a normal mode (the words `NormalMode::from_str` reads).
+fn normal_mode_word(mode: NormalMode) -> &'static str {
+    match mode {
+        NormalMode::Angle => "angle",
+        NormalMode::Area => "area",
+        NormalMode::File => "file",
+    }
+}
+
+impl ObjectKeys {
+    /// Checks the keys and makes the object; `resolve` makes a scene path of a
+    /// written one (to check that a mesh file exists).
+    pub fn check(self, resolve: impl Fn(&Path) -> PathBuf) -> Result<ObjectSpec, ObjectFault> {
+        let kind = match (&self.mesh, self.primitive) {
+            (Some(_), Some(_)) => {
+                return Err(ObjectFault::of_object(
+                    "give either mesh or primitive, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(ObjectFault::of_object(
+                    "an object needs a mesh or a primitive",
+                ));
+            }
+            (_, kind) => kind,
+        };
+        self.check_numbers()?;
+        let normals = self
+            .normals
+            .as_deref()
+            .map(str::parse::<NormalMode>)
+            .transpose()
+            .map_err(|message| ObjectFault { key: None, message })?;
+        self.material.validate().map_err(|e| ObjectFault {
+            key: Some("material"),
+            message: e.to_string(),
+        })?;
+        if let Some(m) = &self.mesh {
+            let p = resolve(m);
+            if !p.exists() {
+                return Err(ObjectFault {
+                    key: Some("mesh"),
+                    message: format!("mesh file {} does not exist", p.display()),
+                });
+            }
+        }
+        Ok(ObjectSpec {
+            primitive: kind.map(|k| PrimitiveSpec::from_keys(k, self.size, self.resolution)),
+            name: self.name,
+            mesh: self.mesh,
+            fit: self.fit,
+            weld: self.weld,
+            normals,
+            translation: self.translation,
+            material: self.material,
+        })
+    }
+
+    /// `fit` and `size` positive, the translation finite.
+    fn check_numbers(&self) -> Result<(), ObjectFault> {
+        if let Some(f) = self.fit
+            && !(f > 0.0 && f.is_finite())
+        {
+            return Err(ObjectFault::of_object("fit must be a positive size"));
+        }
+        if let Some(s) = self.size
+            && !(s > 0.0 && s.is_finite())
+        {
+            return Err(ObjectFault::of_object("size must be positive"));
+        }
+        if self.translation.iter().any(|c| !c.is_finite()) {
+            return Err(ObjectFault::of_object("translation must be finite"));
+        }
+        Ok(())
+    }
+}
+
+impl From<ObjectSpec> for ObjectKeys {
+    fn from(o: ObjectSpec) -> Self {
+        let (size, resolution) = o.primitive.map(|p| p.keys()).unwrap_or_default();
+        Self {
+            name: o.name,
+            mesh: o.mesh,
+            primitive: o.primitive.map(|p| p.kind()),
+            fit: o.fit,
+            weld: o.weld,
+            normals: o.normals.map(|n| normal_mode_word(n).to_string()),
+            size,
+            resolution,
+            translation: o.translation,
+            material: o.material,
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! The brute-force reference: with the objects where they are now, trace all N
+//! directions from every vertex against the whole scene and shade every leaf direction
+//! with the same BRDF and light tree. It is the method's own discretisation without
+//! cuts and without field interpolation, so the difference to the engine's colours is
+//! exactly what the cuts and fields cost.
+//!
+//! Rays leave a vertex as in precomputation: from x + εn with t_near = ε, ε the ray
+//! offset times the bounding radius of the vertex's object.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use glam::Vec3;
+use rayon::prelude::*;
+use viscut_core::shade::ShadeContext;
+use viscut_core::tree::DirectionTree;
+use viscut_render::engine::{Engine, Object, ObjectKind};
+use viscut_trace::{Backend, Occluder};
+
+use crate::BuildError;
+
+/// What a reference run did.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct ReferenceReport {
+    /// Rays traced.
+    pub rays: u64,
+    /// Seconds.
+    pub seconds: f64,
+    /// Back end.
+    pub backend: String,
+}
+
+/// Reference vertex colours of every object for a viewer at `eye`.
+pub fn reference_colors(
+    engine: &Engine,
+    eye: Vec3,
+    backend: Backend,
+    ray_offset: f32,
+    progress: bool,
+) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), BuildError> {
+    let t0 = Instant::now();
+    let occ = scene_occluder(engine, backend)?;
+    let tree = engine.tree();
+    let ctx = ShadeContext {
+        light: engine.light(),
+        node_dirs: tree.node_dirs(),
+        cosine: false,
+    };
+    let trace = Tracing {
+        tree,
+        occ: &*occ,
+        ctx: &ctx,
+        eye,
+        rays: AtomicU64::new(0),
+        total: engine.vertex_count(),
+        done: AtomicU64::new(0),
+        progress,
+    };
+    let mut out = Vec::new();
+    for o in engine.objects() {
+        out.push(trace.object_colors(o, ray_offset));
+    }
+    if progress {
+        let total = trace.total;
+        eprintln!("\rreference: {total}/{total} vertices");
+    }
+    Ok((
+        out,
+        ReferenceReport {
+            rays: trace.rays.load(Ordering::Relaxed),
+            seconds: t0.elapsed().as_secs_f64(),
+            backend: backend.name().into(),
+        },
+    ))
+}
+
+/// All objects' triangles where they are now, in one occluder.
+fn scene_occluder(engine: &Engine, backend: Backend) -> Result<Box<dyn Occluder>, BuildError> {
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for o in engine.objects() {
+        let base = positions.len() as u32;
+        positions.extend(o.world_positions());
+        triangles.extend(
+            o.mesh
+                .triangles
+                .iter()
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
+    }
+    Ok(viscut_trace::build(backend, &positions, &triangles)?)
+}
+
+/// One reference run: what every vertex is traced and shaded with, and the counts.
+struct Tracing<'a> {
+    tree: &'a DirectionTree,
+    occ: &'a dyn Occluder,
+    ctx: &'a ShadeContext<'a>,
+    eye: Vec3,
+    rays: AtomicU64,
+    total: usize,
+    done: AtomicU64,
+    progress: bool,
+}
+
+/// The object whose vertices are traced, and the ray offset ε of its size.
+struct TracedObject<'a> {
+    o: &'a Object,
+    eps: f32,
+    /// Grounds shade with the normal +Y.
+    is_ground: bool,
+}
+
+/// Per-thread buffers of [`Tracing::vertex_color`]: the directions traced, their leaf
+/// slots, their hits, and the visibility-cosine of every leaf.
+type Scratch = (Vec<Vec3>, Vec<u32>, Vec<bool>, Vec<f32>);
+
+impl Tracing<'_> {
+    /// The reference colours of one object's vertices.
+    fn object_colors(&self, o: &Object, ray_offset: f32) -> Vec<Vec3> {
+        let radius = o.mesh.bounding_sphere().1;
+        let at = TracedObject {
+            o,
+            eps: ray_offset * radius,
+            is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
+        };
+        (0..o.mesh.positions.len())
+            .into_par_iter()
+            .map_init(
+                || {
+                    (
+                        Vec::<Vec3>::new(),
+                        Vec::<u32>::new(),
+                        Vec::<bool>::new(),
+                        vec![0.0f32; self.tree.leaf_count()],
+                    )
+                },
+                |scratch, v| self.vertex_color(&at, scratch, v),
+            )
+            .collect()
+    }
+
+    /// Traces all leaf directions above vertex `v` and shades the leaves.
+    #[inline]
+    fn vertex_color(&self, at: &TracedObject, scratch: &mut Scratch, v: usize) -> Vec3 {
+        let (dirs, slots, hits, f) = scratch;
+        let (o, eps) = (at.o, at.eps);
+        let n = if at.is_ground {
+            Vec3::Y
+        } else {
+            o.mesh.normals[v]
+        };
+        let x = o.mesh.positions[v] + o.translation;
+        dirs.clear();
+        slots.clear();
+        for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
+            let c = n.dot(*d);
+            f[s] = c.max(0.0);
+            if c > 0.0 {
+                dirs.push(*d);
+                slots.push(s as u32);
+            }
+        }
+        hits.resize(dirs.len(), false);
+        self.occ.occluded_from(x + n * eps, dirs, eps, hits);
+        self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
+        for (&s, &h) in slots.iter().zip(hits.iter()) {
+            if h {
+                f[s as usize] = 0.0;
+            }
+        }
+        let d = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if self.progress && d.is_multiple_of(4096) {
+            eprint!("\rreference: {d}/{total} vertices", total = self.total);
+        }
+        let wo = (self.eye - x).normalize_or(n);
+        self.ctx.shade_leaves(f, &o.brdf, n, wo)
+    }
+}
