@@ -9,10 +9,10 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use serde::Serialize;
 use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
+use viscut_render::RenderError;
 use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::engine::{Engine, MergeMethod};
 use viscut_render::image_io::write_image;
-use viscut_scene::BuildError as RenderError; // moved: scene, build and reference errors are viscut_scene::BuildError
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::reference::reference_colors;
 use viscut_scene::scene::Scene;

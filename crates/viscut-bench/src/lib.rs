@@ -30,12 +30,12 @@ use serde::Serialize;
 use viscut_core::brdf::{BlinnPhong, Brdf};
 use viscut_core::cut::{CutCoding, ValueCoding};
 use viscut_core::format::DataFile;
+use viscut_render::RenderError;
 use viscut_render::camera::Camera;
 use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::contact::{ContactError, contact_errors};
 use viscut_render::engine::{Engine, MergeMethod, Object, ObjectKind};
 use viscut_render::image_io::to_srgb8;
-use viscut_scene::BuildError as RenderError; // moved: scene, build and reference errors are viscut_scene::BuildError
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::reference::reference_colors;
 use viscut_scene::scene::Scene;
@@ -51,6 +51,10 @@ pub enum BenchError {
     /// Rendering failed.
     #[error(transparent)]
     Render(#[from] RenderError),
+    /// Reading a scene, making its data, building its engine or tracing its reference
+    /// failed.
+    #[error(transparent)]
+    Build(#[from] viscut_scene::BuildError),
     /// The core refused something.
     #[error(transparent)]
     Core(#[from] viscut_core::CoreError),
@@ -362,7 +366,7 @@ fn median(v: &[f64]) -> f64 {
 /// Loads a bench scene, made small for `quick`, with its cache under `out`.
 pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, BenchError> {
     let path = opts.scenes_dir.join(format!("{}.toml", which.name()));
-    let mut s = Scene::load(&path).map_err(RenderError::from)?;
+    let mut s = Scene::load(&path).map_err(viscut_scene::BuildError::from)?;
     let cache = opts.out.join(format!(
         "cache-{}{}",
         which.name(),
