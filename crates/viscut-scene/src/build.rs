@@ -94,11 +94,7 @@ pub fn object_mesh(
 }
 
 /// Loads a mesh file with the object's weld and normals; its warnings name the file.
-fn mesh_file(
-    path: &Path,
-    o: &ObjectSpec,
-    warnings: &mut Vec<String>,
-) -> Result<Mesh, BuildError> {
+fn mesh_file(path: &Path, o: &ObjectSpec, warnings: &mut Vec<String>) -> Result<Mesh, BuildError> {
     let opts = LoadOptions {
         weld: o.weld.map_or(Weld::Off, Weld::Tolerance),
         normals: o.normals.unwrap_or_default(),

@@ -32,7 +32,11 @@ fn sanitise(name: &str) -> String {
         .collect()
 }
 
-/// The data file path of a mesh in a data folder.
+/// The data file path of a mesh in a data folder: `{source}-{hash}-{coding}.vcut`.
+///
+/// Every part of the name comes from an explicit, stable name ([`crate::object::Primitive::name`]
+/// or the mesh file's stem, `CutCoding::name`), never from `{:?}` of an enum, so renaming
+/// a variant does not orphan users' data files.
 pub fn data_path(data_dir: &Path, name: &str, mesh: &Mesh, params: &PrecomputeParams) -> PathBuf {
     let h = source_hash(mesh, params);
     let hex: String = h[..8].iter().map(|b| format!("{b:02x}")).collect();
