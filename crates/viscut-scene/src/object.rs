@@ -309,3 +309,37 @@ impl From<ObjectSpec> for ObjectKeys {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn primitive_names_are_the_data_file_names_of_old() {
+        // Data files of primitives are named after these: they must never change.
+        assert_eq!(Primitive::Teapot.name(), "teapot");
+        assert_eq!(Primitive::Sphere.name(), "sphere");
+        assert_eq!(Primitive::Ground.name(), "ground");
+    }
+
+    #[test]
+    fn size_and_resolution_land_in_each_kind_and_write_back_as_keys() {
+        let keys = ObjectKeys {
+            primitive: Some(Primitive::Sphere),
+            size: Some(0.5),
+            resolution: Some(2),
+            normals: Some("area".into()),
+            ..ObjectKeys::default()
+        };
+        let o = keys.clone().check(Path::to_path_buf).unwrap();
+        assert_eq!(
+            o.primitive,
+            Some(PrimitiveSpec::Sphere(SphereSpec {
+                diameter: Some(0.5),
+                subdivisions: Some(2),
+            }))
+        );
+        assert_eq!(o.normals, Some(NormalMode::Area));
+        assert_eq!(ObjectKeys::from(o), keys);
+    }
+}

@@ -1,7 +1,7 @@
 //! Precomputation parameter overrides, shared by scene files (`[precompute]`) and the
 //! command line (`--svc-error 0.01` …): each given field replaces the default.
 //!
-//! One list ([`precompute_overrides!`]) declares every override once: its doc (the
+//! One list (the `precompute_overrides!` macro) declares every override once: its doc (the
 //! help text), its `clap` attributes, its type, and how it sets [`PrecomputeParams`].
 //! The struct, [`PrecomputeOverrides::apply`] and [`PrecomputeOverrides::merged`] are
 //! made from it.
