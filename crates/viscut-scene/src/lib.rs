@@ -3,7 +3,7 @@
 //! Scene files and what makes them run: parse a scene ([`scene`], its tables in
 //! [`spec`] and [`object`], its precomputation overrides in [`overrides`]), find or
 //! precompute its data files ([`data_files`]), build an engine ([`build`]) and trace the
-//! brute-force reference ([`reference`]).
+//! brute-force reference ([`reference`](mod@reference)).
 //!
 //! This crate is where the precomputation part of `../shared/design/METHOD.md` (SVCs,
 //! VCFs, cut selection: `viscut-precompute`, rays: `viscut-trace`) meets the run-time
