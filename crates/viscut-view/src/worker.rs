@@ -23,6 +23,8 @@ use viscut_render::engine::{Engine, ObjectKind, UpdateTimes};
 use viscut_render::envmap::load_envmap;
 use viscut_render::scene::Scene;
 
+use crate::message::Message;
+
 /// What the interface asks of the engine.
 #[derive(Clone, Debug)]
 pub enum Command {
@@ -104,8 +106,8 @@ pub enum Event {
     Shaded(Arc<Shaded>),
     /// A new environment map is in use.
     Map(Arc<EnvMap>, String),
-    /// Something failed; the message is for the user.
-    Error(String),
+    /// A message for the user (a build warning, a failed command).
+    Message(Message),
 }
 
 /// The worker thread and its channels.
@@ -125,6 +127,149 @@ fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
     })
 }
 
+/// The worker's side of the event channel: sends an event and wakes the interface.
+struct Outbox<W> {
+    tx: Sender<Event>,
+    wake: W,
+}
+
+impl<W: Fn()> Outbox<W> {
+    fn send(&self, e: Event) {
+        let _ = self.tx.send(e);
+        (self.wake)();
+    }
+}
+
+/// Builds the engine, reporting the build's warnings; `None` (reported) if it fails.
+fn build<W: Fn()>(scene: &Scene, opts: &BuildOptions, out: &Outbox<W>) -> Option<Engine> {
+    match build_engine(scene, opts) {
+        Ok((e, report)) => {
+            for w in report.warnings {
+                out.send(Event::Message(Message::warning(format!("warning: {w}"))));
+            }
+            Some(e)
+        }
+        Err(e) => {
+            let mut msg = e.to_string();
+            let mut src = std::error::Error::source(&e);
+            while let Some(s) = src {
+                msg += &format!(": {s}");
+                src = s.source();
+            }
+            out.send(Event::Message(Message::error(msg)));
+            None
+        }
+    }
+}
+
+/// The scene as the interface needs it, from the built engine.
+fn scene_info(engine: &Engine, camera: Camera) -> SceneInfo {
+    let env = engine.environment();
+    SceneInfo {
+        objects: engine
+            .objects()
+            .iter()
+            .map(|o| ObjectInfo {
+                name: o.name.clone(),
+                mesh: o.mesh.clone(),
+                translation: o.translation,
+                brdf: o.brdf.clone(),
+                is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
+            })
+            .collect(),
+        camera,
+        map: env.map.clone(),
+        map_name: env.name.clone(),
+        rotation: env.rotation,
+        intensity: env.intensity,
+        background: env.background,
+        bounds: engine.bounds(),
+        vertices: engine.vertex_count(),
+    }
+}
+
+/// Blocks for a command, then takes every other command already queued; `None` once
+/// the interface has gone.
+fn next_batch(crx: &Receiver<Command>) -> Option<Vec<Command>> {
+    let first = crx.recv().ok()?;
+    let mut cmds = vec![first];
+    loop {
+        match crx.try_recv() {
+            Ok(c) => cmds.push(c),
+            Err(TryRecvError::Empty) => return Some(cmds),
+            Err(TryRecvError::Disconnected) => return None,
+        }
+    }
+}
+
+/// Applies one command to the engine (or to the eye position); the message for the
+/// user if it failed.
+fn apply<W: Fn()>(
+    engine: &mut Engine,
+    c: Command,
+    eye: &mut Vec3,
+    out: &Outbox<W>,
+) -> Result<(), String> {
+    match c {
+        Command::Move(i, t) => {
+            engine.move_object(i, t);
+            Ok(())
+        }
+        Command::Brdf(i, b) => {
+            engine.set_brdf(i, b);
+            Ok(())
+        }
+        Command::Rotation(r) => engine.set_rotation(r).map_err(|e| e.to_string()),
+        Command::Intensity(k) => engine.set_intensity(k).map_err(|e| e.to_string()),
+        Command::Background(b) => {
+            engine.set_background(b);
+            Ok(())
+        }
+        Command::Map(p) => match load_envmap(&p) {
+            Ok(l) => {
+                let map = Arc::new(l.map);
+                let name = p.display().to_string();
+                let r = engine
+                    .set_map(map.clone(), name.clone())
+                    .map_err(|e| e.to_string());
+                if r.is_ok() {
+                    out.send(Event::Map(map, name));
+                }
+                r
+            }
+            Err(e) => Err(e.to_string()),
+        },
+        Command::Eye(e) => {
+            *eye = e;
+            Ok(())
+        }
+    }
+}
+
+/// The worker thread's body: build, publish the first result, then apply batches of
+/// commands, one update per batch.
+fn serve<W: Fn()>(scene: &Scene, opts: &BuildOptions, crx: &Receiver<Command>, out: &Outbox<W>) {
+    let Some(mut engine) = build(scene, opts, out) else {
+        return;
+    };
+    let camera = scene_camera(scene, &engine);
+    out.send(Event::Ready(Box::new(scene_info(&engine, camera))));
+    let mut eye = camera.position;
+    let mut version = 1;
+    let t = engine.update(eye);
+    out.send(Event::Shaded(publish(&engine, version, t)));
+    while let Some(cmds) = next_batch(crx) {
+        for c in cmds {
+            if let Err(m) = apply(&mut engine, c, &mut eye, out) {
+                out.send(Event::Message(Message::error(m)));
+            }
+        }
+        version += 1;
+        let t = engine.update(eye);
+        out.send(Event::Shaded(publish(&engine, version, t)));
+    }
+}
+
 impl Worker {
     /// Starts the worker on `scene`; `wake` is called whenever an event is ready.
     pub fn spawn(scene: Scene, opts: BuildOptions, wake: impl Fn() + Send + 'static) -> Self {
@@ -132,114 +277,7 @@ impl Worker {
         let (etx, rx) = channel::<Event>();
         let handle = std::thread::Builder::new()
             .name("viscut-engine".into())
-            .spawn(move || {
-                let send = |e: Event| {
-                    let _ = etx.send(e);
-                    wake();
-                };
-                let mut engine = match build_engine(&scene, &opts) {
-                    Ok((e, report)) => {
-                        for w in report.warnings {
-                            send(Event::Error(format!("warning: {w}")));
-                        }
-                        e
-                    }
-                    Err(e) => {
-                        let mut msg = e.to_string();
-                        let mut src = std::error::Error::source(&e);
-                        while let Some(s) = src {
-                            msg += &format!(": {s}");
-                            src = s.source();
-                        }
-                        send(Event::Error(msg));
-                        return;
-                    }
-                };
-                let camera = scene_camera(&scene, &engine);
-                let env = engine.environment();
-                send(Event::Ready(Box::new(SceneInfo {
-                    objects: engine
-                        .objects()
-                        .iter()
-                        .map(|o| ObjectInfo {
-                            name: o.name.clone(),
-                            mesh: o.mesh.clone(),
-                            translation: o.translation,
-                            brdf: o.brdf.clone(),
-                            is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
-                        })
-                        .collect(),
-                    camera,
-                    map: env.map.clone(),
-                    map_name: env.name.clone(),
-                    rotation: env.rotation,
-                    intensity: env.intensity,
-                    background: env.background,
-                    bounds: engine.bounds(),
-                    vertices: engine.vertex_count(),
-                })));
-                let mut eye = camera.position;
-                let mut version = 1;
-                let t = engine.update(eye);
-                send(Event::Shaded(publish(&engine, version, t)));
-                loop {
-                    let Ok(first) = crx.recv() else { return };
-                    let mut cmds = vec![first];
-                    loop {
-                        match crx.try_recv() {
-                            Ok(c) => cmds.push(c),
-                            Err(TryRecvError::Empty) => break,
-                            Err(TryRecvError::Disconnected) => return,
-                        }
-                    }
-                    for c in cmds {
-                        let r = match c {
-                            Command::Move(i, t) => {
-                                engine.move_object(i, t);
-                                Ok(())
-                            }
-                            Command::Brdf(i, b) => {
-                                engine.set_brdf(i, b);
-                                Ok(())
-                            }
-                            Command::Rotation(r) => {
-                                engine.set_rotation(r).map_err(|e| e.to_string())
-                            }
-                            Command::Intensity(k) => {
-                                engine.set_intensity(k).map_err(|e| e.to_string())
-                            }
-                            Command::Background(b) => {
-                                engine.set_background(b);
-                                Ok(())
-                            }
-                            Command::Map(p) => match load_envmap(&p) {
-                                Ok(l) => {
-                                    let map = Arc::new(l.map);
-                                    let name = p.display().to_string();
-                                    let r = engine
-                                        .set_map(map.clone(), name.clone())
-                                        .map_err(|e| e.to_string());
-                                    if r.is_ok() {
-                                        send(Event::Map(map, name));
-                                    }
-                                    r
-                                }
-                                Err(e) => Err(e.to_string()),
-                            },
-                            Command::Eye(e) => {
-                                eye = e;
-                                Ok(())
-                            }
-                        };
-                        if let Err(m) = r {
-                            send(Event::Error(m));
-                        }
-                    }
-                    version += 1;
-                    let t = engine.update(eye);
-                    send(Event::Shaded(publish(&engine, version, t)));
-                }
-            })
+            .spawn(move || serve(&scene, &opts, &crx, &Outbox { tx: etx, wake }))
             .expect("the engine thread starts");
         Self {
             tx,

@@ -1,0 +1,210 @@
+//! Measurement mode (`--measure`): the viewer drives its own interface and times it.
+//!
+//! 1. Slider: the exponent of the first draggable object changes every frame for 200
+//!    frames (as a dragged slider does); frames per second, the median frame time and
+//!    the re-shades delivered meanwhile are recorded.
+//! 2. Drags: 5 drags of that object, each 12 frames of small moves and a release; the
+//!    time from the release to the result at the final position (its shadows updated)
+//!    is recorded.
+//!
+//! The record is written as JSON and the window closes.
+
+use std::collections::VecDeque;
+use std::path::Path;
+use std::time::Instant;
+
+use eframe::egui;
+use glam::Vec3;
+use viscut_core::brdf::Brdf;
+
+use crate::worker::{Command, SceneInfo, Shaded, Worker};
+use crate::{Outcome, ViewerApp};
+
+/// What `--measure` records.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Measurement {
+    /// Frames drawn while the exponent changed every frame.
+    pub slider_frames: u32,
+    /// Their frames per second.
+    pub slider_fps: f64,
+    /// Median frame time, ms.
+    pub slider_median_frame_ms: f64,
+    /// Results (re-shades) delivered meanwhile.
+    pub slider_results: u64,
+    /// Times from releasing a dragged object to the result at its final position, s.
+    pub release_to_shadows: Vec<f64>,
+    /// Median of those, s.
+    pub release_to_shadows_median: f64,
+    /// Vertices of the scene.
+    pub vertices: usize,
+    /// Size of the 3-D view in pixels.
+    pub view_pixels: [u32; 2],
+}
+
+/// Which part of the measurement runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Phase {
+    /// The exponent changes every frame.
+    #[default]
+    Slider,
+    /// Drags and releases.
+    Drags,
+    /// Written; nothing more to do.
+    Done,
+}
+
+/// A measurement in progress.
+#[derive(Default)]
+pub struct Measuring {
+    phase: Phase,
+    frame: u32,
+    t0: Option<Instant>,
+    frames: Vec<f64>,
+    results0: u64,
+    release: Option<(Instant, Vec3)>,
+    drags: u32,
+    m: Measurement,
+}
+
+/// What one measurement step reads and drives of the viewer.
+struct Driven<'a> {
+    ctx: &'a egui::Context,
+    now: Instant,
+    info: &'a SceneInfo,
+    obj: usize,
+    worker: &'a Worker,
+    results: u64,
+    frame_times: &'a VecDeque<f64>,
+    view_rect: egui::Rect,
+}
+
+impl Measuring {
+    /// One frame of the slider phase.
+    fn slider_step(&mut self, d: &Driven<'_>, brdfs: &mut [Brdf]) {
+        let (now, obj) = (d.now, d.obj);
+        if self.frame == 0 {
+            self.t0 = Some(now);
+            self.results0 = d.results;
+            self.m.vertices = d.info.vertices;
+            let ppp = d.ctx.pixels_per_point();
+            self.m.view_pixels = [
+                (d.view_rect.width() * ppp) as u32,
+                (d.view_rect.height() * ppp) as u32,
+            ];
+        }
+        let alpha = 10.0 + (self.frame % 150) as f32;
+        let mut b = brdfs[obj].clone();
+        if b.set("exponent", viscut_core::brdf::ParamValue::Scalar(alpha))
+            .is_err()
+        {
+            b = Brdf::BlinnPhong(viscut_core::brdf::BlinnPhong {
+                diffuse: b.diffuse(),
+                exponent: alpha,
+                ..Default::default()
+            });
+        }
+        brdfs[obj] = b.clone();
+        d.worker.send(Command::Brdf(obj, b));
+        if let Some(&dt) = d.frame_times.back()
+            && self.frame > 0
+        {
+            self.frames.push(dt);
+        }
+        self.frame += 1;
+        if self.frame == 201 {
+            let el = self.t0.map_or(0.0, |t| (now - t).as_secs_f64());
+            self.m.slider_frames = 200;
+            self.m.slider_fps = 200.0 / el;
+            let mut f = self.frames.clone();
+            f.sort_by(f64::total_cmp);
+            self.m.slider_median_frame_ms = 1e3 * f.get(f.len() / 2).copied().unwrap_or(0.0);
+            self.m.slider_results = d.results - self.results0;
+            self.phase = Phase::Drags;
+            self.frame = 0;
+        }
+    }
+
+    /// Whether a released drag's result has arrived (recorded if so); `false` when no
+    /// release is pending.
+    fn waiting_for_release(&mut self, d: &Driven<'_>, shaded: Option<&Shaded>) -> bool {
+        let Some((t, at)) = self.release else {
+            return false;
+        };
+        if shaded.is_some_and(|s| s.translations[d.obj] == at) {
+            self.m.release_to_shadows.push((d.now - t).as_secs_f64());
+            self.release = None;
+            self.drags += 1;
+            self.frame = 0;
+        }
+        true
+    }
+
+    /// After the 5th drag: the medians, the JSON written, the outcome recorded and the
+    /// window closed.
+    fn finish(&mut self, ctx: &egui::Context, path: &Path, outcome: &Outcome) {
+        let mut r = self.m.release_to_shadows.clone();
+        r.sort_by(f64::total_cmp);
+        self.m.release_to_shadows_median = r[r.len() / 2];
+        let json = serde_json::to_string_pretty(&self.m).expect("serialises");
+        let r = viscut_core::format::write_atomic(path, json.as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()));
+        *outcome.lock().expect("not poisoned") = Some(r.map(|_| path.to_path_buf()));
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        self.phase = Phase::Done;
+    }
+
+    /// One frame of a drag: a small move, the release at the 12th.
+    fn drag_step(&mut self, d: &Driven<'_>, translations: &mut [Vec3]) {
+        let obj = d.obj;
+        let dir = if self.drags.is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        };
+        let t = translations[obj] + Vec3::new(0.01 * dir, 0.0, 0.005);
+        translations[obj] = t;
+        d.worker.send(Command::Move(obj, t));
+        self.frame += 1;
+        if self.frame == 12 {
+            self.release = Some((d.now, t));
+        }
+    }
+}
+
+impl ViewerApp {
+    /// Drives the interface itself for `--measure` (see the module's documentation).
+    pub(crate) fn measure_step(&mut self, ctx: &egui::Context) {
+        let Some((path, ms)) = &mut self.measure else {
+            return;
+        };
+        ctx.request_repaint();
+        if self.engine.shaded.is_none() || self.engine.info.is_none() {
+            return;
+        }
+        let info = self.engine.info.as_ref().expect("checked");
+        let d = Driven {
+            ctx,
+            now: Instant::now(),
+            info,
+            obj: info.objects.iter().position(|o| !o.is_ground).unwrap_or(0),
+            worker: &self.worker,
+            results: self.results,
+            frame_times: &self.stats.frame_times,
+            view_rect: self.view_rect,
+        };
+        match ms.phase {
+            Phase::Slider => ms.slider_step(&d, &mut self.edits.brdfs),
+            Phase::Drags => {
+                if ms.waiting_for_release(&d, self.engine.shaded.as_deref()) {
+                    return;
+                }
+                if ms.drags == 5 {
+                    ms.finish(ctx, path, &self.outcome);
+                    return;
+                }
+                ms.drag_step(&d, &mut self.edits.translations);
+            }
+            Phase::Done => {}
+        }
+    }
+}
