@@ -141,7 +141,16 @@ fn slider_drag_and_rotation_update_the_view() {
     ));
     h.snapshot_options("viewer-initial", &snap);
 
-    // 1. Drag the exponent slider to the right.
+    drag_the_exponent_slider(&mut h);
+    drag_the_ball(&mut h);
+    rotate_the_lighting(&mut h);
+    h.remove_cursor();
+    h.run_steps(2);
+    h.snapshot_options("viewer-edited", &snap);
+}
+
+/// 1. Drag the exponent slider to the right.
+fn drag_the_exponent_slider(h: &mut Harness<'_, ViewerApp>) {
     let before = exponent(&h.state().brdfs()[0]);
     let colours0 = h.state().shaded().unwrap().colors[0].clone();
     let results = h.state().results;
@@ -154,16 +163,16 @@ fn slider_drag_and_rotation_update_the_view() {
     h.run_steps(2);
     let after = exponent(&h.state().brdfs()[0]);
     assert!(after > before, "exponent {before} → {after}");
-    wait_for(&mut h, "re-shading after the slider", |a| {
-        a.results > results
-    });
+    wait_for(h, "re-shading after the slider", |a| a.results > results);
     assert_ne!(
         h.state().shaded().unwrap().colors[0],
         colours0,
         "the ball re-shaded"
     );
+}
 
-    // 2. Drag the ball along the ground.
+/// 2. Drag the ball along the ground.
+fn drag_the_ball(h: &mut Harness<'_, ViewerApp>) {
     let t0 = h.state().translations()[0];
     let centre = h
         .state()
@@ -183,11 +192,13 @@ fn slider_drag_and_rotation_update_the_view() {
         (t1 - t0).length() > 0.05 && (t1.y - t0.y).abs() < 1e-6,
         "ball moved along the ground: {t0} → {t1}"
     );
-    wait_for(&mut h, "the move's result", |a| {
+    wait_for(h, "the move's result", |a| {
         a.results > results && a.shaded().unwrap().translations[0] == t1
     });
+}
 
-    // 3. Rotate the lighting.
+/// 3. Rotate the lighting.
+fn rotate_the_lighting(h: &mut Harness<'_, ViewerApp>) {
     let rot0 = h.state().rotation();
     let colours1 = h.state().shaded().unwrap().colors[1].clone();
     let results = h.state().results;
@@ -203,15 +214,12 @@ fn slider_drag_and_rotation_update_the_view() {
         "rotation {rot0} → {}",
         h.state().rotation()
     );
-    wait_for(&mut h, "re-lighting", |a| a.results > results);
+    wait_for(h, "re-lighting", |a| a.results > results);
     assert_ne!(
         h.state().shaded().unwrap().colors[1],
         colours1,
         "the ground's shading follows the sun"
     );
-    h.remove_cursor();
-    h.run_steps(2);
-    h.snapshot_options("viewer-edited", &snap);
 }
 
 #[test]
