@@ -2,7 +2,6 @@
 //! engine's events, save arrived screenshots, lay out the menu, status line, side panel
 //! and 3-D view, then drive measurement or screenshot mode.
 
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -12,7 +11,7 @@ use viscut_core::brdf::Brdf;
 use viscut_render::camera::Camera;
 use viscut_render::scene::Scene;
 
-use crate::gpu::ViewGpu;
+use crate::gpu::{VersionedMap, ViewGpu};
 use crate::lighting::{ImageLook, Lighting};
 use crate::measure::Measuring;
 use crate::message::{Message, Messages, Severity};
@@ -62,7 +61,7 @@ pub struct ViewerApp {
     pub(crate) shots: Screenshots,
     pub(crate) outcome: Outcome,
     pub(crate) view_rect: egui::Rect,
-    pub(crate) measure: Option<(PathBuf, Measuring)>,
+    pub(crate) measure: Option<Measuring>,
     /// Results received so far (for tests).
     pub results: u64,
 }
@@ -120,7 +119,7 @@ impl ViewerApp {
             shots: Screenshots::new(opts.screenshot),
             outcome,
             view_rect: egui::Rect::NOTHING,
-            measure: opts.measure.map(|p| (p, Measuring::default())),
+            measure: opts.measure.map(Measuring::new),
             results: 0,
         }
     }
@@ -195,7 +194,10 @@ impl ViewerApp {
                     self.edits.brdfs = info.objects.iter().map(|o| o.brdf.clone()).collect();
                     self.orbit.camera = info.camera;
                     self.orbit.home = info.camera;
-                    self.lighting.map = Some((info.map.clone(), 1));
+                    self.lighting.map = Some(VersionedMap {
+                        map: info.map.clone(),
+                        version: 1,
+                    });
                     self.selection.selected = info.objects.iter().position(|o| !o.is_ground);
                     self.engine.info = Some(*info);
                     self.engine.geometry_version += 1;

@@ -1,7 +1,8 @@
 //! The lighting and image settings the user edits: the environment map (file,
 //! rotation, intensity, background shown) and the exposure and tone map, with their
-//! panels. Lighting edits go to the engine (they re-shade from the cached merged cuts);
-//! exposure and tone map are applied by the 3-D view's shader alone.
+//! panels. Lighting edits go to the engine (they re-shade from the cached merged cuts:
+//! `../shared/design/METHOD.md`, "Rendering", steps 1 and 3); exposure and tone map are
+//! applied by the 3-D view's shader alone.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -10,6 +11,7 @@ use eframe::egui;
 use viscut_core::light::EnvMap;
 use viscut_render::scene::Tonemap;
 
+use crate::gpu::VersionedMap;
 use crate::worker::{Command, Worker};
 
 /// The environment as edited.
@@ -21,7 +23,7 @@ pub struct Lighting {
     /// Whether the map is shown behind the objects.
     pub background: bool,
     /// The map in use and its version (for the GPU upload), once known.
-    pub map: Option<(Arc<EnvMap>, u64)>,
+    pub map: Option<VersionedMap>,
     /// The text of the map field.
     pub map_path: String,
 }
@@ -29,8 +31,8 @@ pub struct Lighting {
 impl Lighting {
     /// Records a new map in use, with the next version.
     pub fn new_map(&mut self, m: Arc<EnvMap>) {
-        let v = self.map.as_ref().map_or(1, |x| x.1) + 1;
-        self.map = Some((m, v));
+        let v = self.map.as_ref().map_or(1, |x| x.version) + 1;
+        self.map = Some(VersionedMap { map: m, version: v });
     }
 
     /// The "Environment" panel: map file, rotation, intensity, background.

@@ -10,7 +10,7 @@
 //! The record is written as JSON and the window closes.
 
 use std::collections::VecDeque;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use eframe::egui;
@@ -53,15 +53,25 @@ enum Phase {
     Done,
 }
 
+/// A released drag, waiting for its result.
+#[derive(Clone, Copy)]
+struct Release {
+    /// When the object was released.
+    at: Instant,
+    /// Where.
+    translation: Vec3,
+}
+
 /// A measurement in progress.
-#[derive(Default)]
 pub struct Measuring {
+    /// Where the record goes.
+    path: PathBuf,
     phase: Phase,
     frame: u32,
     t0: Option<Instant>,
     frames: Vec<f64>,
     results0: u64,
-    release: Option<(Instant, Vec3)>,
+    release: Option<Release>,
     drags: u32,
     m: Measurement,
 }
@@ -79,6 +89,21 @@ struct Driven<'a> {
 }
 
 impl Measuring {
+    /// A measurement to be written to `path`.
+    pub fn new(path: PathBuf) -> Self {
+        Self {
+            path,
+            phase: Phase::default(),
+            frame: 0,
+            t0: None,
+            frames: Vec::new(),
+            results0: 0,
+            release: None,
+            drags: 0,
+            m: Measurement::default(),
+        }
+    }
+
     /// One frame of the slider phase.
     fn slider_step(&mut self, d: &Driven<'_>, brdfs: &mut [Brdf]) {
         let (now, obj) = (d.now, d.obj);
@@ -124,10 +149,14 @@ impl Measuring {
         }
     }
 
-    /// Whether a released drag's result has arrived (recorded if so); `false` when no
-    /// release is pending.
+    /// Whether a released drag is pending (its time recorded once its result has
+    /// arrived); `false` when none is.
     fn waiting_for_release(&mut self, d: &Driven<'_>, shaded: Option<&Shaded>) -> bool {
-        let Some((t, at)) = self.release else {
+        let Some(Release {
+            at: t,
+            translation: at,
+        }) = self.release
+        else {
             return false;
         };
         if shaded.is_some_and(|s| s.translations[d.obj] == at) {
@@ -141,7 +170,8 @@ impl Measuring {
 
     /// After the 5th drag: the medians, the JSON written, the outcome recorded and the
     /// window closed.
-    fn finish(&mut self, ctx: &egui::Context, path: &Path, outcome: &Outcome) {
+    fn finish(&mut self, ctx: &egui::Context, outcome: &Outcome) {
+        let path: &Path = &self.path;
         let mut r = self.m.release_to_shadows.clone();
         r.sort_by(f64::total_cmp);
         self.m.release_to_shadows_median = r[r.len() / 2];
@@ -166,7 +196,10 @@ impl Measuring {
         d.worker.send(Command::Move(obj, t));
         self.frame += 1;
         if self.frame == 12 {
-            self.release = Some((d.now, t));
+            self.release = Some(Release {
+                at: d.now,
+                translation: t,
+            });
         }
     }
 }
@@ -174,7 +207,7 @@ impl Measuring {
 impl ViewerApp {
     /// Drives the interface itself for `--measure` (see the module's documentation).
     pub(crate) fn measure_step(&mut self, ctx: &egui::Context) {
-        let Some((path, ms)) = &mut self.measure else {
+        let Some(ms) = &mut self.measure else {
             return;
         };
         ctx.request_repaint();
@@ -199,7 +232,7 @@ impl ViewerApp {
                     return;
                 }
                 if ms.drags == 5 {
-                    ms.finish(ctx, path, &self.outcome);
+                    ms.finish(ctx, &self.outcome);
                     return;
                 }
                 ms.drag_step(&d, &mut self.edits.translations);

@@ -3,7 +3,8 @@
 //! ([`crate::gpu`]), or a notice where there is no wgpu device.
 //!
 //! A dragged object moves in the horizontal plane through the point where it was
-//! grabbed (translation only, as the method allows: see `../shared/design/METHOD.md`):
+//! grabbed (translation only, as the method allows: `../shared/design/METHOD.md`, "The
+//! problem"):
 //! the pointer's view ray is intersected with that plane and the grab offset added.
 
 use std::time::Instant;

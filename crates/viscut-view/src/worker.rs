@@ -7,6 +7,11 @@
 //! overtaken while the engine was busy are folded into the next update (only the stale
 //! sets of all of them are merged, at the latest positions), and the interface keeps
 //! showing the last complete result until the new one is ready.
+//!
+//! What an update redoes follows `../shared/design/METHOD.md`, "Rendering": a move
+//! re-merges the cuts of the vertices it touches (step 2), while BRDF, view and lighting
+//! edits redo only the vertex colours from the merged cuts kept (step 3; a new map or a
+//! rotation also rebuilds the light tree, step 1).
 
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -25,6 +25,16 @@ pub struct DrawObject {
     pub translation: Vec3,
 }
 
+/// An environment map with its version: the GPU re-uploads the texture when the
+/// version changes.
+#[derive(Clone)]
+pub struct VersionedMap {
+    /// The map.
+    pub map: Arc<EnvMap>,
+    /// Its version (1 for the scene's own map, then one more per map loaded).
+    pub version: u64,
+}
+
 /// How the environment is drawn behind the objects.
 #[derive(Clone, Copy, Debug)]
 pub struct EnvDraw {
@@ -50,7 +60,7 @@ pub struct ViewFrame {
     /// Version of the geometry.
     pub geometry_version: u64,
     /// The map and its version.
-    pub env: Option<(Arc<EnvMap>, u64)>,
+    pub env: Option<VersionedMap>,
     /// Rotation, intensity, background shown.
     pub env_params: EnvDraw,
     /// Exposure (EV).
@@ -87,7 +97,7 @@ fn vertices(o: &DrawObject) -> Vec<Vertex> {
 impl ViewFrame {
     /// A new map: its texture and the globals bind group that reads it.
     fn upload_env(&self, device: &wgpu::Device, queue: &wgpu::Queue, gpu: &mut ViewGpu) {
-        if let Some((map, version)) = &self.env
+        if let Some(VersionedMap { map, version }) = &self.env
             && *version != gpu.env_version
         {
             let view = ViewGpu::env_texture(

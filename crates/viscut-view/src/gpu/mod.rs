@@ -26,7 +26,7 @@ use bytemuck::{Pod, Zeroable};
 use eframe::egui_wgpu::{self, wgpu};
 use viscut_core::light::EnvMap;
 
-pub use self::frame::{DrawObject, EnvDraw, ViewFrame};
+pub use self::frame::{DrawObject, EnvDraw, VersionedMap, ViewFrame};
 use self::pipeline::{sampler_entry, texture_entry, uniform_entry};
 
 /// The background and objects' shader.
