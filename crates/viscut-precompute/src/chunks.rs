@@ -98,16 +98,26 @@ pub struct ChunkLayout {
     pub values: ValueCoding,
 }
 
-/// Reads chunk `kind` of items [first, first + count) back; `None` when it is absent or
-/// not exactly what is expected.
+/// The items a chunk holds: `count` items of `kind` from item `first` on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChunkSpan {
+    /// What the items are.
+    pub kind: ChunkKind,
+    /// The first item.
+    pub first: u64,
+    /// How many items.
+    pub count: usize,
+}
+
+/// Reads the chunk of `span` (items [first, first + count) of its kind) back; `None`
+/// when it is absent or not exactly what is expected.
 pub fn read_chunk(
     path: &Path,
     hash: &[u8; 32],
-    kind: ChunkKind,
-    first: u64,
-    count: usize,
+    span: ChunkSpan,
     layout: ChunkLayout,
 ) -> Option<CutStreams> {
+    let ChunkSpan { kind, first, count } = span;
     let ChunkLayout {
         big_h,
         coding,
@@ -146,4 +156,88 @@ pub fn read_chunk(
     };
     s.view().validate().ok()?;
     Some(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use viscut_core::cut::Cut;
+
+    use super::*;
+
+    const LAYOUT: ChunkLayout = ChunkLayout {
+        big_h: 4,
+        coding: CutCoding::Height,
+        values: ValueCoding::Bit,
+    };
+
+    fn streams() -> CutStreams {
+        let cuts = [Cut::root(4, 1.0), Cut::root(4, 0.0), Cut::root(4, 1.0)];
+        CutStreams::pack(4, CutCoding::Height, ValueCoding::Bit, &cuts)
+    }
+
+    fn span(kind: ChunkKind, first: u64, count: usize) -> ChunkSpan {
+        ChunkSpan { kind, first, count }
+    }
+
+    #[test]
+    fn chunks_are_named_by_kind_and_index() {
+        let dir = Path::new("out.vcut.partial");
+        assert_eq!(
+            chunk_path(dir, ChunkKind::Svc, 3),
+            dir.join("svc-00003.chunk")
+        );
+        assert_eq!(
+            chunk_path(dir, ChunkKind::Vcf, 12345),
+            dir.join("vcf-12345.chunk")
+        );
+        assert_eq!(
+            chunk_path(dir, ChunkKind::Ground, 0),
+            dir.join("ground-00000.chunk")
+        );
+    }
+
+    #[test]
+    fn a_chunk_reads_back_only_as_what_was_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = chunk_path(dir.path(), ChunkKind::Vcf, 2);
+        let hash = [5; 32];
+        let s = streams();
+        write_chunk(&path, &hash, ChunkKind::Vcf, 40, &s).unwrap();
+        let want = span(ChunkKind::Vcf, 40, 3);
+        assert_eq!(read_chunk(&path, &hash, want, LAYOUT), Some(s));
+        // Another hash, kind, first item or count: not this chunk.
+        assert_eq!(read_chunk(&path, &[6; 32], want, LAYOUT), None);
+        for other in [
+            span(ChunkKind::Ground, 40, 3),
+            span(ChunkKind::Vcf, 41, 3),
+            span(ChunkKind::Vcf, 40, 2),
+        ] {
+            assert_eq!(read_chunk(&path, &hash, other, LAYOUT), None, "{other:?}");
+        }
+        // Absent: nothing.
+        let absent = chunk_path(dir.path(), ChunkKind::Vcf, 3);
+        assert_eq!(read_chunk(&absent, &hash, want, LAYOUT), None);
+    }
+
+    #[test]
+    fn a_damaged_chunk_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = chunk_path(dir.path(), ChunkKind::Svc, 0);
+        let hash = [9; 32];
+        write_chunk(&path, &hash, ChunkKind::Svc, 0, &streams()).unwrap();
+        let whole = std::fs::read(&path).unwrap();
+        let want = span(ChunkKind::Svc, 0, 3);
+        for at in [0, 45, 80, whole.len() - 1] {
+            let mut b = whole.clone();
+            b[at] ^= 0x10;
+            std::fs::write(&path, &b).unwrap();
+            assert_eq!(read_chunk(&path, &hash, want, LAYOUT), None, "byte {at}");
+        }
+        for len in [0, 40, 83, whole.len() - 1] {
+            std::fs::write(&path, &whole[..len]).unwrap();
+            assert_eq!(read_chunk(&path, &hash, want, LAYOUT), None, "{len} bytes");
+        }
+        std::fs::write(&path, &whole).unwrap();
+        assert!(read_chunk(&path, &hash, want, LAYOUT).is_some());
+    }
 }

@@ -5,22 +5,43 @@
 //! - an **SVC** per vertex: Ṽ_s(ω) = V(ω) · max(0, n·ω) over the N directions, V the
 //!   visibility against the object itself, cut with the SVC thresholds ([`svc`]);
 //! - a **VCF**: at the 6 G² S sample points around the object, V_j(ω) against the object,
-//!   cut with the VCF thresholds (zero error: only equal regions merge) ([`vcf`]).
+//!   cut with the VCF thresholds (zero error: only equal regions merge) ([`vcf`]);
+//! - a **ground field**: VCF cuts at points on the object's ground plane, the lower
+//!   hemisphere left untraced ([`vcf`]).
 //!
-//! Work is split into chunks (a run of vertices, or one sphere of the field), computed
-//! in parallel with rayon, each written atomically to `<output>.partial/` as soon as it
-//! is done. A run that is killed at any point and started again skips the chunks it
-//! finds and finishes with a file byte-identical to an uninterrupted run: chunks are
-//! deterministic and assembled in order ([`run`]).
+//! Each of the three is a stage of a run (module `stage`; its tracers in `tracers`): work
+//! is split into chunks (a run of vertices, or one sphere of the field), computed in
+//! parallel with rayon, each written atomically ([`chunks`]) to `<output>.partial/`
+//! ([`partial`]) as soon as it is done. A run that is killed at any point and started
+//! again skips the chunks it finds and finishes with a file byte-identical to an
+//! uninterrupted run: chunks are deterministic and assembled in order ([`run`]). The
+//! data's identity — which mesh and parameters it was made from — is in [`identity`].
+//!
+//! | module | what it implements |
+//! |---|---|
+//! | [`params`] | the parameters, their defaults and validation |
+//! | [`svc`], [`vcf`] | the cut of one vertex or point (per-thread workers) |
+//! | `stage`, `tracers` | a stage: its chunks, its tracer, its section; the chunk loop |
+//! | [`chunks`], [`partial`] | chunk files and the partial folder (resumption) |
+//! | [`identity`] | source and VCF hashes, staleness, VCF donors |
+//! | [`run`] | the job: the stages in order, then the data file |
+//! | [`report`] | what a run did |
 
 pub mod chunks;
+pub mod identity;
 pub mod params;
+pub mod partial;
+pub mod report;
 pub mod run;
+mod stage;
 pub mod svc;
+mod tracers;
 pub mod vcf;
 
+pub use identity::{find_vcf_donor, source_hash, vcf_hash};
 pub use params::PrecomputeParams;
-pub use run::{PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash};
+pub use report::PrecomputeReport;
+pub use run::Precomputer;
 
 /// Errors of the precomputation.
 #[derive(Debug, thiserror::Error)]

@@ -158,3 +158,93 @@ impl PrecomputeParams {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The message `validate` refuses `p` with.
+    fn refusal(p: &PrecomputeParams) -> String {
+        p.validate().expect_err("refused").to_string()
+    }
+
+    #[test]
+    fn the_defaults_and_the_small_parameters_are_valid() {
+        PrecomputeParams::default().validate().unwrap();
+        for k in [6, 8, 10, 15] {
+            let p = PrecomputeParams::small(k, 2, 2);
+            p.validate().unwrap();
+            // At least one leaf's solid angle per SVC node.
+            let leaf = 4.0 * std::f32::consts::PI / (1u64 << k) as f32;
+            assert!(p.svc.max_solid_angle > leaf, "k = {k}");
+        }
+        assert_eq!(
+            PrecomputeParams::small(15, 32, 32).svc,
+            PrecomputeParams::default().svc
+        );
+    }
+
+    #[test]
+    fn out_of_range_parameters_are_refused_with_a_reason() {
+        let ok = PrecomputeParams::small(8, 2, 2);
+        let mut p = ok.clone();
+        p.ground_height = Some(f32::NAN);
+        assert_eq!(
+            refusal(&p),
+            "invalid precomputation parameters: the ground height must be finite"
+        );
+        let mut p = ok.clone();
+        p.directions.log2_n = 17;
+        assert_eq!(
+            refusal(&p),
+            "invalid precomputation parameters: log2 of the direction count must be within 6..=16, got 17"
+        );
+        let mut p = ok.clone();
+        p.ray_offset = 0.1;
+        assert_eq!(
+            refusal(&p),
+            "invalid precomputation parameters: ray offset must be within [0, 0.1) bounding radii, got 0.1"
+        );
+        p.ray_offset = f32::NAN;
+        assert!(refusal(&p).contains("ray offset must be within"));
+        let mut p = ok.clone();
+        p.svc.max_error = -1.0;
+        assert_eq!(
+            refusal(&p),
+            "invalid precomputation parameters: invalid parameter: error threshold must be finite and ≥ 0, got -1"
+        );
+        let mut p = ok.clone();
+        p.field.spheres = 1;
+        assert!(refusal(&p).contains("a field needs 2..=256 spheres"));
+    }
+
+    #[test]
+    fn one_bit_values_need_binary_cuts() {
+        let ok = PrecomputeParams::small(8, 2, 2);
+        let mut p = ok.clone();
+        p.vcf.max_error = 0.1;
+        assert!(refusal(&p).starts_with(
+            "invalid precomputation parameters: 1-bit VCF values need a zero VCF error threshold"
+        ));
+        p.vcf_values = ValueCoding::U8;
+        p.validate().unwrap();
+        let mut p = ok.clone();
+        p.svc_function = SvcFunction::VisibilityCosine;
+        assert!(refusal(&p).contains("1-bit SVC values need visibility SVCs"));
+        p.svc_function = SvcFunction::Visibility;
+        p.svc.max_error = 0.02;
+        assert!(refusal(&p).ends_with("use --svc-values u8"));
+        p.svc_values = ValueCoding::U8;
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn the_ground_field_needs_its_switch_and_a_height() {
+        let mut p = PrecomputeParams::default();
+        assert_eq!(p.ground_field_height(), None);
+        p.ground_height = Some(-0.5);
+        assert_eq!(p.ground_field_height(), Some(-0.5));
+        p.ground_field.enabled = false;
+        assert_eq!(p.ground_field_height(), None);
+    }
+}

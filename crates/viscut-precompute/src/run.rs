@@ -1,136 +1,31 @@
-//! Running a precomputation: chunks, parallelism, progress, resumption, the data file.
+//! Running a precomputation: the job ([`Precomputer`]), its three stages one after the
+//! other — SVCs, VCF cuts, ground-field cuts (module `stage`) — and the data file
+//! assembled from their chunks.
+//!
+//! A run checks its parameters, builds the direction tree (METHOD.md "The direction
+//! tree") and the object's occluder, prepares the partial folder ([`crate::partial`]),
+//! runs each stage, then writes the data file, reads it back once and removes the
+//! partial folder.
 
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 use std::time::Instant;
 
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
-use viscut_core::cut::{Cut, CutCoding, CutStreamWriter, CutStreams, ValueCoding};
-use viscut_core::field::FieldGeometry;
-use viscut_core::field::GroundFieldParams;
+use viscut_core::cut::CutStreams;
+use viscut_core::field::{FieldGeometry, GroundField, GroundFieldParams};
 use viscut_core::format::{DataFile, DataParams, FieldHeader, GroundHeader, write_data_file};
 use viscut_core::tree::{DirectionTree, build_direction_tree};
 use viscut_mesh::Mesh;
 use viscut_trace::{Backend, RayOffset};
 
-use crate::chunks::{ChunkKind, ChunkLayout, chunk_path, read_chunk, write_chunk};
-use crate::svc::SvcWorker;
-use crate::vcf::VcfWorker;
-use crate::{PrecomputeError, PrecomputeParams};
-
-/// The hash that identifies an object's data: its geometry and every parameter that
-/// decides the cuts. The codings are left out: they decide how the cuts are stored, not
-/// what they are, so a file re-encoded losslessly (`viscut convert`) keeps its identity.
-pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
-    let mut h = blake3::Hasher::new();
-    h.update(b"viscut-precompute-v1");
-    mesh.hash_into(&mut h);
-    let height = params.ground_field_height();
-    let canonical = PrecomputeParams {
-        coding: PrecomputeParams::default().coding,
-        svc_values: PrecomputeParams::default().svc_values,
-        vcf_values: PrecomputeParams::default().vcf_values,
-        // Without a ground field its parameters decide nothing.
-        ground_height: height,
-        ground_field: if height.is_some() {
-            params.ground_field
-        } else {
-            GroundFieldParams::default()
-        },
-        ..params.clone()
-    };
-    // serde_json writes fields in declaration order and floats exactly.
-    h.update(
-        serde_json::to_string(&canonical)
-            .expect("parameters serialise")
-            .as_bytes(),
-    );
-    *h.finalize().as_bytes()
-}
-
-/// The hash of what decides the VCF cuts alone: geometry (positions and triangles,
-/// not normals), directions, tree ordering, field and VCF thresholds.
-pub fn vcf_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
-    let mut h = blake3::Hasher::new();
-    h.update(b"viscut-vcf-v1");
-    for p in &mesh.positions {
-        for c in p.to_array() {
-            h.update(&c.to_le_bytes());
-        }
-    }
-    for t in &mesh.triangles {
-        for i in t {
-            h.update(&i.to_le_bytes());
-        }
-    }
-    let part = (
-        &params.directions,
-        &params.ordering,
-        &params.field,
-        &params.vcf,
-    );
-    h.update(
-        serde_json::to_string(&part)
-            .expect("parameters serialise")
-            .as_bytes(),
-    );
-    *h.finalize().as_bytes()
-}
-
-/// Finds, among the `.vcut` files of `dir`, one whose VCF cuts this object can take
-/// over (same VCF hash), for a run that changes only SVC settings.
-pub fn find_vcf_donor(dir: &Path, hash: &[u8; 32], except: &Path) -> Option<DataFile> {
-    let entries = std::fs::read_dir(dir).ok()?;
-    for e in entries.flatten() {
-        let p = e.path();
-        if p == except || p.extension().and_then(|x| x.to_str()) != Some("vcut") {
-            continue;
-        }
-        if DataFile::read_params(&p).is_ok_and(|d| d.vcf_hash == *hash)
-            && let Ok(f) = DataFile::open(&p, None)
-        {
-            return Some(f);
-        }
-    }
-    None
-}
-
-/// What a run did.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct PrecomputeReport {
-    /// The back end used.
-    pub backend: String,
-    /// Vertices.
-    pub vertices: usize,
-    /// Field points.
-    pub points: usize,
-    /// SVC rays traced in this run.
-    pub svc_rays: u64,
-    /// VCF rays traced in this run.
-    pub vcf_rays: u64,
-    /// VCF rays culled in this run.
-    pub vcf_culled: u64,
-    /// Ground-field points.
-    pub ground_points: usize,
-    /// Ground-field rays traced in this run.
-    pub ground_rays: u64,
-    /// Seconds spent on ground-field cuts in this run.
-    pub ground_seconds: f64,
-    /// Seconds spent on SVCs in this run.
-    pub svc_seconds: f64,
-    /// Seconds spent on VCF cuts in this run.
-    pub vcf_seconds: f64,
-    /// Seconds for the whole run.
-    pub total_seconds: f64,
-    /// Chunks found from an earlier run.
-    pub chunks_resumed: usize,
-    /// Chunks computed in this run.
-    pub chunks_computed: usize,
-    /// The file whose VCF cuts were taken over, if any.
-    pub vcf_from: Option<PathBuf>,
-}
+use crate::chunks::ChunkKind;
+use crate::identity::{source_hash, vcf_hash};
+pub use crate::partial::partial_dir; // moved: viscut_precompute::partial::partial_dir
+use crate::partial::prepare_partial;
+use crate::stage::{ChunkStore, Items, Source, Stage};
+use crate::tracers::{SamplePoints, Scene, SvcTracer, VcfTracer};
+use crate::{PrecomputeError, PrecomputeParams, PrecomputeReport};
 
 /// A precomputation job for one object.
 ///
@@ -149,8 +44,31 @@ pub struct Precomputer<'a> {
     /// A tree already built for these parameters, to skip rebuilding it.
     pub tree: Option<&'a DirectionTree>,
     /// A data file with the same VCF hash whose VCF cuts are taken over instead of
-    /// traced again (see [`find_vcf_donor`]).
+    /// traced again (see [`crate::find_vcf_donor`]).
     pub vcf_donor: Option<&'a DataFile>,
+}
+
+/// What the stages of one run are made from.
+struct RunInputs<'r> {
+    /// Directions and geometry.
+    scene: Scene<'r>,
+    /// What the data file will record.
+    data: &'r DataParams,
+    /// The field's points.
+    field: &'r FieldGeometry,
+    /// The ground field's points, with a ground plane.
+    ground: Option<&'r GroundField>,
+    /// How rays leave a surface point.
+    offset: RayOffset,
+    /// A file whose VCF (and ground-field) cuts are taken over.
+    donor: Option<&'r DataFile>,
+}
+
+/// The sections of the data file.
+struct Sections {
+    svc: CutStreams,
+    vcf: CutStreams,
+    ground: Option<CutStreams>,
 }
 
 impl<'a> Precomputer<'a> {
@@ -213,14 +131,8 @@ impl<'a> Precomputer<'a> {
     /// earlier run left chunks there).
     pub fn run(&self, out: &Path) -> Result<PrecomputeReport, PrecomputeError> {
         let t0 = Instant::now();
-        self.params.validate()?;
-        if self.chunk_vertices == 0 || self.chunk_points == Some(0) {
-            return Err(PrecomputeError::Params(
-                "chunk sizes must be positive".into(),
-            ));
-        }
+        self.check()?;
         let dp = self.data_params()?;
-        let hash = dp.source_hash;
         let field = dp.field.as_ref().expect("meshes have fields").geometry()?;
         let owned_tree;
         let tree = match self.tree {
@@ -231,25 +143,191 @@ impl<'a> Precomputer<'a> {
             }
         };
         let partial = partial_dir(out);
-        let layout = format!(
+        prepare_partial(&partial, &dp.source_hash, &self.manifest_layout())?;
+        let ground = dp.ground.as_ref().map(|g| g.geometry(&field)).transpose()?;
+        let mut report = PrecomputeReport {
+            backend: self.backend.name().into(),
+            vertices: self.mesh.positions.len(),
+            points: field.point_count(),
+            ground_points: ground.as_ref().map_or(0, |g| g.point_count()),
+            ..Default::default()
+        };
+        let bar = self.progress_bar(&report);
+        let occluder =
+            viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
+        let (_, radius) = self.mesh.bounding_sphere();
+        let inputs = RunInputs {
+            scene: Scene {
+                tree,
+                occluder: occluder.as_ref(),
+            },
+            data: &dp,
+            field: &field,
+            ground: ground.as_ref(),
+            offset: RayOffset {
+                normal: self.params.ray_offset * radius,
+                tnear: self.params.ray_offset * radius,
+            },
+            donor: self
+                .vcf_donor
+                .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some()),
+        };
+        report.vcf_from = inputs.donor.map(|d| d.path().to_path_buf());
+        let store = ChunkStore {
+            partial: &partial,
+            hash: &dp.source_hash,
+            bar: &bar,
+            big_h: tree.height(),
+            coding: self.params.coding,
+        };
+        let sections = self.run_stages(&inputs, &store, &mut report)?;
+        write_output(out, &dp, &sections)?;
+        std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io {
+            path: partial.clone(),
+            source: e,
+        })?;
+        bar.finish_and_clear();
+        report.total_seconds = t0.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// Runs the three stages in order, then reads their sections back.
+    fn run_stages(
+        &self,
+        inputs: &RunInputs<'_>,
+        store: &ChunkStore<'_>,
+        report: &mut PrecomputeReport,
+    ) -> Result<Sections, PrecomputeError> {
+        let svc = self.svc_stage(inputs);
+        let vcf = self.vcf_stage(inputs);
+        let ground = self.ground_stage(inputs);
+        let svc_done = store.run(&svc)?;
+        report.record(svc.kind, &svc_done.tally);
+        let vcf_done = store.run(&vcf)?;
+        report.record(vcf.kind, &vcf_done.tally);
+        let ground_done = store.run(&ground)?;
+        report.record(ground.kind, &ground_done.tally);
+        store.bar.set_message("assembling");
+        Ok(Sections {
+            svc: store.cuts(&svc, svc_done)?.expect("SVCs are traced"),
+            vcf: store
+                .cuts(&vcf, vcf_done)?
+                .expect("VCF cuts are traced or donated"),
+            ground: store.cuts(&ground, ground_done)?,
+        })
+    }
+
+    /// The SVCs: every vertex, `chunk_vertices` per chunk.
+    fn svc_stage<'r>(&'r self, inputs: &RunInputs<'r>) -> Stage<'r, SvcTracer<'r>> {
+        Stage {
+            kind: ChunkKind::Svc,
+            label: "SVC",
+            items: Items {
+                count: self.mesh.positions.len(),
+                per_chunk: self.chunk_vertices,
+                values: self.params.svc_values,
+            },
+            source: Source::Traced(SvcTracer {
+                scene: inputs.scene,
+                mesh: self.mesh,
+                offset: inputs.offset,
+                function: self.params.svc_function,
+                select: &self.params.svc,
+                rays: Default::default(),
+            }),
+        }
+    }
+
+    /// The VCF cuts: every field point, one sphere (or `chunk_points`) per chunk, or
+    /// the donor's.
+    fn vcf_stage<'r>(&'r self, inputs: &RunInputs<'r>) -> Stage<'r, VcfTracer<'r>> {
+        let field = inputs.field;
+        Stage {
+            kind: ChunkKind::Vcf,
+            label: "VCF",
+            items: Items {
+                count: field.point_count(),
+                per_chunk: self
+                    .chunk_points
+                    .unwrap_or(field.params().points_per_sphere()),
+                values: self.params.vcf_values,
+            },
+            source: match inputs.donor {
+                Some(d) => Source::Donated(d.vcf_streams().expect("checked")),
+                None => Source::Traced(self.vcf_tracer(inputs, SamplePoints::Field(field))),
+            },
+        }
+    }
+
+    /// The ground-field cuts: every ground-field point, 8 rings per chunk, or the
+    /// donor's when its ground field is the same; absent without a ground plane.
+    fn ground_stage<'r>(&'r self, inputs: &RunInputs<'r>) -> Stage<'r, VcfTracer<'r>> {
+        let ground = inputs.ground;
+        let donated = match (ground, inputs.donor) {
+            (Some(_), Some(d)) if d.params().ground == inputs.data.ground => d.ground_streams(),
+            _ => None,
+        };
+        let source = match (ground, donated) {
+            (None, _) => Source::Absent,
+            (Some(_), Some(s)) => Source::Donated(s),
+            (Some(field), None) => {
+                // Lifted off the plane as a ground vertex's rays are.
+                let lift = Vec3::Y * inputs.offset.normal;
+                Source::Traced(self.vcf_tracer(inputs, SamplePoints::Ground { field, lift }))
+            }
+        };
+        Stage {
+            kind: ChunkKind::Ground,
+            label: "ground field",
+            items: Items {
+                count: ground.map_or(0, |g| g.point_count()),
+                per_chunk: ground.map_or(1, |g| g.params().sectors as usize * 8),
+                values: self.params.vcf_values,
+            },
+            source,
+        }
+    }
+
+    /// A VCF tracer at `points`, culling against the field's bounding sphere.
+    fn vcf_tracer<'r>(&'r self, inputs: &RunInputs<'r>, points: SamplePoints<'r>) -> VcfTracer<'r> {
+        VcfTracer {
+            scene: inputs.scene,
+            sphere: (inputs.field.centre(), inputs.field.radius()),
+            points,
+            select: &self.params.vcf,
+            rays: Default::default(),
+            culled: Default::default(),
+        }
+    }
+
+    /// Checks the parameters and the chunk sizes.
+    fn check(&self) -> Result<(), PrecomputeError> {
+        self.params.validate()?;
+        if self.chunk_vertices == 0 || self.chunk_points == Some(0) {
+            return Err(PrecomputeError::Params(
+                "chunk sizes must be positive".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The back end and codings, as the partial folder's manifest records them: chunks
+    /// made with others are not taken over.
+    fn manifest_layout(&self) -> String {
+        format!(
             "{} {} {} {}",
             self.backend.name(),
             self.params.coding.name(),
             self.params.svc_values.name(),
             self.params.vcf_values.name()
-        );
-        prepare_partial(&partial, &hash, &layout)?;
+        )
+    }
 
-        let verts = self.mesh.positions.len();
-        let points = field.point_count();
-        let ground = dp.ground.as_ref().map(|g| g.geometry(&field)).transpose()?;
-        let ground_points = ground.as_ref().map_or(0, |g| g.point_count());
-        let chunk_points = self
-            .chunk_points
-            .unwrap_or(field.params().points_per_sphere());
+    /// The run's progress bar over every vertex and point (hidden unless `progress`).
+    fn progress_bar(&self, report: &PrecomputeReport) -> ProgressBar {
         let bar = if self.progress {
             ProgressBar::with_draw_target(
-                Some((verts + points + ground_points) as u64),
+                Some((report.vertices + report.points + report.ground_points) as u64),
                 ProgressDrawTarget::stderr_with_hz(4),
             )
         } else {
@@ -260,279 +338,28 @@ impl<'a> Precomputer<'a> {
                 .expect("a valid template")
                 .progress_chars("=> "),
         );
-        let occluder =
-            viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
-        let (_, radius) = self.mesh.bounding_sphere();
-        let offset = RayOffset {
-            normal: self.params.ray_offset * radius,
-            tnear: self.params.ray_offset * radius,
-        };
-        let mut report = PrecomputeReport {
-            backend: self.backend.name().into(),
-            vertices: verts,
-            points,
-            ground_points,
-            ..Default::default()
-        };
-        let rays = AtomicU64::new(0);
-        let culled = AtomicU64::new(0);
-        let big_h = tree.height();
-        let (sv, vv) = (self.params.svc_values, self.params.vcf_values);
-        let stages = Stages {
-            partial: &partial,
-            hash: &hash,
-            bar: &bar,
-            big_h,
-            coding: self.params.coding,
-        };
+        bar
+    }
+}
 
-        // SVCs.
-        bar.set_message("SVC");
-        let ts = Instant::now();
-        let svc_size = self.chunk_vertices;
-        stages.compute(
-            ChunkKind::Svc,
-            (verts, svc_size, sv),
-            || SvcWorker::new(tree, occluder.as_ref(), offset, self.params.svc_function),
-            |w, v| {
-                let before = w.rays;
-                let cut = w.cut(
-                    self.mesh.positions[v],
-                    self.mesh.normals[v],
-                    &self.params.svc,
-                );
-                rays.fetch_add(w.rays - before, Ordering::Relaxed);
-                cut
-            },
-            &mut report,
-        )?;
-        report.svc_rays = rays.swap(0, Ordering::Relaxed);
-        report.svc_seconds = ts.elapsed().as_secs_f64();
-
-        // VCF cuts, then ground-field cuts: points traced in chunks (a VCF sphere, 8
-        // ground-field rings), resumable, or taken over from a donor with the same VCF
-        // hash.
-        let (centre, radius) = (field.centre(), field.radius());
-        let donor = self
-            .vcf_donor
-            .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some());
-        let vcf_worker = |upper: bool| {
-            let w = VcfWorker::new(tree, occluder.as_ref(), centre, radius, true);
-            if upper { w.upper_only() } else { w }
-        };
-        let vcf_cut = |w: &mut VcfWorker<'_>, p: Vec3| {
-            let (r0, c0) = (w.rays, w.culled);
-            let cut = w.cut(p, &self.params.vcf);
-            rays.fetch_add(w.rays - r0, Ordering::Relaxed);
-            culled.fetch_add(w.culled - c0, Ordering::Relaxed);
-            cut
-        };
-
-        bar.set_message("VCF");
-        let tv = Instant::now();
-        let vcf_size = chunk_points;
-        let donated = match donor {
-            Some(d) => {
-                report.vcf_from = Some(d.path().to_path_buf());
-                bar.inc(points as u64);
-                Some(
-                    d.vcf_streams()
-                        .expect("checked")
-                        .reencode(stages.coding, vv)?,
-                )
-            }
-            None => {
-                stages.compute(
-                    ChunkKind::Vcf,
-                    (points, vcf_size, vv),
-                    || vcf_worker(false),
-                    |w, i| vcf_cut(w, field.point(i)),
-                    &mut report,
-                )?;
-                None
-            }
-        };
-        report.vcf_rays = rays.swap(0, Ordering::Relaxed);
-        report.vcf_culled = culled.swap(0, Ordering::Relaxed);
-        report.vcf_seconds = tv.elapsed().as_secs_f64();
-
-        bar.set_message("ground field");
-        let tg = Instant::now();
-        let ground_size = ground
-            .as_ref()
-            .map_or(1, |g| g.params().sectors as usize * 8);
-        let ground_donated = match (&ground, donor) {
-            (Some(_), Some(d)) if d.params().ground == dp.ground => d
-                .ground_streams()
-                .map(|g| g.reencode(stages.coding, vv))
-                .transpose()?,
-            _ => None,
-        };
-        if let Some(g) = &ground {
-            if ground_donated.is_some() {
-                bar.inc(ground_points as u64);
-            } else {
-                // Lifted off the plane as a ground vertex's rays are.
-                let lift = Vec3::Y * offset.normal;
-                stages.compute(
-                    ChunkKind::Ground,
-                    (ground_points, ground_size, vv),
-                    || vcf_worker(true),
-                    |w, i| vcf_cut(w, g.point(i) + lift),
-                    &mut report,
-                )?;
-            }
-        }
-        report.ground_rays = rays.swap(0, Ordering::Relaxed);
-        report.ground_seconds = tg.elapsed().as_secs_f64();
-
-        // Assemble the chunks in order into the data file.
-        bar.set_message("assembling");
-        let svc = stages.assemble(ChunkKind::Svc, (verts, svc_size, sv))?;
-        let vcf = match donated {
-            Some(v) => v,
-            None => stages.assemble(ChunkKind::Vcf, (points, vcf_size, vv))?,
-        };
-        let ground_cuts = match (&ground, ground_donated) {
-            (_, Some(g)) => Some(g),
-            (Some(_), None) => {
-                Some(stages.assemble(ChunkKind::Ground, (ground_points, ground_size, vv))?)
-            }
-            (None, None) => None,
-        };
-        if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io {
-                path: parent.to_path_buf(),
-                source: e,
-            })?;
-        }
-        write_data_file(out, &dp, &svc, Some(&vcf), ground_cuts.as_ref())?;
-        // Read it back once: what we hand over must open.
-        DataFile::open(out, Some(&hash))?;
-        std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io {
-            path: partial.clone(),
+/// Writes the data file (making its folder) and reads it back once: what we hand over
+/// must open.
+fn write_output(out: &Path, dp: &DataParams, sections: &Sections) -> Result<(), PrecomputeError> {
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io {
+            path: parent.to_path_buf(),
             source: e,
         })?;
-        bar.finish_and_clear();
-        report.total_seconds = t0.elapsed().as_secs_f64();
-        Ok(report)
     }
-}
-
-/// What the chunked stages of a run share: where the chunks go, whose they are, the
-/// progress bar and the coding.
-struct Stages<'s> {
-    partial: &'s Path,
-    hash: &'s [u8; 32],
-    bar: &'s ProgressBar,
-    big_h: u32,
-    coding: CutCoding,
-}
-
-/// A stage's items: (count, items per chunk, value coding).
-type Items = (usize, usize, ValueCoding);
-
-impl Stages<'_> {
-    fn layout(&self, values: ValueCoding) -> ChunkLayout {
-        ChunkLayout {
-            big_h: self.big_h,
-            coding: self.coding,
-            values,
-        }
-    }
-
-    /// Computes the cuts of items [0, count) chunk by chunk, on per-thread workers made
-    /// by `init`, skipping the chunks an earlier run left whole.
-    fn compute<W>(
-        &self,
-        kind: ChunkKind,
-        (count, size, values): Items,
-        init: impl Fn() -> W + Sync + Send,
-        cut: impl Fn(&mut W, usize) -> Cut + Sync + Send,
-        report: &mut PrecomputeReport,
-    ) -> Result<(), PrecomputeError> {
-        for c in 0..count.div_ceil(size) {
-            let (a, b) = (c * size, ((c + 1) * size).min(count));
-            let path = chunk_path(self.partial, kind, c);
-            let layout = self.layout(values);
-            if read_chunk(&path, self.hash, kind, a as u64, b - a, layout).is_some() {
-                report.chunks_resumed += 1;
-                self.bar.inc((b - a) as u64);
-                continue;
-            }
-            let cuts: Vec<Cut> = (a..b)
-                .into_par_iter()
-                .map_init(&init, |w, i| {
-                    let c = cut(w, i);
-                    self.bar.inc(1);
-                    c
-                })
-                .collect();
-            let streams = CutStreams::pack(self.big_h, self.coding, values, &cuts);
-            write_chunk(&path, self.hash, kind, a as u64, &streams)?;
-            report.chunks_computed += 1;
-        }
-        Ok(())
-    }
-
-    /// The chunks of a stage, read back in order into one set of cuts.
-    fn assemble(
-        &self,
-        kind: ChunkKind,
-        (count, size, values): Items,
-    ) -> Result<CutStreams, PrecomputeError> {
-        let mut w = CutStreamWriter::new(self.big_h, self.coding, values);
-        for c in 0..count.div_ceil(size) {
-            let (a, b) = (c * size, ((c + 1) * size).min(count));
-            let path = chunk_path(self.partial, kind, c);
-            let s = read_chunk(&path, self.hash, kind, a as u64, b - a, self.layout(values))
-                .ok_or_else(|| {
-                    PrecomputeError::Params(format!(
-                        "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
-                    ))
-                })?;
-            let v = s.view();
-            for i in 0..v.len() {
-                w.push(&v.cut(i).to_cut(self.big_h)?);
-            }
-        }
-        Ok(w.finish())
-    }
-}
-
-/// `<out>.partial`, where chunks of a run are kept until it finishes.
-pub fn partial_dir(out: &Path) -> PathBuf {
-    let mut s = out.as_os_str().to_owned();
-    s.push(".partial");
-    PathBuf::from(s)
-}
-
-/// Makes sure the partial folder belongs to this data, back end and coding; starts it
-/// afresh otherwise.
-fn prepare_partial(dir: &Path, hash: &[u8; 32], layout: &str) -> Result<(), PrecomputeError> {
-    let io = |e: std::io::Error| PrecomputeError::Io {
-        path: dir.to_path_buf(),
-        source: e,
-    };
-    let manifest = dir.join("manifest");
-    let want = format!(
-        "{}\n{layout}\n",
-        hash.iter().map(|b| format!("{b:02x}")).collect::<String>()
-    );
-    match std::fs::read_to_string(&manifest) {
-        Ok(m) if m == want => return Ok(()),
-        Ok(_) => std::fs::remove_dir_all(dir).map_err(io)?,
-        Err(_) if dir.exists() => std::fs::remove_dir_all(dir).map_err(io)?,
-        Err(_) => {}
-    }
-    std::fs::create_dir_all(dir).map_err(io)?;
-    viscut_core::format::write_atomic(&manifest, want.as_bytes()).map_err(io)?;
+    write_data_file(
+        out,
+        dp,
+        &sections.svc,
+        Some(&sections.vcf),
+        sections.ground.as_ref(),
+    )?;
+    DataFile::open(out, Some(&dp.source_hash))?;
     Ok(())
-}
-
-/// Checks a finished file against a mesh and parameters.
-pub fn is_current(path: &Path, mesh: &Mesh, params: &PrecomputeParams) -> bool {
-    DataFile::open(path, Some(&source_hash(mesh, params))).is_ok()
 }
 
 /// The field geometry the data file of `mesh` will record.

@@ -25,13 +25,23 @@ use viscut_core::select::{CutSelector, NodeClass, SelectParams, classifier_cut};
 use viscut_core::tree::DirectionTree;
 use viscut_trace::Occluder;
 
+/// Whether a [`VcfWorker`] culls directions that cannot meet the object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Culling {
+    /// Directions whose cones miss the bounding sphere are not traced (the default of
+    /// every run).
+    BoundingSphere,
+    /// Every direction is traced (for tests of the culling).
+    Off,
+}
+
 /// Per-thread workspace for VCF cuts.
 pub struct VcfWorker<'a> {
     tree: &'a DirectionTree,
     occluder: &'a dyn Occluder,
     centre: Vec3,
     radius: f32,
-    cull: bool,
+    culling: Culling,
     upper: bool,
     selector: CutSelector,
     f: Vec<f32>,
@@ -46,14 +56,14 @@ pub struct VcfWorker<'a> {
 }
 
 impl<'a> VcfWorker<'a> {
-    /// A worker for an object with bounding sphere (centre, radius); `cull = false`
+    /// A worker for an object with bounding sphere (centre, radius); [`Culling::Off`]
     /// traces every direction (for tests of the culling).
     pub fn new(
         tree: &'a DirectionTree,
         occluder: &'a dyn Occluder,
         centre: Vec3,
         radius: f32,
-        cull: bool,
+        culling: Culling,
     ) -> Self {
         let n = tree.leaf_count();
         Self {
@@ -61,7 +71,7 @@ impl<'a> VcfWorker<'a> {
             occluder,
             centre,
             radius,
-            cull,
+            culling,
             upper: false,
             selector: CutSelector::new(tree.height()),
             f: vec![1.0; n],
@@ -121,7 +131,7 @@ impl<'a> VcfWorker<'a> {
     fn view(&self, p: Vec3) -> (Vec3, Option<f32>) {
         let to = self.centre - p;
         let d = to.length();
-        if !self.cull || d <= self.radius * 1.0001 {
+        if self.culling == Culling::Off || d <= self.radius * 1.0001 {
             (Vec3::Y, None)
         } else {
             (to / d, Some((self.radius / d).min(1.0).asin()))
@@ -131,7 +141,6 @@ impl<'a> VcfWorker<'a> {
     /// V at every leaf (leaf order) seen from p; culled leaves are 1.
     pub fn function(&mut self, p: Vec3) -> &[f32] {
         let (u, alpha) = self.view(p);
-        let big_h = self.tree.height();
         let n = self.tree.leaf_count() as u32;
         self.dirs.clear();
         self.slots.clear();
@@ -152,7 +161,6 @@ impl<'a> VcfWorker<'a> {
                 self.stack.push(2 * i + 1);
             }
         }
-        let _ = big_h;
         let traced = self.dirs.len();
         let hits = &mut self.hits[..traced];
         self.occluder.occluded_from(p, &self.dirs, 0.0, hits);
@@ -190,5 +198,125 @@ impl<'a> VcfWorker<'a> {
             self.selector.select_into(&self.f, params, &mut c);
         }
         c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use viscut_core::select::ErrorMeasure;
+    use viscut_core::sphere::RepulsionParams;
+    use viscut_core::tree::{LeafOrdering, build_direction_tree};
+    use viscut_mesh::primitives;
+    use viscut_trace::{Backend, build};
+
+    use super::*;
+
+    fn tree() -> DirectionTree {
+        build_direction_tree(&RepulsionParams::with_log2_n(10), LeafOrdering::MedianSplit).unwrap()
+    }
+
+    fn thresholds(max_error: f32) -> SelectParams {
+        SelectParams {
+            max_error,
+            max_solid_angle: f32::INFINITY,
+            measure: ErrorMeasure::MeanAbsolute,
+        }
+    }
+
+    #[test]
+    fn a_far_sphere_hides_the_cone_it_subtends() {
+        let t = tree();
+        let s = primitives::icosphere(1.0, 3);
+        let occ = build(Backend::Bvh, &s.positions, &s.triangles).unwrap();
+        let mut w = VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::BoundingSphere);
+        let p = Vec3::new(0.0, 0.0, 5.0);
+        let f = w.function(p).to_vec();
+        let half = (1.0f32 / 5.0).asin();
+        let mut hidden = 0;
+        for (d, v) in t.leaf_dirs().iter().zip(&f) {
+            let angle = d.dot(-p.normalize()).clamp(-1.0, 1.0).acos();
+            if angle < half - 0.02 {
+                assert_eq!(*v, 0.0, "{d} points at the sphere");
+                hidden += 1;
+            } else if angle > half + 0.02 {
+                assert_eq!(*v, 1.0, "{d} points past the sphere");
+            }
+        }
+        assert!(hidden > 5, "{hidden}");
+        assert_eq!(w.rays + w.culled, t.leaf_count() as u64);
+        assert!(w.culled > w.rays, "{} culled, {} traced", w.culled, w.rays);
+    }
+
+    #[test]
+    fn inside_the_bounding_sphere_nothing_is_culled() {
+        let t = tree();
+        let s = primitives::icosphere(1.0, 2);
+        let occ = build(Backend::Bvh, &s.positions, &s.triangles).unwrap();
+        let mut w = VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::BoundingSphere);
+        let f = w.function(Vec3::new(0.2, 0.3, -0.1)).to_vec();
+        assert!(
+            f.iter().all(|&v| v == 0.0),
+            "a closed sphere hides everything"
+        );
+        assert_eq!((w.rays, w.culled), (t.leaf_count() as u64, 0));
+    }
+
+    #[test]
+    fn culling_gives_the_cuts_of_tracing_everything() {
+        let t = tree();
+        let s = primitives::icosphere(1.0, 2);
+        let occ = build(Backend::Bvh, &s.positions, &s.triangles).unwrap();
+        let mut culled = VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::BoundingSphere);
+        let mut full = VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::Off);
+        for p in [
+            Vec3::new(0.0, 1.5, 0.0),
+            Vec3::new(2.0, -1.0, 0.5),
+            Vec3::new(-7.0, 3.0, 4.0),
+        ] {
+            assert_eq!(
+                culled.function(p).to_vec(),
+                full.function(p).to_vec(),
+                "{p}"
+            );
+            for e in [0.0, 0.1] {
+                assert_eq!(
+                    culled.cut(p, &thresholds(e)),
+                    full.cut(p, &thresholds(e)),
+                    "{p}, {e}"
+                );
+            }
+        }
+        assert!(culled.rays < full.rays, "{} of {}", culled.rays, full.rays);
+    }
+
+    #[test]
+    fn ground_points_trace_only_above_the_horizon() {
+        let t = tree();
+        let s = primitives::icosphere(1.0, 2);
+        let occ = build(Backend::Bvh, &s.positions, &s.triangles).unwrap();
+        let mut full = VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::Off);
+        let mut upper =
+            VcfWorker::new(&t, occ.as_ref(), Vec3::ZERO, 1.0, Culling::BoundingSphere).upper_only();
+        let p = Vec3::new(1.5, -0.5, 0.0);
+        let want = full.function(p).to_vec();
+        let got = upper.function(p).to_vec();
+        let cut = upper.cut(p, &thresholds(0.0)).expand(t.height());
+        let mut shadowed = 0;
+        for (s, d) in t.leaf_dirs().iter().enumerate() {
+            if d.y >= 0.0 {
+                assert_eq!(got[s], want[s], "leaf {s}");
+                shadowed += usize::from(want[s] == 0.0);
+            } else {
+                assert_eq!(got[s], 1.0, "leaf {s} below the horizon");
+            }
+            assert_eq!(cut[s], got[s], "the cut holds the function at leaf {s}");
+        }
+        assert!(shadowed > 10, "{shadowed}");
+        let below = t.leaf_dirs().iter().filter(|d| d.y < 0.0).count() as u64;
+        assert!(
+            upper.culled >= below,
+            "{} culled, {below} below",
+            upper.culled
+        );
     }
 }

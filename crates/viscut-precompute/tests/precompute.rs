@@ -5,7 +5,7 @@ use viscut_core::format::DataFile;
 use viscut_core::tree::{DirectionTree, LeafOrdering, build_direction_tree};
 use viscut_mesh::{LoadOptions, Mesh, load, primitives};
 use viscut_precompute::svc::SvcWorker;
-use viscut_precompute::vcf::VcfWorker;
+use viscut_precompute::vcf::{Culling, VcfWorker};
 use viscut_precompute::{PrecomputeParams, Precomputer, source_hash};
 use viscut_trace::{Backend, RayOffset, build};
 
@@ -71,8 +71,8 @@ fn culling_gives_the_cuts_of_tracing_everything() {
     let (c, r) = m.bounding_sphere();
     let params = PrecomputeParams::small(12, 8, 4);
     let field = viscut_core::field::FieldGeometry::new(params.field, c, r).unwrap();
-    let mut culled = VcfWorker::new(&t, occ.as_ref(), c, r, true);
-    let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, false);
+    let mut culled = VcfWorker::new(&t, occ.as_ref(), c, r, Culling::BoundingSphere);
+    let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, Culling::Off);
     let mut positive = params.vcf;
     positive.max_error = 0.1;
     for i in (0..field.point_count()).step_by(3) {
@@ -160,7 +160,7 @@ fn a_ground_field_holds_the_visibility_above_its_plane() {
     // rays are) at every leaf above the horizon, traced without any culling.
     let occ = build(Backend::Bvh, &m.positions, &m.triangles).unwrap();
     let (c, r) = m.bounding_sphere();
-    let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, false);
+    let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, Culling::Off);
     let lift = Vec3::Y * params.ray_offset * r;
     let (mut shadowed, mut compared) = (0usize, 0usize);
     for i in 0..ground.point_count() {
