@@ -7,7 +7,8 @@
 //!   and `.glb`, the gltf crate), with optional welding of duplicated vertices and smooth
 //!   normals, and refuses bad meshes with a message naming the file and the problem
 //!   ([`MeshError`]): non-finite coordinates, indices out of range, no triangles.
-//!   Degenerate triangles are skipped and reported in [`Loaded::warnings`].
+//!   Degenerate triangles are skipped and reported in [`Loaded::warnings`]; the checks
+//!   and repairs, in order, are in the `prepare` module.
 //! - [`primitives`] makes the built-in objects: the Newell teapot from its public patch
 //!   data, an icosphere and a ground grid.
 //!
@@ -22,6 +23,7 @@ mod gltf_io;
 mod normals;
 mod obj;
 mod ply_io;
+mod prepare;
 pub mod primitives;
 mod teapot_data;
 mod weld;
@@ -31,6 +33,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 
 pub use normals::NormalMode;
+pub(crate) use prepare::{Raw, bounds, build};
 
 /// A triangle mesh with one normal per vertex.
 #[derive(Clone, Debug, PartialEq)]
@@ -115,14 +118,6 @@ pub struct Loaded {
     pub warnings: Vec<String>,
 }
 
-/// Raw geometry as a reader produces it, before checking.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Raw {
-    pub positions: Vec<[f64; 3]>,
-    pub normals: Option<Vec<[f32; 3]>>,
-    pub triangles: Vec<[u64; 3]>,
-}
-
 /// Reads a mesh file (format from the extension) and prepares it.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, MeshError> {
     let err = |kind| MeshError {
@@ -142,149 +137,6 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, MeshError> {
     }
     .map_err(err)?;
     build(raw, options).map_err(err)
-}
-
-/// Checks raw geometry, drops degenerate triangles and unused vertices, welds and
-/// computes normals.
-pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshErrorKind> {
-    let mut warnings = Vec::new();
-    let count = raw.positions.len();
-    if count > u32::MAX as usize {
-        return Err(MeshErrorKind::TooLarge);
-    }
-    if let Some(i) = raw
-        .positions
-        .iter()
-        .position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > 1e30))
-    {
-        return Err(MeshErrorKind::NonFinite(i));
-    }
-    for (t, tri) in raw.triangles.iter().enumerate() {
-        if let Some(&index) = tri.iter().find(|&&i| i >= count as u64) {
-            return Err(MeshErrorKind::IndexOutOfRange {
-                triangle: t,
-                index,
-                count,
-            });
-        }
-    }
-    if raw.triangles.is_empty() {
-        return Err(MeshErrorKind::NoTriangles(""));
-    }
-    let mut positions: Vec<Vec3> = raw
-        .positions
-        .iter()
-        .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
-        .collect();
-    let mut triangles: Vec<[u32; 3]> = raw
-        .triangles
-        .iter()
-        .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
-        .collect();
-    let mut file_normals = raw
-        .normals
-        .filter(|n| n.len() == count && options.normals == NormalMode::File);
-
-    if let Weld::Tolerance(tol) = options.weld {
-        let (lo, hi) = bounds(&positions);
-        let eps = tol * (hi - lo).length();
-        let (map, kept) = weld::weld(&positions, eps);
-        let merged = positions.len() - kept.len();
-        if merged > 0 {
-            warnings.push(format!("welded {merged} duplicated vertices"));
-        }
-        for t in &mut triangles {
-            for i in t.iter_mut() {
-                *i = map[*i as usize];
-            }
-        }
-        file_normals = file_normals.map(|n| kept.iter().map(|&k| n[k as usize]).collect());
-        positions = kept.iter().map(|&k| positions[k as usize]).collect();
-    }
-
-    let before = triangles.len();
-    triangles.retain(|t| {
-        let (a, b, c) = (
-            positions[t[0] as usize],
-            positions[t[1] as usize],
-            positions[t[2] as usize],
-        );
-        t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && (b - a).cross(c - a).length_squared() > 0.0
-    });
-    if triangles.len() < before {
-        warnings.push(format!(
-            "skipped {} degenerate triangles",
-            before - triangles.len()
-        ));
-    }
-    if triangles.is_empty() {
-        return Err(MeshErrorKind::NoTriangles(" (all are degenerate)"));
-    }
-
-    // Drop vertices no triangle uses: they would get cuts and no normal.
-    let mut used = vec![false; positions.len()];
-    for t in &triangles {
-        for &i in t {
-            used[i as usize] = true;
-        }
-    }
-    let order: Vec<u32> = (0..positions.len() as u32)
-        .filter(|&i| used[i as usize])
-        .collect();
-    if order.len() < positions.len() {
-        warnings.push(format!(
-            "dropped {} unused vertices",
-            positions.len() - order.len()
-        ));
-    }
-    let mut remap = vec![u32::MAX; positions.len()];
-    for (new, &old) in order.iter().enumerate() {
-        remap[old as usize] = new as u32;
-    }
-    for t in &mut triangles {
-        for i in t.iter_mut() {
-            *i = remap[*i as usize];
-        }
-    }
-    let positions: Vec<Vec3> = order.iter().map(|&o| positions[o as usize]).collect();
-    let file_normals =
-        file_normals.map(|n| order.iter().map(|&o| n[o as usize]).collect::<Vec<_>>());
-
-    let normals = match (options.normals, file_normals) {
-        (NormalMode::File, Some(n)) => {
-            let n: Vec<Vec3> = n
-                .iter()
-                .map(|v| Vec3::from(*v).normalize_or_zero())
-                .collect();
-            if n.iter().any(|v| *v == Vec3::ZERO || !v.is_finite()) {
-                warnings.push("file normals are degenerate; using angle-weighted normals".into());
-                normals::smooth(&positions, &triangles, NormalMode::Angle)
-            } else {
-                n
-            }
-        }
-        (NormalMode::File, None) => {
-            warnings
-                .push("file has no normals for every vertex; using angle-weighted normals".into());
-            normals::smooth(&positions, &triangles, NormalMode::Angle)
-        }
-        (mode, _) => normals::smooth(&positions, &triangles, mode),
-    };
-    Ok(Loaded {
-        mesh: Mesh {
-            positions,
-            normals,
-            triangles,
-        },
-        warnings,
-    })
-}
-
-fn bounds(p: &[Vec3]) -> (Vec3, Vec3) {
-    p.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
-    )
 }
 
 impl Mesh {

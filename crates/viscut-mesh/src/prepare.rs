@@ -1,0 +1,329 @@
+//! From what a reader produced to a [`Mesh`]: the checks that refuse a bad mesh
+//! (too many vertices, non-finite coordinates, indices out of range, no triangles),
+//! then, in this order, welding ([`Weld`]), dropping degenerate triangles, dropping
+//! unused vertices, and vertex normals ([`NormalMode`]). Everything skipped or repaired
+//! is reported as a warning.
+
+use glam::Vec3;
+
+use crate::{LoadOptions, Loaded, Mesh, MeshErrorKind, NormalMode, Weld, normals, weld};
+
+/// Raw geometry as a reader produces it, before checking.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Raw {
+    /// Vertex positions.
+    pub positions: Vec<[f64; 3]>,
+    /// The file's vertex normals, if it has them for every vertex.
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// Triangles, as the file's indices.
+    pub triangles: Vec<[u64; 3]>,
+}
+
+/// Geometry being prepared, with the warnings so far.
+struct Prepared {
+    positions: Vec<Vec3>,
+    triangles: Vec<[u32; 3]>,
+    /// The file's normals, kept only when they are to be used.
+    file_normals: Option<Vec<[f32; 3]>>,
+    warnings: Vec<String>,
+}
+
+/// Checks raw geometry, drops degenerate triangles and unused vertices, welds and
+/// computes normals.
+pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshErrorKind> {
+    check(&raw)?;
+    let mut g = Prepared::new(raw, options.normals);
+    if let Weld::Tolerance(tol) = options.weld {
+        g.weld(tol);
+    }
+    g.drop_degenerate()?;
+    g.drop_unused();
+    Ok(g.finish(options.normals))
+}
+
+/// Refuses what cannot be made into a mesh.
+fn check(raw: &Raw) -> Result<(), MeshErrorKind> {
+    let count = raw.positions.len();
+    if count > u32::MAX as usize {
+        return Err(MeshErrorKind::TooLarge);
+    }
+    if let Some(i) = raw
+        .positions
+        .iter()
+        .position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > 1e30))
+    {
+        return Err(MeshErrorKind::NonFinite(i));
+    }
+    for (t, tri) in raw.triangles.iter().enumerate() {
+        if let Some(&index) = tri.iter().find(|&&i| i >= count as u64) {
+            return Err(MeshErrorKind::IndexOutOfRange {
+                triangle: t,
+                index,
+                count,
+            });
+        }
+    }
+    if raw.triangles.is_empty() {
+        return Err(MeshErrorKind::NoTriangles(""));
+    }
+    Ok(())
+}
+
+impl Prepared {
+    /// Checked raw geometry in f32 and 32-bit indices.
+    fn new(raw: Raw, mode: NormalMode) -> Self {
+        let count = raw.positions.len();
+        let positions: Vec<Vec3> = raw
+            .positions
+            .iter()
+            .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+            .collect();
+        let triangles: Vec<[u32; 3]> = raw
+            .triangles
+            .iter()
+            .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+            .collect();
+        let file_normals = raw
+            .normals
+            .filter(|n| n.len() == count && mode == NormalMode::File);
+        Self {
+            positions,
+            triangles,
+            file_normals,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Merges vertices closer than `tol` of the bounding-box diagonal.
+    fn weld(&mut self, tol: f32) {
+        let (lo, hi) = bounds(&self.positions);
+        let eps = tol * (hi - lo).length();
+        let (map, kept) = weld::weld(&self.positions, eps);
+        let merged = self.positions.len() - kept.len();
+        if merged > 0 {
+            self.warnings
+                .push(format!("welded {merged} duplicated vertices"));
+        }
+        for t in &mut self.triangles {
+            for i in t.iter_mut() {
+                *i = map[*i as usize];
+            }
+        }
+        self.file_normals = self
+            .file_normals
+            .take()
+            .map(|n| kept.iter().map(|&k| n[k as usize]).collect());
+        self.positions = kept.iter().map(|&k| self.positions[k as usize]).collect();
+    }
+
+    /// Drops triangles with a repeated vertex or no area; refuses a mesh left empty.
+    fn drop_degenerate(&mut self) -> Result<(), MeshErrorKind> {
+        let positions = &self.positions;
+        let before = self.triangles.len();
+        self.triangles.retain(|t| {
+            let (a, b, c) = (
+                positions[t[0] as usize],
+                positions[t[1] as usize],
+                positions[t[2] as usize],
+            );
+            t[0] != t[1]
+                && t[1] != t[2]
+                && t[0] != t[2]
+                && (b - a).cross(c - a).length_squared() > 0.0
+        });
+        if self.triangles.len() < before {
+            self.warnings.push(format!(
+                "skipped {} degenerate triangles",
+                before - self.triangles.len()
+            ));
+        }
+        if self.triangles.is_empty() {
+            return Err(MeshErrorKind::NoTriangles(" (all are degenerate)"));
+        }
+        Ok(())
+    }
+
+    /// Drops vertices no triangle uses: they would get cuts and no normal.
+    fn drop_unused(&mut self) {
+        let mut used = vec![false; self.positions.len()];
+        for t in &self.triangles {
+            for &i in t {
+                used[i as usize] = true;
+            }
+        }
+        let order: Vec<u32> = (0..self.positions.len() as u32)
+            .filter(|&i| used[i as usize])
+            .collect();
+        if order.len() < self.positions.len() {
+            self.warnings.push(format!(
+                "dropped {} unused vertices",
+                self.positions.len() - order.len()
+            ));
+        }
+        let mut remap = vec![u32::MAX; self.positions.len()];
+        for (new, &old) in order.iter().enumerate() {
+            remap[old as usize] = new as u32;
+        }
+        for t in &mut self.triangles {
+            for i in t.iter_mut() {
+                *i = remap[*i as usize];
+            }
+        }
+        self.positions = order.iter().map(|&o| self.positions[o as usize]).collect();
+        self.file_normals = self
+            .file_normals
+            .take()
+            .map(|n| order.iter().map(|&o| n[o as usize]).collect::<Vec<_>>());
+    }
+
+    /// The mesh with its vertex normals: the file's when asked for and usable,
+    /// smooth ones otherwise.
+    fn finish(mut self, mode: NormalMode) -> Loaded {
+        let (positions, triangles) = (&self.positions, &self.triangles);
+        let normals = match (mode, self.file_normals.take()) {
+            (NormalMode::File, Some(n)) => {
+                let n: Vec<Vec3> = n
+                    .iter()
+                    .map(|v| Vec3::from(*v).normalize_or_zero())
+                    .collect();
+                if n.iter().any(|v| *v == Vec3::ZERO || !v.is_finite()) {
+                    self.warnings
+                        .push("file normals are degenerate; using angle-weighted normals".into());
+                    normals::smooth(positions, triangles, NormalMode::Angle)
+                } else {
+                    n
+                }
+            }
+            (NormalMode::File, None) => {
+                self.warnings.push(
+                    "file has no normals for every vertex; using angle-weighted normals".into(),
+                );
+                normals::smooth(positions, triangles, NormalMode::Angle)
+            }
+            (mode, _) => normals::smooth(positions, triangles, mode),
+        };
+        Loaded {
+            mesh: Mesh {
+                positions: self.positions,
+                normals,
+                triangles: self.triangles,
+            },
+            warnings: self.warnings,
+        }
+    }
+}
+
+/// Axis-aligned bounds (min, max) of points.
+pub(crate) fn bounds(p: &[Vec3]) -> (Vec3, Vec3) {
+    p.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two triangles of a unit square, a repeated corner, a degenerate triangle and an
+    /// unused vertex.
+    fn square() -> Raw {
+        Raw {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 0.0, 1.0],
+                [0.0, 0.0, 1.0],
+                [1.0, 0.0, 1.0],
+                [5.0, 5.0, 5.0],
+            ],
+            normals: None,
+            triangles: vec![[0, 2, 1], [0, 3, 4], [0, 1, 1]],
+        }
+    }
+
+    #[test]
+    fn preparation_repairs_and_reports() {
+        let options = LoadOptions {
+            weld: Weld::Tolerance(1e-6),
+            ..LoadOptions::default()
+        };
+        let l = build(square(), &options).unwrap();
+        assert_eq!(l.mesh.positions.len(), 4);
+        assert_eq!(l.mesh.triangles, [[0, 2, 1], [0, 3, 2]]);
+        assert!(l.mesh.normals.iter().all(|n| *n == Vec3::Y));
+        assert_eq!(
+            l.warnings,
+            [
+                "welded 1 duplicated vertices",
+                "skipped 1 degenerate triangles",
+                "dropped 1 unused vertices"
+            ]
+        );
+        // Without welding the repeated corner stays, and so does its triangle.
+        let l = build(square(), &LoadOptions::default()).unwrap();
+        assert_eq!(l.mesh.positions.len(), 5);
+        assert_eq!(l.warnings.len(), 2);
+    }
+
+    #[test]
+    fn bad_geometry_is_refused_in_order() {
+        let mut r = square();
+        r.triangles.push([0, 1, 6]);
+        assert!(matches!(
+            build(r.clone(), &LoadOptions::default()),
+            Err(MeshErrorKind::IndexOutOfRange {
+                triangle: 3,
+                index: 6,
+                count: 6
+            })
+        ));
+        r.positions[4][1] = f64::NAN;
+        assert!(matches!(
+            build(r, &LoadOptions::default()),
+            Err(MeshErrorKind::NonFinite(4))
+        ));
+        let r = Raw {
+            triangles: vec![[0, 1, 1]],
+            ..square()
+        };
+        let e = build(r, &LoadOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the mesh has no triangles (all are degenerate)"
+        );
+        let e = build(Raw::default(), &LoadOptions::default()).unwrap_err();
+        assert_eq!(e.to_string(), "the mesh has no triangles");
+    }
+
+    #[test]
+    fn file_normals_are_used_only_when_asked_for_and_whole() {
+        let mut r = square();
+        r.normals = Some(vec![[0.0, -2.0, 0.0]; 6]);
+        let file = LoadOptions {
+            normals: NormalMode::File,
+            ..LoadOptions::default()
+        };
+        let l = build(r.clone(), &file).unwrap();
+        assert!(
+            l.mesh.normals.iter().all(|n| *n == Vec3::NEG_Y),
+            "normalised"
+        );
+        let l = build(r.clone(), &LoadOptions::default()).unwrap();
+        assert!(l.mesh.normals.iter().all(|n| *n == Vec3::Y), "smooth");
+        r.normals = Some(vec![[0.0, 0.0, 0.0]; 6]);
+        let l = build(r.clone(), &file).unwrap();
+        assert!(
+            l.warnings
+                .iter()
+                .any(|w| w.starts_with("file normals are degenerate"))
+        );
+        r.normals = None;
+        let l = build(r, &file).unwrap();
+        assert!(
+            l.warnings
+                .iter()
+                .any(|w| w.starts_with("file has no normals"))
+        );
+    }
+}
