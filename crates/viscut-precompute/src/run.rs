@@ -155,23 +155,11 @@ impl<'a> Precomputer<'a> {
         let bar = self.progress_bar(&report);
         let occluder =
             viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
-        let (_, radius) = self.mesh.bounding_sphere();
-        let inputs = RunInputs {
-            scene: Scene {
-                tree,
-                occluder: occluder.as_ref(),
-            },
-            data: &dp,
-            field: &field,
-            ground: ground.as_ref(),
-            offset: RayOffset {
-                normal: self.params.ray_offset * radius,
-                tnear: self.params.ray_offset * radius,
-            },
-            donor: self
-                .vcf_donor
-                .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some()),
+        let scene = Scene {
+            tree,
+            occluder: occluder.as_ref(),
         };
+        let inputs = self.inputs(scene, &dp, &field, ground.as_ref());
         report.vcf_from = inputs.donor.map(|d| d.path().to_path_buf());
         let store = ChunkStore {
             partial: &partial,
@@ -189,6 +177,31 @@ impl<'a> Precomputer<'a> {
         bar.finish_and_clear();
         report.total_seconds = t0.elapsed().as_secs_f64();
         Ok(report)
+    }
+
+    /// What the stages are made from: the scene, the data's parameters and fields, the
+    /// ray offset (`ray_offset` bounding radii) and the donor, if its VCF hash matches.
+    fn inputs<'r>(
+        &'r self,
+        scene: Scene<'r>,
+        dp: &'r DataParams,
+        field: &'r FieldGeometry,
+        ground: Option<&'r GroundField>,
+    ) -> RunInputs<'r> {
+        let (_, radius) = self.mesh.bounding_sphere();
+        RunInputs {
+            scene,
+            data: dp,
+            field,
+            ground,
+            offset: RayOffset {
+                normal: self.params.ray_offset * radius,
+                tnear: self.params.ray_offset * radius,
+            },
+            donor: self
+                .vcf_donor
+                .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some()),
+        }
     }
 
     /// Runs the three stages in order, then reads their sections back.

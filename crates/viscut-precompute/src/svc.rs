@@ -2,6 +2,9 @@
 //! Ṽ_s(ω) = V(x, ω) · max(0, n·ω) (the paper) or V(x, ω) with V = 0 below the tangent
 //! plane ([`SvcFunction`]), V against the vertex's own object; then cut selection with
 //! the SVC thresholds. Directions with n·ω ≤ 0 are 0 without tracing.
+//!
+//! METHOD.md "Cuts" (SVC, self-visibility cut) and "Shading" (Ṽ_s); the selection
+//! itself is `viscut_core::select`.
 
 use glam::Vec3;
 use viscut_core::cut::Cut;

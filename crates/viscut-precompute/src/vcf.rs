@@ -1,5 +1,6 @@
 //! Visibility cuts fields: at sample point p, V(p, ω) against the object at every leaf,
-//! then cut selection with the VCF thresholds.
+//! then cut selection with the VCF thresholds (METHOD.md "Cuts": VCF, visibility cuts
+//! field, and its sampling).
 //!
 //! # Culling
 //!
