@@ -1,0 +1,179 @@
+//! The field lookup (`../shared/design/METHOD.md`, "Rendering", step 2): for a vertex at
+//! world position X and every other object j with a field, the weighted group of VCF
+//! cuts that stands for j's visibility from X.
+//!
+//! If j's range (outermost sphere) contains X, X − t_j is looked up in j's field: the 8
+//! sample points around it (4 on each of the two enclosing spheres) with trilinear
+//! weights ([`viscut_core::field::FieldGeometry::lookup`]). A vertex of a ground that
+//! lies on the plane of j's ground field ([`viscut_core::field::GroundField`]) looks it
+//! up there instead: 4 points with bilinear weights, far denser beside j's base, where
+//! j's shadow on the ground changes fastest. A group whose cuts are all "visible
+//! everywhere" (the one-node cut with value 1) is left out: it would multiply by 1.
+//!
+//! **Points inside the object** ([`InsidePoints`]). A sample point inside j sees j in
+//! every direction. The default interpolates every point, as the paper; skipping leaves
+//! out the points whose cut shows at most 1/1,000 of the sphere visible and renormalises
+//! the other weights.
+
+use viscut_core::cut::{AnyCutRef, CutStreamsRef};
+use viscut_core::merge::MergeOp;
+use viscut_core::tree::index_height;
+
+use super::merge::Receiver;
+use super::object::{Object, ObjectKind};
+
+/// What the field lookup does with sample points inside an object.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum InsidePoints {
+    /// Interpolate them like any other (the paper; default).
+    #[default]
+    Keep,
+    /// Leave them out and renormalise the other weights.
+    Skip,
+}
+
+/// How a group of field cuts is formed.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct GroupRule {
+    /// The tree's height H.
+    pub big_h: u32,
+    /// Points inside the object.
+    pub inside: InsidePoints,
+}
+
+/// The sample points of one lookup in a field and their weights.
+struct FieldGroup<'a, 'p> {
+    /// The field's cuts, by sample point.
+    cuts: CutStreamsRef<'a>,
+    /// The sample points.
+    points: &'p [u32],
+    /// Their weights.
+    weights: &'p [f32],
+}
+
+/// Adds to a merge's inputs the field groups of every object but `at`'s own: for each, a
+/// lookup in its ground field (a ground receiver on that field's plane) or its VCF.
+pub(super) fn push_field_groups<'a>(
+    objects: &'a [Object],
+    at: &Receiver<'_>,
+    rule: GroupRule,
+    inputs: &mut Vec<AnyCutRef<'a>>,
+    op: &mut MergeOp,
+) {
+    for (j, oj) in objects.iter().enumerate() {
+        if j == at.object {
+            continue;
+        }
+        let ObjectKind::Mesh {
+            data,
+            field,
+            ground,
+        } = &oj.kind
+        else {
+            continue;
+        };
+        let rel = at.x - oj.translation;
+        // A ground receiver on the plane of j's ground field looks it up there.
+        if let (ObjectKind::Ground { .. }, Some(g)) = (at.kind, ground)
+            && g.covers_height(rel.y)
+        {
+            if let Some(l) = g.lookup(rel) {
+                let cuts = data.ground_streams().expect("data with a ground field");
+                let group = FieldGroup {
+                    cuts,
+                    points: &l.points,
+                    weights: &l.weights,
+                };
+                let keep = GroupRule {
+                    inside: InsidePoints::Keep,
+                    ..rule
+                };
+                push_field_group(&group, keep, inputs, op);
+            }
+        } else if let Some(l) = field.lookup(rel) {
+            let vcf = data.vcf_streams().expect("mesh data has a field");
+            let group = FieldGroup {
+                cuts: vcf,
+                points: &l.points,
+                weights: &l.weights,
+            };
+            push_field_group(&group, rule, inputs, op);
+        }
+    }
+}
+
+/// Adds one weighted group of field cuts — the sample points around a vertex with
+/// positive weight — to a merge's inputs. A group visible everywhere is left out. With
+/// [`InsidePoints::Skip`], points inside the object are left out and the other weights
+/// renormalised; if every point is inside, the vertex is taken to be inside too.
+fn push_field_group<'a>(
+    group: &FieldGroup<'a, '_>,
+    rule: GroupRule,
+    inputs: &mut Vec<AnyCutRef<'a>>,
+    op: &mut MergeOp,
+) {
+    let (big_h, skip_inside) = (rule.big_h, rule.inside == InsidePoints::Skip);
+    let (cuts, points, weights) = (group.cuts, group.points, group.weights);
+    let mut kept_weights = [0.0f32; 8];
+    let start = inputs.len();
+    let mut k = 0;
+    let mut all_visible = true;
+    let (mut kept, mut inside) = (0.0f32, 0.0f32);
+    for (p, &w) in points.iter().zip(weights) {
+        if w > 0.0 {
+            let c = cuts.cut(*p as usize);
+            if skip_inside && is_inside(big_h, &c) {
+                inside += w;
+                continue;
+            }
+            all_visible &= is_visible_everywhere(&c);
+            inputs.push(c);
+            kept_weights[k] = w;
+            kept += w;
+            k += 1;
+        }
+    }
+    if k == 0 && inside > 0.0 {
+        // Every neighbour is inside the object: so is x, in effect.
+        inputs.push(cuts.cut(points[0] as usize));
+        op.push_group(&[1.0]);
+    } else if all_visible || k == 0 {
+        inputs.truncate(start);
+    } else {
+        if inside > 0.0 {
+            for w in &mut kept_weights[..k] {
+                *w /= kept;
+            }
+        }
+        op.push_group(&kept_weights[..k]);
+    }
+}
+
+/// Whether a VCF sample point lies inside the object: it sees the object in (almost)
+/// every direction — at most 1/1,000 of the sphere visible, which allows for the odd
+/// ray that leaks through the mesh at an edge. Only short cuts can be that; longer ones
+/// are not looked at.
+fn is_inside(big_h: u32, c: &AnyCutRef<'_>) -> bool {
+    if c.len() > 64 {
+        return false;
+    }
+    let visible: u64 = match c {
+        AnyCutRef::Height(h) => (0..h.len())
+            .filter(|&i| h.value(i) > 0.0)
+            .map(|i| 1u64 << h.height(i))
+            .sum(),
+        AnyCutRef::Index(x) => (0..x.len())
+            .filter(|&i| x.value(i) > 0.0)
+            .map(|i| 1u64 << index_height(big_h, x.index(i)))
+            .sum(),
+    };
+    visible * 1000 <= 1u64 << big_h
+}
+
+/// Whether a cut is the one-node cut {root} with value 1.
+fn is_visible_everywhere(c: &AnyCutRef<'_>) -> bool {
+    match c {
+        AnyCutRef::Height(h) => h.len() == 1 && h.value(0) == 1.0,
+        AnyCutRef::Index(x) => x.len() == 1 && x.value(0) == 1.0,
+    }
+}

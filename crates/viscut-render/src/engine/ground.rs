@@ -1,0 +1,119 @@
+//! A planar ground in the merge (`../shared/design/METHOD.md`, "Rendering", step 2): its
+//! analytic SVC and its exact occlusion cut.
+//!
+//! - **SVC.** A plane does not shadow itself, so its vertices' visibility V_s is 1 over
+//!   the upper hemisphere: the SVC function at leaf direction d is max(d_y, 0)
+//!   (visibility × cosine) or [d_y > 0] (visibility alone), selected into a cut like any
+//!   precomputed SVC.
+//! - **Occluder cut.** A ground occludes a vertex x of another object exactly: its
+//!   rectangle, where it is now, seen from x ([`PlanarOccluder::cut_above`]). Only the
+//!   part above x's tangent plane matters (the SVC is 0 below it). A cut visible
+//!   everywhere is left out of the merge.
+
+use glam::Vec3;
+use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
+use viscut_core::format::SvcFunction;
+use viscut_core::occluder::PlanarOccluder;
+use viscut_core::select::{CutSelector, SelectParams};
+use viscut_core::tree::DirectionTree;
+
+use super::merge::Receiver;
+use super::object::{Object, ObjectKind};
+
+/// How the grounds' analytic SVC is made.
+#[derive(Clone, Debug)]
+pub struct GroundSvcParams {
+    /// The cut selection.
+    pub select: SelectParams,
+    /// The SVC function (with or without the cosine).
+    pub function: SvcFunction,
+}
+
+/// The grounds' SVC, one cut shared by every ground vertex.
+pub(super) struct GroundSvc {
+    /// The cut, packed in the merge's coding.
+    pub streams: CutStreams,
+    /// The SVC function it was made with (shading needs it).
+    pub function: SvcFunction,
+}
+
+impl GroundSvc {
+    /// The analytic SVC over `tree`'s leaves, packed in `coding`.
+    pub(super) fn new(tree: &DirectionTree, coding: CutCoding, params: &GroundSvcParams) -> Self {
+        let big_h = tree.height();
+        // The ground's SVC: a plane does not shadow itself, so V_s = 1 above it.
+        let f: Vec<f32> = tree
+            .leaf_dirs()
+            .iter()
+            .map(|d| ground_svc_leaf(*d, params.function))
+            .collect();
+        let cos_cut = CutSelector::new(big_h).select(&f, &params.select);
+        Self {
+            streams: CutStreams::pack(big_h, coding, ValueCoding::F32, [&cos_cut]),
+            function: params.function,
+        }
+    }
+}
+
+// TODO(lead): use viscut_core::svc::… (the ground's SVC leaf function has its single home
+// there; this is the engine's copy until the merge).
+/// The ground's SVC function at leaf direction `d`: no self-shadowing, so visibility is
+/// 1 above the plane (y > 0).
+fn ground_svc_leaf(d: Vec3, function: SvcFunction) -> f32 {
+    match function {
+        SvcFunction::VisibilityCosine => d.y.max(0.0),
+        SvcFunction::Visibility => f32::from(d.y > 0.0),
+    }
+}
+
+/// The grounds where they are now, with their object indices.
+pub(super) fn placed_grounds(objects: &[Object]) -> Vec<(usize, PlanarOccluder)> {
+    objects
+        .iter()
+        .enumerate()
+        .filter_map(|(j, o)| match &o.kind {
+            ObjectKind::Ground { occluder } => Some((j, occluder.translated(o.translation))),
+            ObjectKind::Mesh { .. } => None,
+        })
+        .collect()
+}
+
+/// Per-thread buffers of the grounds' occluder cuts at one vertex.
+#[derive(Default)]
+pub(super) struct GroundCuts {
+    /// The cut being made.
+    cut: Cut,
+    /// The cuts kept, packed.
+    packed: Vec<CutStreams>,
+}
+
+impl GroundCuts {
+    /// Makes the occlusion cut at `at` of every ground but `at`'s own object, above its
+    /// tangent plane, and keeps those not visible everywhere, packed in `coding`.
+    pub(super) fn fill(
+        &mut self,
+        tree: &DirectionTree,
+        coding: CutCoding,
+        grounds: &[(usize, PlanarOccluder)],
+        at: &Receiver<'_>,
+    ) {
+        let big_h = tree.height();
+        self.packed.clear();
+        for (j, occluder) in grounds {
+            if *j == at.object {
+                continue;
+            }
+            occluder.cut_above(tree, at.x, at.normal, &mut self.cut);
+            let c = &self.cut;
+            if !(c.len() == 1 && c.values()[0] == 1.0) {
+                self.packed
+                    .push(CutStreams::pack(big_h, coding, ValueCoding::F32, [c]));
+            }
+        }
+    }
+
+    /// The cuts kept by the last [`GroundCuts::fill`].
+    pub(super) fn packed(&self) -> &[CutStreams] {
+        &self.packed
+    }
+}

@@ -1,0 +1,357 @@
+//! The run-time engine: fields, merged cuts, shading (`../shared/design/METHOD.md`,
+//! "Rendering").
+//!
+//! For a vertex x of object i at world position X = x + t_i:
+//!
+//! 1. **Field lookup** (`field_group`, `ground`). For every other object j with a field
+//!    whose range (outermost sphere) contains X, look X − t_j up in j's field: 8 sample
+//!    points with trilinear weights ([`viscut_core::field::FieldGeometry::lookup`]) form
+//!    one weighted group of VCF cuts. A group whose cuts are all "visible everywhere" (the one-node cut with
+//!    value 1) is left out. Every ground j contributes its exact occlusion cut at X
+//!    ([`viscut_core::occluder::PlanarOccluder::cut`]).
+//!    **Ground receivers.** A vertex of a ground that lies on the plane of j's ground
+//!    field ([`viscut_core::field::GroundField`], made for the height at which j stands
+//!    on the ground) looks X − t_j up there instead: 4 points with bilinear weights, far
+//!    denser than the spheres beside j's base, where j's shadow on the ground changes
+//!    fastest. Off that plane (j lifted, or another ground) the spheres serve.
+//!    **Points inside the object (choice).** A sample point inside object j sees j in
+//!    every direction. The default, as the paper, interpolates all 8 points.
+//!    [`Engine::set_skip_inside`] leaves such points (whose cut shows at most 1/1,000 of
+//!    the sphere visible) out and renormalises the other weights, which avoids darkening
+//!    a vertex next to j with "inside" samples but extrapolates from farther ones; on
+//!    the bunny at the paper's resolution it doubles the ground's error
+//!    (`docs/BENCHMARKS.md`), so it is off.
+//! 2. **Merge** (`merge`, `cache`). x's SVC (group 0, alone, with zero skip) times the
+//!    groups, in one counter merge; nodes whose value is 0 are dropped. The result is
+//!    cached per vertex.
+//! 3. **Shade** (`shade`). Equation (3) over the cached cut, with the light tree and the
+//!    BRDF of the object ([`viscut_core::shade::ShadeContext`]).
+//!
+//! Moving object j invalidates only what it can change: its own vertices, and the
+//! vertices of other objects inside its field's range before or after the move (all
+//! other vertices, for a ground). BRDF, view and lighting edits re-shade from the cache.
+//!
+//! The merge can be any of the three traversals ([`MergeMethod`]): ours, the paper's
+//! literal counter merge, or the overlap search of [2] on index-coded data; the same
+//! engine runs both sides of the benchmark.
+//!
+//! The modules, one concept each: `object` (objects and their data), `field_group` (the
+//! field lookup: an object's VCF or ground field as a weighted group of cuts for a
+//! vertex), `ground` (a ground's analytic SVC and exact occluder cut), `merge` (the
+//! per-vertex merge), `cache` (the merged-cut cache and its invalidation rules), `shade`
+//! (vertex colours) and `lighting` (the environment and its light tree). Drawing is on
+//! the raster side ([`crate::raster::draw`]).
+
+mod cache;
+mod field_group;
+mod ground;
+mod lighting;
+mod merge;
+mod object;
+mod shade;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use glam::Vec3;
+use viscut_core::brdf::Brdf;
+use viscut_core::format::SvcFunction;
+use viscut_core::light::{EnvMap, LightTree};
+use viscut_core::merge::MergedCut;
+use viscut_core::select::SelectParams;
+use viscut_core::tree::DirectionTree;
+
+pub use ground::GroundSvcParams;
+pub use lighting::Environment;
+pub use merge::MergeMethod;
+pub use object::{Object, ObjectKind};
+pub use shade::NodeDirections;
+
+use crate::RenderError;
+use crate::camera::Camera;
+use crate::raster::{HdrImage, ImageSize};
+use cache::MergedCutCache;
+use field_group::InsidePoints;
+use ground::GroundSvc;
+use lighting::Lighting;
+use merge::MergeConfig;
+
+/// Times of the last update, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct UpdateTimes {
+    /// Merging stale vertices (wall clock, field lookups and ground cuts included).
+    pub merge: f64,
+    /// The merge traversal alone: its summed time over threads ÷ threads.
+    pub traversal: f64,
+    /// Shading.
+    pub shade: f64,
+    /// Rebuilding the light tree.
+    pub light: f64,
+    /// Vertices merged.
+    pub merged: usize,
+    /// Vertices shaded.
+    pub shaded: usize,
+}
+
+/// The engine: objects, lighting, cached merged cuts and colours.
+pub struct Engine {
+    /// The direction tree every cut is over.
+    tree: Arc<DirectionTree>,
+    /// The objects.
+    objects: Vec<Object>,
+    /// The environment, its light tree and the node directions shading uses.
+    lighting: Lighting,
+    /// The traversal and the field lookup's rule for inside points.
+    config: MergeConfig,
+    /// The grounds' analytic SVC.
+    ground: GroundSvc,
+    /// Merged cuts and colours per vertex, with their validity.
+    cache: MergedCutCache,
+    /// Times of the last update.
+    last: UpdateTimes,
+}
+
+impl Engine {
+    /// An engine over `objects` lit by `env`. `svc` and `svc_function` make the
+    /// ground's analytic SVC. Nothing is merged until [`Engine::update`].
+    ///
+    /// The same as [`Engine::with_ground_svc`], which takes the last two as one struct.
+    pub fn new(
+        tree: Arc<DirectionTree>,
+        objects: Vec<Object>,
+        env: Environment,
+        method: MergeMethod,
+        svc: SelectParams,
+        svc_function: SvcFunction,
+    ) -> Result<Self, RenderError> {
+        let ground = GroundSvcParams {
+            select: svc,
+            function: svc_function,
+        };
+        Self::with_ground_svc(tree, objects, env, method, ground)
+    }
+
+    /// An engine over `objects` lit by `env`, whose grounds' analytic SVC `ground` says
+    /// how to make. Nothing is merged until [`Engine::update`].
+    pub fn with_ground_svc(
+        tree: Arc<DirectionTree>,
+        objects: Vec<Object>,
+        env: Environment,
+        method: MergeMethod,
+        ground: GroundSvcParams,
+    ) -> Result<Self, RenderError> {
+        for o in &objects {
+            o.check_data(&tree, method)?;
+        }
+        let ground = GroundSvc::new(&tree, method.coding(), &ground);
+        let lighting = Lighting::new(env)?;
+        let cache = MergedCutCache::new(&objects);
+        Ok(Self {
+            tree,
+            objects,
+            lighting,
+            config: MergeConfig {
+                method,
+                inside: InsidePoints::Keep,
+            },
+            ground,
+            cache,
+            last: UpdateTimes::default(),
+        })
+    }
+
+    /// The direction tree.
+    pub fn tree(&self) -> &Arc<DirectionTree> {
+        &self.tree
+    }
+
+    /// The objects.
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// The environment.
+    pub fn environment(&self) -> &Environment {
+        &self.lighting.env
+    }
+
+    /// The light tree.
+    pub fn light(&self) -> &LightTree {
+        &self.lighting.light
+    }
+
+    /// Whether field sample points inside an object are left out of the interpolation
+    /// (see the module docs); off by default.
+    pub fn set_skip_inside(&mut self, on: bool) {
+        let inside = if on {
+            InsidePoints::Skip
+        } else {
+            InsidePoints::Keep
+        };
+        if self.config.inside != inside {
+            self.config.inside = inside;
+            self.invalidate_all();
+        }
+    }
+
+    /// Chooses the node directions shading uses (re-shades at the next update).
+    pub fn set_node_directions(&mut self, d: NodeDirections) {
+        self.lighting.node_directions = d;
+        self.cache.invalidate_all_shading();
+    }
+
+    /// The merge method.
+    pub fn method(&self) -> MergeMethod {
+        self.config.method
+    }
+
+    /// Times of the last update.
+    pub fn last_times(&self) -> UpdateTimes {
+        self.last
+    }
+
+    /// Vertex colours of object i (linear RGB, outgoing radiance).
+    pub fn colors(&self, i: usize) -> &[Vec3] {
+        self.cache.colors(i)
+    }
+
+    /// Vertex colours of every object, one list per object.
+    pub fn all_colors(&self) -> &[Vec<Vec3>] {
+        self.cache.all_colors()
+    }
+
+    /// The cached merged cut of vertex v of object i.
+    pub fn merged_cut(&self, i: usize, v: usize) -> &MergedCut {
+        self.cache.merged_cut(i, v)
+    }
+
+    /// Mean nodes per cached merged cut.
+    pub fn mean_cut_size(&self) -> f64 {
+        self.cache.mean_cut_size()
+    }
+
+    /// Number of vertices of all objects.
+    pub fn vertex_count(&self) -> usize {
+        self.objects.iter().map(|o| o.mesh.positions.len()).sum()
+    }
+
+    /// Whether any merge is stale.
+    pub fn has_stale(&self) -> bool {
+        self.cache.has_stale()
+    }
+
+    /// Marks every merge stale (a full recompute at the next update).
+    pub fn invalidate_all(&mut self) {
+        self.cache.invalidate_all();
+    }
+
+    /// Moves object i to translation `t`, marking stale exactly the merges it changes.
+    pub fn move_object(&mut self, i: usize, t: Vec3) {
+        let old = self.objects[i].translation;
+        if old == t {
+            return;
+        }
+        self.objects[i].translation = t;
+        self.cache.invalidate_move(&self.objects, i, old);
+    }
+
+    /// Sets object i's material (re-shades at the next update).
+    pub fn set_brdf(&mut self, i: usize, brdf: Brdf) {
+        self.objects[i].brdf = brdf;
+        self.cache.invalidate_shading(i);
+    }
+
+    /// Rotates the environment (radians about +Y).
+    pub fn set_rotation(&mut self, rotation: f32) -> Result<(), RenderError> {
+        self.lighting.env.rotation = rotation;
+        self.relight()
+    }
+
+    /// Scales the environment.
+    pub fn set_intensity(&mut self, intensity: f32) -> Result<(), RenderError> {
+        self.lighting.env.intensity = intensity;
+        self.relight()
+    }
+
+    /// Shows or hides the environment behind the objects.
+    pub fn set_background(&mut self, on: bool) {
+        self.lighting.env.background = on;
+    }
+
+    /// Replaces the environment map (a new projector if the size differs).
+    pub fn set_map(&mut self, map: Arc<EnvMap>, name: String) -> Result<(), RenderError> {
+        self.lighting.replace_map(&self.tree, map, name)?;
+        self.relight()
+    }
+
+    /// Rebuilds the light tree; every colour is shaded again at the next update.
+    fn relight(&mut self) -> Result<(), RenderError> {
+        self.last.light = self.lighting.relight()?;
+        self.cache.invalidate_all_shading();
+        Ok(())
+    }
+
+    /// Re-merges stale vertices and re-shades what changed, for a viewer at `eye`.
+    pub fn update(&mut self, eye: Vec3) -> UpdateTimes {
+        let light = self.last.light;
+        let t0 = Instant::now();
+        let (merged, traversal) = self.merge_stale();
+        let t1 = Instant::now();
+        self.cache.set_view(eye);
+        let shaded = self.shade(eye);
+        let t2 = Instant::now();
+        self.last = UpdateTimes {
+            merge: (t1 - t0).as_secs_f64(),
+            traversal,
+            shade: (t2 - t1).as_secs_f64(),
+            light,
+            merged,
+            shaded,
+        };
+        self.last
+    }
+
+    /// Draws the objects with their vertex colours (and the environment behind them);
+    /// see [`crate::raster::draw`].
+    pub fn draw(&self, camera: &Camera, width: u32, height: u32, samples: u32) -> HdrImage {
+        let size = ImageSize {
+            width,
+            height,
+            samples,
+        };
+        crate::raster::draw(self, camera, size)
+    }
+
+    /// Draws the objects with other vertex colours (a reference's, a heat map's), one
+    /// list per object.
+    ///
+    /// Kept for the callers in other crates; new code calls
+    /// [`crate::raster::draw_colors`] (moved: `crate::raster::draw_colors`).
+    pub fn draw_colors(
+        &self,
+        camera: &Camera,
+        colors: &[Vec<Vec3>],
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> HdrImage {
+        let size = ImageSize {
+            width,
+            height,
+            samples,
+        };
+        crate::raster::draw_colors(self, camera, colors, size)
+    }
+
+    /// Centre and radius of a sphere around the non-ground objects (the whole scene if
+    /// it has only grounds).
+    pub fn bounds(&self) -> (Vec3, f32) {
+        object::bounds(&self.objects)
+    }
+
+    /// The radius around [`Engine::bounds`]'s centre that holds every object, grounds
+    /// included (the rasteriser fits its near and far planes to it).
+    pub(crate) fn scene_radius(&self) -> f32 {
+        object::scene_radius(&self.objects)
+    }
+}

@@ -1,0 +1,136 @@
+//! The objects of a scene at run time and their data: a mesh with its precomputed SVCs
+//! and VCF (and ground field, if made), or a planar ground with its exact occluder
+//! (`../shared/design/METHOD.md`, "Rendering"); the check that an object's data fits the
+//! engine's direction tree and merge; the scene's bounds.
+
+use std::sync::Arc;
+
+use glam::Vec3;
+use viscut_core::brdf::Brdf;
+use viscut_core::field::{FieldGeometry, GroundField};
+use viscut_core::format::DataFile;
+use viscut_core::occluder::PlanarOccluder;
+use viscut_core::tree::DirectionTree;
+use viscut_mesh::Mesh;
+
+use super::merge::MergeMethod;
+use crate::RenderError;
+
+/// What an object is, for shadows.
+#[derive(Debug, Clone)]
+pub enum ObjectKind {
+    /// A mesh with precomputed SVCs and a VCF.
+    Mesh {
+        /// Its data file.
+        data: Arc<DataFile>,
+        /// Its field's geometry (object frame).
+        field: FieldGeometry,
+        /// Its ground field's geometry (object frame), if the data has one.
+        ground: Option<GroundField>,
+    },
+    /// A planar ground: exact occlusion, analytic SVC (no self-shadowing).
+    Ground {
+        /// The ground's rectangle (object frame).
+        occluder: PlanarOccluder,
+    },
+}
+
+/// An object of the scene at run time.
+#[derive(Debug, Clone)]
+pub struct Object {
+    /// Display name.
+    pub name: String,
+    /// Geometry in the object frame.
+    pub mesh: Arc<Mesh>,
+    /// Current translation.
+    pub translation: Vec3,
+    /// Material.
+    pub brdf: Brdf,
+    /// Shadowing.
+    pub kind: ObjectKind,
+}
+
+impl Object {
+    /// Current world positions of the vertices.
+    pub fn world_positions(&self) -> Vec<Vec3> {
+        self.mesh
+            .positions
+            .iter()
+            .map(|p| *p + self.translation)
+            .collect()
+    }
+
+    /// Refuses a mesh whose data was made for another direction tree, in another cut
+    /// coding than `method` reads, or for another vertex count.
+    pub(super) fn check_data(
+        &self,
+        tree: &DirectionTree,
+        method: MergeMethod,
+    ) -> Result<(), RenderError> {
+        let big_h = tree.height();
+        let ObjectKind::Mesh { data, .. } = &self.kind else {
+            return Ok(());
+        };
+        let p = data.params();
+        if p.directions.log2_n != big_h || p.ordering != tree.ordering() {
+            return Err(RenderError::Other(format!(
+                "{}: data of object {} was made for N = 2^{} ({}), the engine uses N = 2^{big_h} ({})",
+                data.path().display(),
+                self.name,
+                p.directions.log2_n,
+                p.ordering.name(),
+                tree.ordering().name()
+            )));
+        }
+        if p.coding != method.coding() {
+            return Err(RenderError::Other(format!(
+                "{}: the {:?} merge reads {}-coded data, this file is {}-coded",
+                data.path().display(),
+                method,
+                method.coding().name(),
+                p.coding.name()
+            )));
+        }
+        if data.svc_streams().len() != self.mesh.positions.len() {
+            return Err(RenderError::Other(format!(
+                "{}: the data has {} SVCs for {} vertices",
+                data.path().display(),
+                data.svc_streams().len(),
+                self.mesh.positions.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Centre and radius of a sphere around the non-ground objects (the whole scene if it
+/// has only grounds).
+pub(super) fn bounds(objects: &[Object]) -> (Vec3, f32) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    let any_mesh = objects
+        .iter()
+        .any(|o| matches!(o.kind, ObjectKind::Mesh { .. }));
+    for o in objects {
+        if any_mesh && matches!(o.kind, ObjectKind::Ground { .. }) {
+            continue;
+        }
+        let (a, b) = o.mesh.bounds();
+        lo = lo.min(a + o.translation);
+        hi = hi.max(b + o.translation);
+    }
+    ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-3))
+}
+
+/// The radius around [`bounds`]'s centre that holds every object, grounds included.
+pub(super) fn scene_radius(objects: &[Object]) -> f32 {
+    let mut r: f32 = 0.0;
+    let (c, _) = bounds(objects);
+    for o in objects {
+        let (a, b) = o.mesh.bounds();
+        r = r
+            .max((a + o.translation - c).length())
+            .max((b + o.translation - c).length());
+    }
+    r.max(1e-3)
+}
