@@ -116,6 +116,8 @@ impl Engine {
     /// ground's analytic SVC. Nothing is merged until [`Engine::update`].
     ///
     /// The same as [`Engine::with_ground_svc`], which takes the last two as one struct.
+    // compat: kept with its six parameters for the callers in other crates (build,
+    // viscut-bench); the lead moves them to `Engine::with_ground_svc` and removes it.
     pub fn new(
         tree: Arc<DirectionTree>,
         objects: Vec<Object>,
@@ -313,6 +315,7 @@ impl Engine {
 
     /// Draws the objects with their vertex colours (and the environment behind them);
     /// see [`crate::raster::draw`].
+    // moved: crate::raster::draw (this wrapper stays for the callers in other crates)
     pub fn draw(&self, camera: &Camera, width: u32, height: u32, samples: u32) -> HdrImage {
         let size = ImageSize {
             width,
@@ -323,10 +326,9 @@ impl Engine {
     }
 
     /// Draws the objects with other vertex colours (a reference's, a heat map's), one
-    /// list per object.
-    ///
-    /// Kept for the callers in other crates; new code calls
-    /// [`crate::raster::draw_colors`] (moved: `crate::raster::draw_colors`).
+    /// list per object; see [`crate::raster::draw_colors`].
+    // moved: crate::raster::draw_colors (this wrapper, with its six parameters, stays for
+    // the callers in other crates until the lead moves them and removes it)
     pub fn draw_colors(
         &self,
         camera: &Camera,
