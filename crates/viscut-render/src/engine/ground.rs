@@ -3,8 +3,8 @@
 //!
 //! - **SVC.** A plane does not shadow itself, so its vertices' visibility V_s is 1 over
 //!   the upper hemisphere: the SVC function at leaf direction d is max(d_y, 0)
-//!   (visibility × cosine) or [d_y > 0] (visibility alone), selected into a cut like any
-//!   precomputed SVC.
+//!   (visibility × cosine) or 1 where d_y > 0, else 0 (visibility alone), selected into
+//!   a cut like any precomputed SVC.
 //! - **Occluder cut.** A ground occludes a vertex x of another object exactly: its
 //!   rectangle, where it is now, seen from x ([`PlanarOccluder::cut_above`]). Only the
 //!   part above x's tangent plane matters (the SVC is 0 below it). A cut visible

@@ -4,7 +4,7 @@
 //! one counter merge; nodes whose value is 0 are dropped. The result goes to the cache.
 //!
 //! The merge can be any of the three traversals ([`MergeMethod`]): ours, the paper's
-//! literal counter merge, or the overlap search of [2] on index-coded data; the same
+//! literal counter merge, or the overlap search of \[2\] on index-coded data; the same
 //! engine runs both sides of the benchmark.
 
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -31,7 +31,7 @@ pub enum MergeMethod {
     Counter,
     /// The paper's counter merge, step by step (height-coded data).
     CounterLiteral,
-    /// The overlap-search merge of [2] (index-coded data).
+    /// The overlap-search merge of \[2\] (index-coded data).
     Overlap,
 }
 

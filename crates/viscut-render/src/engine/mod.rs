@@ -32,7 +32,7 @@
 //! other vertices, for a ground). BRDF, view and lighting edits re-shade from the cache.
 //!
 //! The merge can be any of the three traversals ([`MergeMethod`]): ours, the paper's
-//! literal counter merge, or the overlap search of [2] on index-coded data; the same
+//! literal counter merge, or the overlap search of \[2\] on index-coded data; the same
 //! engine runs both sides of the benchmark.
 //!
 //! The modules, one concept each: `object` (objects and their data), `field_group` (the
