@@ -57,10 +57,7 @@ impl<'a> SvcWorker<'a> {
         self.slots.clear();
         for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
             let c = n.dot(*d);
-            self.f[s] = match self.function {
-                SvcFunction::VisibilityCosine => c.max(0.0),
-                SvcFunction::Visibility => f32::from(c > 0.0),
-            };
+            self.f[s] = self.function.unoccluded(c);
             if c > 0.0 {
                 self.dirs.push(*d);
                 self.slots.push(s as u32);

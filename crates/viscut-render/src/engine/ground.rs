@@ -10,9 +10,8 @@
 //!   part above x's tangent plane matters (the SVC is 0 below it). A cut visible
 //!   everywhere is left out of the merge.
 
-use glam::Vec3;
 use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
-use viscut_core::format::SvcFunction;
+use viscut_core::svc::{SvcFunction, ground_leaf_function};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::select::{CutSelector, SelectParams};
 use viscut_core::tree::DirectionTree;
@@ -42,27 +41,12 @@ impl GroundSvc {
     pub(super) fn new(tree: &DirectionTree, coding: CutCoding, params: &GroundSvcParams) -> Self {
         let big_h = tree.height();
         // The ground's SVC: a plane does not shadow itself, so V_s = 1 above it.
-        let f: Vec<f32> = tree
-            .leaf_dirs()
-            .iter()
-            .map(|d| ground_svc_leaf(*d, params.function))
-            .collect();
+        let f = ground_leaf_function(params.function, tree.leaf_dirs());
         let cos_cut = CutSelector::new(big_h).select(&f, &params.select);
         Self {
             streams: CutStreams::pack(big_h, coding, ValueCoding::F32, [&cos_cut]),
             function: params.function,
         }
-    }
-}
-
-// TODO(lead): use viscut_core::svc::… (the ground's SVC leaf function has its single home
-// there; this is the engine's copy until the merge).
-/// The ground's SVC function at leaf direction `d`: no self-shadowing, so visibility is
-/// 1 above the plane (y > 0).
-fn ground_svc_leaf(d: Vec3, function: SvcFunction) -> f32 {
-    match function {
-        SvcFunction::VisibilityCosine => d.y.max(0.0),
-        SvcFunction::Visibility => f32::from(d.y > 0.0),
     }
 }
 
