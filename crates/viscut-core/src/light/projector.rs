@@ -1,0 +1,168 @@
+//! The energy-preserving projection of an environment map onto the N leaves (METHOD.md,
+//! "Rendering", step 1; see [`crate::light`], "Projection"): l_k = ∫_{cell_k} L(ω) dω
+//! over the leaf's spherical Voronoi cell, by s × s sub-texels assigned whole to their
+//! nearest leaf, precomputed as runs along each sub-row so that a rotation is a cyclic
+//! shift and the projection a sum over runs of per-row prefix sums.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use super::env_map::{EnvMap, spherical_direction};
+use super::tree::LightTree;
+use crate::error::CoreError;
+use crate::sphere::NearestDirection;
+use crate::tree::DirectionTree;
+
+/// One run of sub-texels assigned to a leaf: sub-columns [start, next run's start).
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    start: u32,
+    leaf: u32,
+}
+
+/// The precomputed assignment of a W × H map's sub-texels to the leaves of a direction
+/// tree (see the module docs).
+#[derive(Clone, Debug)]
+pub struct EnvProjector {
+    width: usize,
+    height: usize,
+    sub: usize,
+    big_h: u32,
+    runs: Vec<Run>,
+    row_start: Vec<u32>,
+    band: Vec<f64>,
+    leaf_dirs: Vec<Vec3>,
+}
+
+impl EnvProjector {
+    /// Default sub-texels per texel edge.
+    pub const DEFAULT_SUBSAMPLES: usize = 4;
+
+    /// The assignment for maps of `width` × `height` with `sub` × `sub` sub-texels.
+    pub fn new(
+        tree: &DirectionTree,
+        width: usize,
+        height: usize,
+        sub: usize,
+    ) -> Result<Self, CoreError> {
+        if width < 2 || height < 1 || !(1..=16).contains(&sub) {
+            return Err(CoreError::InvalidEnvironment(format!(
+                "cannot project a {width} × {height} map with {sub} subsamples"
+            )));
+        }
+        let nearest = NearestDirection::new(tree.leaf_dirs());
+        let (sw, sh) = (width * sub, height * sub);
+        let rows: Vec<Vec<Run>> = (0..sh)
+            .into_par_iter()
+            .map(|r| {
+                let theta = std::f32::consts::PI * (r as f32 + 0.5) / sh as f32;
+                let mut runs: Vec<Run> = Vec::new();
+                for c in 0..sw {
+                    let phi = std::f32::consts::TAU * (c as f32 + 0.5) / sw as f32;
+                    let leaf = nearest.nearest(spherical_direction(theta, phi));
+                    if runs.last().is_none_or(|l| l.leaf != leaf) {
+                        runs.push(Run {
+                            start: c as u32,
+                            leaf,
+                        });
+                    }
+                }
+                runs
+            })
+            .collect();
+        let mut row_start = Vec::with_capacity(sh + 1);
+        let mut all = Vec::new();
+        for r in rows {
+            row_start.push(all.len() as u32);
+            all.extend(r);
+        }
+        row_start.push(all.len() as u32);
+        let band = (0..sh)
+            .map(|r| {
+                let (t0, t1) = (
+                    std::f64::consts::PI * r as f64 / sh as f64,
+                    std::f64::consts::PI * (r + 1) as f64 / sh as f64,
+                );
+                std::f64::consts::TAU / sw as f64 * (t0.cos() - t1.cos())
+            })
+            .collect();
+        Ok(Self {
+            width,
+            height,
+            sub,
+            big_h: tree.height(),
+            runs: all,
+            row_start,
+            band,
+            leaf_dirs: tree.leaf_dirs().to_vec(),
+        })
+    }
+
+    /// The rotation step: rotations are rounded to whole multiples of it (radians).
+    pub fn rotation_step(&self) -> f32 {
+        std::f32::consts::TAU / (self.width * self.sub) as f32
+    }
+
+    /// Projects `map` (of this projector's size) rotated by `rotation` radians: the
+    /// light tree.
+    pub fn project(&self, map: &EnvMap, rotation: f32) -> Result<LightTree, CoreError> {
+        if map.width() != self.width || map.height() != self.height {
+            return Err(CoreError::InvalidEnvironment(format!(
+                "projector is for {} × {} maps, map is {} × {}",
+                self.width, self.height, map.width(), map.height()
+            )));
+        }
+        let n = 1usize << self.big_h;
+        let sw = (self.width * self.sub) as i64;
+        let shift = ((rotation / self.rotation_step()).round() as i64).rem_euclid(sw);
+        let (w, sub) = (self.width, self.sub);
+        // Per texel row, the prefix sums over one full turn of sub-columns and a half
+        // more, so that any shifted run is one difference.
+        let leaves = (0..self.height)
+            .into_par_iter()
+            .fold(
+                || vec![[0.0f64; 3]; n],
+                |mut acc, tr| {
+                    let mut prefix = vec![[0.0f64; 3]; 2 * w * sub + 1];
+                    for j in 0..2 * w * sub {
+                        let t = map.texel(tr, (j / sub) % w);
+                        for k in 0..3 {
+                            prefix[j + 1][k] = prefix[j][k] + t[k] as f64;
+                        }
+                    }
+                    for sr in tr * sub..(tr + 1) * sub {
+                        let (a, b) = (self.row_start[sr] as usize, self.row_start[sr + 1] as usize);
+                        let band = self.band[sr];
+                        for ri in a..b {
+                            let run = self.runs[ri];
+                            let end = if ri + 1 < b {
+                                self.runs[ri + 1].start as i64
+                            } else {
+                                sw
+                            };
+                            // World sub-column j shows map sub-column j − shift.
+                            let s0 = (run.start as i64 - shift).rem_euclid(sw) as usize;
+                            let len = (end - run.start as i64) as usize;
+                            let acc_leaf = &mut acc[run.leaf as usize];
+                            for k in 0..3 {
+                                acc_leaf[k] += (prefix[s0 + len][k] - prefix[s0][k]) * band;
+                            }
+                        }
+                    }
+                    acc
+                },
+            )
+            .reduce(
+                || vec![[0.0f64; 3]; n],
+                |mut a, b| {
+                    for (x, y) in a.iter_mut().zip(&b) {
+                        for k in 0..3 {
+                            x[k] += y[k];
+                        }
+                    }
+                    a
+                },
+            );
+        Ok(LightTree::from_leaves(self.big_h, &leaves, &self.leaf_dirs))
+    }
+}
