@@ -32,6 +32,7 @@ use glam::Vec3;
 
 use crate::brdf::{Brdf, BrdfModel, PreparedBrdf, each_model};
 use crate::light::LightTree;
+use crate::merge::MergedCut;
 
 /// What shading reads besides the cut: the light tree and the node directions.
 #[derive(Clone, Copy, Debug)]
@@ -46,9 +47,9 @@ pub struct ShadeContext<'a> {
 }
 
 impl ShadeContext<'_> {
-    /// Outgoing radiance towards `wo` of a vertex with normal `n` and merged cut
-    /// (`indices`, `values`).
-    pub fn shade(&self, indices: &[u32], values: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+    /// Outgoing radiance towards `wo` of a vertex with normal `n` and merged cut `cut`.
+    pub fn shade(&self, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        let (indices, values) = (&cut.indices[..], &cut.values[..]);
         each_model!(brdf, m => if self.cosine {
             self.shade_cosine(&m.prepare(n, wo), n, indices, values)
         } else {
@@ -169,7 +170,7 @@ mod tests {
             }),
         ] {
             let wo = Vec3::new(-0.2, 0.8, 0.4).normalize();
-            let a = ctx.shade(&m.indices, &m.values, &brdf, n, wo);
+            let a = ctx.shade(&m, &brdf, n, wo);
             let b = ctx.shade_leaves(&f, &brdf, n, wo);
             assert!(
                 (a - b).abs().max_element() < 1e-4 * b.max_element(),

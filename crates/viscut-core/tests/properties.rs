@@ -212,9 +212,9 @@ proptest! {
         let n = Vec3::new(0.2, 0.9, -0.3).normalize();
         let wo = Vec3::new(-0.5, 0.7, 0.2).normalize();
         for brdf in [Brdf::Lambert(Lambert::default()), Brdf::BlinnPhong(BlinnPhong { exponent: 40.0, ..Default::default() })] {
-            let a = ctx.shade(&plain.counter.indices, &plain.counter.values, &brdf, n, wo);
+            let a = ctx.shade(&plain.counter, &brdf, n, wo);
             for m in [&skip.counter, &skip.literal, &skip.overlap, &dropped.counter, &dropped.overlap] {
-                let b = ctx.shade(&m.indices, &m.values, &brdf, n, wo);
+                let b = ctx.shade(m, &brdf, n, wo);
                 prop_assert!((a - b).abs().max_element() <= 1e-4 * (1.0 + a.abs().max_element()), "{} vs {}", a, b);
             }
         }
