@@ -687,7 +687,7 @@ impl Engine {
                     };
                     let wo = (eye - x).normalize_or(n);
                     let m = &merged[v];
-                    *c = ctx.shade(&m.indices, &m.values, &obj.brdf, n, wo);
+                    *c = ctx.shade(m, &obj.brdf, n, wo);
                     1usize
                 })
                 .sum::<usize>();
