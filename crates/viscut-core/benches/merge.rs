@@ -138,6 +138,35 @@ fn index_inputs<'a>(
         .collect()
 }
 
+/// The inputs of the POOL merges of one shape, in each stream format.
+struct Inputs<'a> {
+    /// Height-coded, 8-bit SVC and 1-bit VCF values.
+    hin: Vec<Vec<HeightCutRef<'a>>>,
+    /// Height-coded, f32 values.
+    hin32: Vec<Vec<HeightCutRef<'a>>>,
+    /// Index-coded, f32 values.
+    iin32: Vec<Vec<IndexCutRef<'a>>>,
+    /// Index-coded, 8-bit SVC and 1-bit VCF values.
+    iin8: Vec<Vec<IndexCutRef<'a>>>,
+}
+
+fn inputs(p: &Pool, shape: Shape) -> Inputs<'_> {
+    Inputs {
+        hin: (0..POOL)
+            .map(|j| height_inputs(&p.svc_h8, &p.vcf_h1, j, shape))
+            .collect(),
+        hin32: (0..POOL)
+            .map(|j| height_inputs(&p.svc_h32, &p.vcf_h32, j, shape))
+            .collect(),
+        iin32: (0..POOL)
+            .map(|j| index_inputs(&p.svc_i32, &p.vcf_i32, j, shape))
+            .collect(),
+        iin8: (0..POOL)
+            .map(|j| index_inputs(&p.svc_i8, &p.vcf_i1, j, shape))
+            .collect(),
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let p = pool();
     for (shape, name) in [
@@ -150,20 +179,10 @@ fn bench(c: &mut Criterion) {
                 continue;
             }
             let o = op(shape, zero_skip);
-            let hin: Vec<Vec<HeightCutRef<'_>>> = (0..POOL)
-                .map(|j| height_inputs(&p.svc_h8, &p.vcf_h1, j, shape))
-                .collect();
-            let hin32: Vec<Vec<HeightCutRef<'_>>> = (0..POOL)
-                .map(|j| height_inputs(&p.svc_h32, &p.vcf_h32, j, shape))
-                .collect();
-            let iin32: Vec<Vec<IndexCutRef<'_>>> = (0..POOL)
-                .map(|j| index_inputs(&p.svc_i32, &p.vcf_i32, j, shape))
-                .collect();
-            let iin8: Vec<Vec<IndexCutRef<'_>>> = (0..POOL)
-                .map(|j| index_inputs(&p.svc_i8, &p.vcf_i1, j, shape))
-                .collect();
+            let ins = inputs(&p, shape);
             let mut out = MergedCut::default();
-            let nodes: usize = hin
+            let nodes: usize = ins
+                .hin
                 .iter()
                 .map(|i| {
                     counter_merge(BIG_H, i, &o, &mut out);
@@ -175,61 +194,56 @@ fn bench(c: &mut Criterion) {
                 nodes as f64 / POOL as f64
             );
             let group = format!("merge/{name}{}", if zero_skip { "" } else { "_noskip" });
-            let mut g = c.benchmark_group(group);
-            g.sample_size(30)
-                .measurement_time(std::time::Duration::from_secs(3))
-                .warm_up_time(std::time::Duration::from_secs(1));
-            g.throughput(Throughput::Elements(POOL as u64));
-            g.bench_function(
-                BenchmarkId::from_parameter("counter_ours_height_u8bit"),
-                |b| {
-                    b.iter(|| {
-                        hin.iter()
-                            .for_each(|i| counter_merge(BIG_H, i, &o, &mut out))
-                    })
-                },
-            );
-            g.bench_function(
-                BenchmarkId::from_parameter("counter_paper_height_u8bit"),
-                |b| {
-                    b.iter(|| {
-                        hin.iter()
-                            .for_each(|i| counter_merge_literal(BIG_H, i, &o, &mut out))
-                    })
-                },
-            );
-            g.bench_function(
-                BenchmarkId::from_parameter("overlap_baseline_index_f32"),
-                |b| {
-                    b.iter(|| {
-                        iin32
-                            .iter()
-                            .for_each(|i| overlap_merge(BIG_H, i, &o, &mut out))
-                    })
-                },
-            );
-            g.bench_function(
-                BenchmarkId::from_parameter("overlap_baseline_index_u8bit"),
-                |b| {
-                    b.iter(|| {
-                        iin8.iter()
-                            .for_each(|i| overlap_merge(BIG_H, i, &o, &mut out))
-                    })
-                },
-            );
-            g.bench_function(
-                BenchmarkId::from_parameter("counter_ours_height_f32"),
-                |b| {
-                    b.iter(|| {
-                        hin32
-                            .iter()
-                            .for_each(|i| counter_merge(BIG_H, i, &o, &mut out))
-                    })
-                },
-            );
-            g.finish();
+            bench_group(c, group, &o, &ins, &mut out);
         }
     }
+}
+
+/// The five traversal/format cases of one merge shape.
+fn bench_group(
+    c: &mut Criterion,
+    group: String,
+    o: &MergeOp,
+    ins: &Inputs<'_>,
+    out: &mut MergedCut,
+) {
+    let Inputs {
+        hin,
+        hin32,
+        iin32,
+        iin8,
+    } = ins;
+    let mut g = c.benchmark_group(group);
+    g.sample_size(30)
+        .measurement_time(std::time::Duration::from_secs(3))
+        .warm_up_time(std::time::Duration::from_secs(1));
+    g.throughput(Throughput::Elements(POOL as u64));
+    g.bench_function(
+        BenchmarkId::from_parameter("counter_ours_height_u8bit"),
+        |b| b.iter(|| hin.iter().for_each(|i| counter_merge(BIG_H, i, o, out))),
+    );
+    g.bench_function(
+        BenchmarkId::from_parameter("counter_paper_height_u8bit"),
+        |b| {
+            b.iter(|| {
+                hin.iter()
+                    .for_each(|i| counter_merge_literal(BIG_H, i, o, out))
+            })
+        },
+    );
+    g.bench_function(
+        BenchmarkId::from_parameter("overlap_baseline_index_f32"),
+        |b| b.iter(|| iin32.iter().for_each(|i| overlap_merge(BIG_H, i, o, out))),
+    );
+    g.bench_function(
+        BenchmarkId::from_parameter("overlap_baseline_index_u8bit"),
+        |b| b.iter(|| iin8.iter().for_each(|i| overlap_merge(BIG_H, i, o, out))),
+    );
+    g.bench_function(
+        BenchmarkId::from_parameter("counter_ours_height_f32"),
+        |b| b.iter(|| hin32.iter().for_each(|i| counter_merge(BIG_H, i, o, out))),
+    );
+    g.finish();
 }
 
 criterion_group!(benches, bench);

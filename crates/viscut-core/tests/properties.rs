@@ -27,26 +27,33 @@ fn random_cut(
     split: f64,
     value: &mut impl FnMut(&mut Rng, u32, u32) -> f32,
 ) -> Cut {
-    fn go(
-        rng: &mut Rng,
+    /// The fixed state of one refinement walk.
+    struct Refine<'a, F> {
+        rng: &'a mut Rng,
         big_h: u32,
-        h: u32,
-        s: u32,
         split: f64,
-        value: &mut impl FnMut(&mut Rng, u32, u32) -> f32,
-        out: &mut Cut,
-    ) {
-        let p = if h == big_h { 0.95 } else { split };
-        if h > 0 && rng.random::<f64>() < p {
-            go(rng, big_h, h - 1, s, split, value, out);
-            go(rng, big_h, h - 1, s + (1 << (h - 1)), split, value, out);
+        value: &'a mut F,
+        out: Cut,
+    }
+    fn go<F: FnMut(&mut Rng, u32, u32) -> f32>(w: &mut Refine<'_, F>, h: u32, s: u32) {
+        let p = if h == w.big_h { 0.95 } else { w.split };
+        if h > 0 && w.rng.random::<f64>() < p {
+            go(w, h - 1, s);
+            go(w, h - 1, s + (1 << (h - 1)));
         } else {
-            let v = value(rng, s, h);
-            out.push(h as u8, v);
+            let v = (w.value)(w.rng, s, h);
+            w.out.push(h as u8, v);
         }
     }
-    let mut c = Cut::default();
-    go(rng, big_h, big_h, 0, split, value, &mut c);
+    let mut walk = Refine {
+        rng,
+        big_h,
+        split,
+        value,
+        out: Cut::default(),
+    };
+    go(&mut walk, big_h, 0);
+    let c = walk.out;
     c.validate(big_h).unwrap();
     c
 }

@@ -48,7 +48,11 @@ impl CutStreamWriter {
                     HeightCodec::encode(&mut self.positions, j, HeightCodec::nibble(h, len));
                 }
                 CutCoding::Index => {
-                    IndexCodec::encode(&mut self.positions, self.big_h, node_index(self.big_h, h, s));
+                    IndexCodec::encode(
+                        &mut self.positions,
+                        self.big_h,
+                        node_index(self.big_h, h, s),
+                    );
                 }
             }
             self.values.encode(&mut self.value_bytes, j, v);

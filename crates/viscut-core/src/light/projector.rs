@@ -109,7 +109,10 @@ impl EnvProjector {
         if map.width() != self.width || map.height() != self.height {
             return Err(CoreError::InvalidEnvironment(format!(
                 "projector is for {} × {} maps, map is {} × {}",
-                self.width, self.height, map.width(), map.height()
+                self.width,
+                self.height,
+                map.width(),
+                map.height()
             )));
         }
         let n = 1usize << self.big_h;

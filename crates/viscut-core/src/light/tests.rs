@@ -1,10 +1,10 @@
 //! Unit tests of environment maps, the sky, the projection and the light tree.
 
 use super::*;
-use crate::tree::DirectionTree;
-use glam::Vec3;
 use crate::sphere::{RepulsionParams, generate_directions};
+use crate::tree::DirectionTree;
 use crate::tree::LeafOrdering;
+use glam::Vec3;
 
 fn tree(k: u32) -> DirectionTree {
     let d = generate_directions(&RepulsionParams::with_log2_n(k)).unwrap();

@@ -44,7 +44,13 @@ impl<const K: usize> Spans<K> {
 
     /// Moves input k to its next node.
     #[inline(always)]
-    fn advance(&mut self, big_h: u32, inputs: &[IndexCutRef<'_>], k: usize, comb: &mut Combiner<K>) {
+    fn advance(
+        &mut self,
+        big_h: u32,
+        inputs: &[IndexCutRef<'_>],
+        k: usize,
+        comb: &mut Combiner<K>,
+    ) {
         self.pos[k] += 1;
         self.load(big_h, inputs, k, comb);
     }
