@@ -114,7 +114,7 @@ impl FieldParams {
     }
 }
 
-/// Sampling parameters of a [`GroundField`].
+/// Sampling parameters of a [`GroundField`](super::GroundField).
 ///
 /// | name | default | meaning |
 /// |---|---|---|
