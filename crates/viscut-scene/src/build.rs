@@ -14,7 +14,9 @@ use viscut_mesh::{LoadOptions, Mesh, Weld, load, primitives};
 use viscut_precompute::{PrecomputeParams, PrecomputeReport};
 use viscut_render::RenderError;
 use viscut_render::camera::Camera;
-use viscut_render::engine::{Engine, Environment, MergeMethod, Object, ObjectKind};
+use viscut_render::engine::{
+    Engine, Environment, GroundSvcParams, MergeMethod, Object, ObjectKind,
+};
 use viscut_render::envmap::load_envmap;
 use viscut_trace::Backend;
 
@@ -196,14 +198,11 @@ pub fn build_engine(
     let t = Instant::now();
     let env = scene_environment(scene, &tree, &mut report.warnings)?;
     report.env_seconds = t.elapsed().as_secs_f64();
-    let engine = Engine::new(
-        tree,
-        objects,
-        env,
-        opts.method,
-        params.svc,
-        params.svc_function,
-    )?;
+    let ground = GroundSvcParams {
+        select: params.svc,
+        function: params.svc_function,
+    };
+    let engine = Engine::with_ground_svc(tree, objects, env, opts.method, ground)?;
     Ok((engine, report))
 }
 

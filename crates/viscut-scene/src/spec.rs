@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 use viscut_core::light::SkyParams;
 use viscut_render::image_io::Tonemap;
+use viscut_render::raster::ImageSize;
 
 use crate::object::{ObjectKeys, ObjectSpec};
 use crate::overrides::PrecomputeOverrides;
@@ -52,6 +53,17 @@ pub struct ImageSpec {
     pub tonemap: Tonemap,
     /// Supersampling per axis (anti-aliasing).
     pub samples: u32,
+}
+
+impl ImageSpec {
+    /// The size the rasteriser draws at: width, height and samples per axis.
+    pub fn size(&self) -> ImageSize {
+        ImageSize {
+            width: self.width,
+            height: self.height,
+            samples: self.samples,
+        }
+    }
 }
 
 impl Default for ImageSpec {
