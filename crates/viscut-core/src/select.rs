@@ -40,37 +40,13 @@ pub enum ErrorMeasure {
     Integrated,
 }
 
-impl ErrorMeasure {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u8 {
-        match self {
-            ErrorMeasure::MeanAbsolute => 0,
-            ErrorMeasure::Integrated => 1,
-        }
-    }
-
-    /// Inverse of [`ErrorMeasure::code`].
-    pub fn from_code(c: u8) -> Option<Self> {
-        match c {
-            0 => Some(ErrorMeasure::MeanAbsolute),
-            1 => Some(ErrorMeasure::Integrated),
-            _ => None,
-        }
-    }
+viscut_choice::choices! {
+    ErrorMeasure, "error measure", CoreError, CoreError::InvalidParameter;
+    MeanAbsolute => "mean-absolute" | "mean",
+    Integrated => "integrated",
 }
 
-impl std::str::FromStr for ErrorMeasure {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "mean-absolute" | "mean" => Ok(ErrorMeasure::MeanAbsolute),
-            "integrated" => Ok(ErrorMeasure::Integrated),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown error measure {s:?} (expected mean-absolute or integrated)"
-            ))),
-        }
-    }
-}
+viscut_choice::codes! { ErrorMeasure: u8; MeanAbsolute = 0, Integrated = 1 }
 
 /// Thresholds of cut selection.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

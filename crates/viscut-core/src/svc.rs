@@ -34,31 +34,6 @@ pub enum SvcFunction {
 }
 
 impl SvcFunction {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u8 {
-        match self {
-            SvcFunction::Visibility => 0,
-            SvcFunction::VisibilityCosine => 1,
-        }
-    }
-
-    /// Inverse of [`SvcFunction::code`].
-    pub fn from_code(c: u8) -> Option<Self> {
-        match c {
-            0 => Some(SvcFunction::Visibility),
-            1 => Some(SvcFunction::VisibilityCosine),
-            _ => None,
-        }
-    }
-
-    /// Name as used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            SvcFunction::Visibility => "visibility",
-            SvcFunction::VisibilityCosine => "visibility-cosine",
-        }
-    }
-
     /// The SVC's leaf function where the direction is not occluded (V_s = 1), given the
     /// cosine n·ω of the leaf direction ω with the normal n: max(0, n·ω) for
     /// [`SvcFunction::VisibilityCosine`], 1 above the tangent plane (n·ω > 0) and 0 on
@@ -72,18 +47,13 @@ impl SvcFunction {
     }
 }
 
-impl std::str::FromStr for SvcFunction {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "visibility" => Ok(SvcFunction::Visibility),
-            "visibility-cosine" => Ok(SvcFunction::VisibilityCosine),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown SVC function {s:?} (expected visibility or visibility-cosine)"
-            ))),
-        }
-    }
+viscut_choice::choices! {
+    SvcFunction, "SVC function", CoreError, CoreError::InvalidParameter;
+    Visibility => "visibility",
+    VisibilityCosine => "visibility-cosine",
 }
+
+viscut_choice::codes! { SvcFunction: u8; Visibility = 0, VisibilityCosine = 1 }
 
 /// The ground's analytic SVC function at every leaf direction (`leaf_dirs`, leaf
 /// order): a plane does not shadow itself, so V_s = 1 above it, and with the ground's

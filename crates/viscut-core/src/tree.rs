@@ -51,45 +51,13 @@ pub enum LeafOrdering {
     Hilbert,
 }
 
-impl LeafOrdering {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u32 {
-        match self {
-            LeafOrdering::MedianSplit => 0,
-            LeafOrdering::Hilbert => 1,
-        }
-    }
-
-    /// Inverse of [`LeafOrdering::code`].
-    pub fn from_code(code: u32) -> Option<Self> {
-        match code {
-            0 => Some(LeafOrdering::MedianSplit),
-            1 => Some(LeafOrdering::Hilbert),
-            _ => None,
-        }
-    }
-
-    /// Name as used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            LeafOrdering::MedianSplit => "median-split",
-            LeafOrdering::Hilbert => "hilbert",
-        }
-    }
+viscut_choice::choices! {
+    LeafOrdering, "leaf ordering", CoreError, CoreError::InvalidParameter;
+    MedianSplit => "median-split" | "median",
+    Hilbert => "hilbert",
 }
 
-impl std::str::FromStr for LeafOrdering {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "median-split" | "median" => Ok(LeafOrdering::MedianSplit),
-            "hilbert" => Ok(LeafOrdering::Hilbert),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown leaf ordering {s:?} (expected median-split or hilbert)"
-            ))),
-        }
-    }
-}
+viscut_choice::codes! { LeafOrdering: u32; MedianSplit = 0, Hilbert = 1 }
 
 /// Level-order index of the node of height `h` whose first leaf is `s`, in a tree of
 /// height `big_h`.

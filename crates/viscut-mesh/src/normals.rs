@@ -14,18 +14,11 @@ pub enum NormalMode {
     File,
 }
 
-impl std::str::FromStr for NormalMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "angle" => Ok(NormalMode::Angle),
-            "area" => Ok(NormalMode::Area),
-            "file" => Ok(NormalMode::File),
-            _ => Err(format!(
-                "unknown normal mode {s:?} (expected angle, area or file)"
-            )),
-        }
-    }
+viscut_choice::choices! {
+    NormalMode, "normal mode", String, |m| m;
+    Angle => "angle",
+    Area => "area",
+    File => "file",
 }
 
 /// Smooth normals; a vertex whose faces cancel gets the normal of its largest face.

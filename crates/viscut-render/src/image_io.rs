@@ -18,18 +18,11 @@ pub enum Tonemap {
     Clamp,
 }
 
-impl std::str::FromStr for Tonemap {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "aces" => Ok(Tonemap::Aces),
-            "reinhard" => Ok(Tonemap::Reinhard),
-            "clamp" => Ok(Tonemap::Clamp),
-            _ => Err(format!(
-                "unknown tone mapping {s:?} (expected aces, reinhard or clamp)"
-            )),
-        }
-    }
+viscut_choice::choices! {
+    Tonemap, "tone mapping", String, |m| m;
+    Aces => "aces",
+    Reinhard => "reinhard",
+    Clamp => "clamp",
 }
 
 /// An image I/O error with the file.

@@ -127,27 +127,12 @@ impl Backend {
             Backend::Bvh
         }
     }
-
-    /// Name as used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Backend::Bvh => "bvh",
-            Backend::Embree => "embree",
-        }
-    }
 }
 
-impl std::str::FromStr for Backend {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "bvh" => Ok(Backend::Bvh),
-            "embree" => Ok(Backend::Embree),
-            _ => Err(format!(
-                "unknown ray tracing back end {s:?} (expected bvh or embree)"
-            )),
-        }
-    }
+viscut_choice::choices! {
+    Backend, "ray tracing back end", String, |m| m;
+    Bvh => "bvh",
+    Embree => "embree",
 }
 
 /// Builds an occluder over triangles with the given back end.

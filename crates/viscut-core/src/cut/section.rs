@@ -17,31 +17,6 @@ pub enum CutCoding {
 }
 
 impl CutCoding {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u8 {
-        match self {
-            CutCoding::Height => 0,
-            CutCoding::Index => 1,
-        }
-    }
-
-    /// Inverse of [`CutCoding::code`].
-    pub fn from_code(c: u8) -> Option<Self> {
-        match c {
-            0 => Some(CutCoding::Height),
-            1 => Some(CutCoding::Index),
-            _ => None,
-        }
-    }
-
-    /// Name as used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            CutCoding::Height => "height",
-            CutCoding::Index => "index",
-        }
-    }
-
     /// Bytes taken by the positions of `n` nodes in a tree of height `big_h`.
     pub fn bytes(self, big_h: u32, n: usize) -> usize {
         match self {
@@ -51,18 +26,13 @@ impl CutCoding {
     }
 }
 
-impl std::str::FromStr for CutCoding {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "height" => Ok(CutCoding::Height),
-            "index" => Ok(CutCoding::Index),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown cut coding {s:?} (expected height or index)"
-            ))),
-        }
-    }
+viscut_choice::choices! {
+    CutCoding, "cut coding", CoreError, CoreError::InvalidParameter;
+    Height => "height",
+    Index => "index",
 }
+
+viscut_choice::codes! { CutCoding: u8; Height = 0, Index = 1 }
 
 /// Exact bytes of a section of `cuts` cuts with `nodes` nodes in all: the node stream
 /// plus the (cuts + 1) 64-bit offsets.

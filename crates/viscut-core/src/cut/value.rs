@@ -17,34 +17,6 @@ pub enum ValueCoding {
 }
 
 impl ValueCoding {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u8 {
-        match self {
-            ValueCoding::F32 => 0,
-            ValueCoding::U8 => 1,
-            ValueCoding::Bit => 2,
-        }
-    }
-
-    /// Inverse of [`ValueCoding::code`].
-    pub fn from_code(c: u8) -> Option<Self> {
-        match c {
-            0 => Some(ValueCoding::F32),
-            1 => Some(ValueCoding::U8),
-            2 => Some(ValueCoding::Bit),
-            _ => None,
-        }
-    }
-
-    /// Name as used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ValueCoding::F32 => "f32",
-            ValueCoding::U8 => "u8",
-            ValueCoding::Bit => "bit",
-        }
-    }
-
     /// Bytes taken by `n` values (bits rounded up to whole bytes).
     pub fn bytes(self, n: usize) -> usize {
         match self {
@@ -71,19 +43,14 @@ impl ValueCoding {
     }
 }
 
-impl std::str::FromStr for ValueCoding {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "f32" => Ok(ValueCoding::F32),
-            "u8" => Ok(ValueCoding::U8),
-            "bit" | "1bit" => Ok(ValueCoding::Bit),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown value coding {s:?} (expected f32, u8 or bit)"
-            ))),
-        }
-    }
+viscut_choice::choices! {
+    ValueCoding, "value coding", CoreError, CoreError::InvalidParameter;
+    F32 => "f32",
+    U8 => "u8",
+    Bit => "bit" | "1bit",
 }
+
+viscut_choice::codes! { ValueCoding: u8; F32 = 0, U8 = 1, Bit = 2 }
 
 impl ValueCoding {
     /// Appends the value of global node `j` (nodes are appended in order) to `bytes`.

@@ -17,37 +17,13 @@ pub enum RadiusSpacing {
     Geometric,
 }
 
-impl RadiusSpacing {
-    /// Stable numeric code used in data files.
-    pub fn code(self) -> u32 {
-        match self {
-            RadiusSpacing::Linear => 0,
-            RadiusSpacing::Geometric => 1,
-        }
-    }
-
-    /// Inverse of [`RadiusSpacing::code`].
-    pub fn from_code(c: u32) -> Option<Self> {
-        match c {
-            0 => Some(RadiusSpacing::Linear),
-            1 => Some(RadiusSpacing::Geometric),
-            _ => None,
-        }
-    }
+viscut_choice::choices! {
+    RadiusSpacing, "radius spacing", CoreError, CoreError::InvalidParameter;
+    Linear => "linear",
+    Geometric => "geometric",
 }
 
-impl std::str::FromStr for RadiusSpacing {
-    type Err = CoreError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "linear" => Ok(RadiusSpacing::Linear),
-            "geometric" => Ok(RadiusSpacing::Geometric),
-            _ => Err(CoreError::InvalidParameter(format!(
-                "unknown radius spacing {s:?} (expected linear or geometric)"
-            ))),
-        }
-    }
-}
+viscut_choice::codes! { RadiusSpacing: u32; Linear = 0, Geometric = 1 }
 
 /// Sampling parameters of a field.
 ///

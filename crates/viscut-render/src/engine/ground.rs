@@ -11,9 +11,9 @@
 //!   everywhere is left out of the merge.
 
 use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
-use viscut_core::svc::{SvcFunction, ground_leaf_function};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::select::{CutSelector, SelectParams};
+use viscut_core::svc::{SvcFunction, ground_leaf_function};
 use viscut_core::tree::DirectionTree;
 
 use super::merge::Receiver;

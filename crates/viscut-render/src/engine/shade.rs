@@ -23,17 +23,10 @@ pub enum NodeDirections {
     LightWeighted,
 }
 
-impl std::str::FromStr for NodeDirections {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "mean" => Ok(NodeDirections::Mean),
-            "light" | "light-weighted" => Ok(NodeDirections::LightWeighted),
-            _ => Err(format!(
-                "unknown node directions {s:?} (expected mean or light-weighted)"
-            )),
-        }
-    }
+viscut_choice::choices! {
+    NodeDirections, "node directions", String, |m| m;
+    Mean => "mean",
+    LightWeighted => "light-weighted" | "light",
 }
 
 impl Engine {
