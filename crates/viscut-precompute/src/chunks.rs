@@ -84,7 +84,7 @@ pub fn write_chunk(
     }
     let crc = crc32fast::hash(&b);
     b.extend_from_slice(&crc.to_le_bytes());
-    viscut_core::format::write_atomic(path, &b).map_err(io(path))
+    viscut_core::atomic::write_atomic(path, &b).map_err(io(path))
 }
 
 /// How the cuts of a chunk are coded.

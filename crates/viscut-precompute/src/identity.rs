@@ -102,7 +102,7 @@ pub fn is_current(path: &Path, mesh: &Mesh, params: &PrecomputeParams) -> bool {
 #[cfg(test)]
 mod tests {
     use viscut_core::cut::{CutCoding, ValueCoding};
-    use viscut_core::format::SvcFunction;
+    use viscut_core::svc::SvcFunction;
     use viscut_mesh::primitives;
 
     use super::*;

@@ -24,9 +24,9 @@
 
 use viscut_core::cut::{CutCoding, ValueCoding};
 use viscut_core::field::{FieldParams, GroundFieldParams};
-use viscut_core::format::SvcFunction;
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::sphere::RepulsionParams;
+use viscut_core::svc::SvcFunction;
 use viscut_core::tree::LeafOrdering;
 
 use crate::PrecomputeError;

@@ -38,7 +38,7 @@ pub(crate) fn prepare_partial(
         Err(_) => {}
     }
     std::fs::create_dir_all(dir).map_err(io)?;
-    viscut_core::format::write_atomic(&manifest, want.as_bytes()).map_err(io)?;
+    viscut_core::atomic::write_atomic(&manifest, want.as_bytes()).map_err(io)?;
     Ok(())
 }
 

@@ -21,7 +21,7 @@ use viscut_trace::{Backend, RayOffset};
 
 use crate::chunks::ChunkKind;
 use crate::identity::{source_hash, vcf_hash};
-pub use crate::partial::partial_dir; // moved: viscut_precompute::partial::partial_dir
+use crate::partial::partial_dir;
 use crate::partial::prepare_partial;
 use crate::stage::{ChunkStore, Items, Source, Stage};
 use crate::tracers::{SamplePoints, Scene, SvcTracer, VcfTracer};

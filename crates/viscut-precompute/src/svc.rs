@@ -8,8 +8,8 @@
 
 use glam::Vec3;
 use viscut_core::cut::Cut;
-use viscut_core::format::SvcFunction;
 use viscut_core::select::{CutSelector, SelectParams};
+use viscut_core::svc::SvcFunction;
 use viscut_core::tree::DirectionTree;
 use viscut_trace::{Occluder, RayOffset};
 

@@ -34,7 +34,7 @@ fn convex_objects_do_not_shadow_themselves() {
             &t,
             occ.as_ref(),
             RayOffset::for_radius(1.0),
-            viscut_core::format::SvcFunction::VisibilityCosine,
+            viscut_core::svc::SvcFunction::VisibilityCosine,
         );
         let (mut lit, mut blocked) = (0usize, 0usize);
         for v in (0..s.positions.len()).step_by(7) {
@@ -114,7 +114,7 @@ fn a_run_writes_a_file_that_opens() {
     let f = DataFile::open(&out, Some(&source_hash(&m, &params))).unwrap();
     assert_eq!(f.svc_streams().len(), m.positions.len());
     assert_eq!(f.vcf_streams().unwrap().len(), 4 * 6 * 16);
-    assert!(!viscut_precompute::run::partial_dir(&out).exists());
+    assert!(!viscut_precompute::partial::partial_dir(&out).exists());
     // Points deep inside the object see it everywhere, far points see it small.
     let st = f.stats();
     assert!(

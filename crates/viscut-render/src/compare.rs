@@ -136,7 +136,7 @@ impl VertexColors {
                 }
             }
         }
-        viscut_core::format::write_atomic(path, &b).map_err(|e| err(e.to_string()))
+        viscut_core::atomic::write_atomic(path, &b).map_err(|e| err(e.to_string()))
     }
 
     /// Reads a `.vcol` file.

@@ -72,7 +72,7 @@ pub fn to_srgb8(img: &HdrImage, exposure: f32, op: Tonemap) -> Vec<u8> {
 }
 
 fn temp_beside(path: &Path) -> Result<tempfile::NamedTempFile, ImageError> {
-    viscut_core::format::temp_beside(path).map_err(|e| err(path, e))
+    viscut_core::atomic::temp_beside(path).map_err(|e| err(path, e))
 }
 
 /// Writes 8-bit RGB pixels as PNG, atomically.
@@ -88,7 +88,7 @@ pub fn write_rgb8_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Resul
     )
     .map_err(|e| err(path, e))?;
     tmp.persist(path).map_err(|e| err(path, e.error))?;
-    viscut_core::format::make_readable(path).map_err(|e| err(path, e))?;
+    viscut_core::atomic::make_readable(path).map_err(|e| err(path, e))?;
     Ok(())
 }
 
@@ -122,7 +122,7 @@ pub fn write_exr(path: &Path, img: &HdrImage) -> Result<(), ImageError> {
         .to_file(tmp.path())
         .map_err(|e| err(path, e))?;
     tmp.persist(path).map_err(|e| err(path, e.error))?;
-    viscut_core::format::make_readable(path).map_err(|e| err(path, e))?;
+    viscut_core::atomic::make_readable(path).map_err(|e| err(path, e))?;
     Ok(())
 }
 

@@ -11,8 +11,8 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 use viscut_core::cut::{CutCoding, ValueCoding};
 use viscut_core::field::RadiusSpacing;
-use viscut_core::format::SvcFunction;
 use viscut_core::select::ErrorMeasure;
+use viscut_core::svc::SvcFunction;
 use viscut_core::tree::LeafOrdering;
 use viscut_precompute::PrecomputeParams;
 

@@ -176,7 +176,7 @@ impl Measuring {
         r.sort_by(f64::total_cmp);
         self.m.release_to_shadows_median = r[r.len() / 2];
         let json = serde_json::to_string_pretty(&self.m).expect("serialises");
-        let r = viscut_core::format::write_atomic(path, json.as_bytes())
+        let r = viscut_core::atomic::write_atomic(path, json.as_bytes())
             .map_err(|e| format!("{}: {e}", path.display()));
         *outcome.lock().expect("not poisoned") = Some(r.map(|_| path.to_path_buf()));
         ctx.send_viewport_cmd(egui::ViewportCommand::Close);

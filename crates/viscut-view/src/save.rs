@@ -59,7 +59,7 @@ impl ViewerApp {
                 Some(std::path::absolute(s.data_dir()).map_err(|e| e.to_string())?);
         }
         let text = s.to_toml();
-        viscut_core::format::write_atomic(path, text.as_bytes())
+        viscut_core::atomic::write_atomic(path, text.as_bytes())
             .map_err(|e| format!("{}: {e}", path.display()))
     }
 }

@@ -55,10 +55,10 @@ use std::time::Instant;
 
 use glam::Vec3;
 use viscut_core::brdf::Brdf;
-use viscut_core::format::SvcFunction;
 use viscut_core::light::{EnvMap, LightTree};
 use viscut_core::merge::MergedCut;
 use viscut_core::select::SelectParams;
+use viscut_core::svc::SvcFunction;
 use viscut_core::tree::DirectionTree;
 
 pub use ground::GroundSvcParams;

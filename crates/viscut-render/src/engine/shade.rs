@@ -6,8 +6,8 @@
 
 use glam::Vec3;
 use rayon::prelude::*;
-use viscut_core::format::SvcFunction;
 use viscut_core::shade::ShadeContext;
+use viscut_core::svc::SvcFunction;
 
 use super::Engine;
 use super::object::ObjectKind;
