@@ -70,7 +70,7 @@ pub(crate) struct EditSequence<'a> {
 
 /// The Blinn-Phong exponent of a run's BRDF edit: 70 and back to 15.
 fn edit_exponent(run: usize) -> f32 {
-    if run % 2 == 0 { 70.0 } else { 15.0 }
+    if run.is_multiple_of(2) { 70.0 } else { 15.0 }
 }
 
 /// A BRDF edit: the Blinn-Phong exponent (a BRDF without one is an error).
