@@ -1,11 +1,14 @@
-//! Loading a scene with command-line overrides and building its engine.
+//! What several commands share: loading a scene with command-line overrides and
+//! building its engine, and the per-object heat-map colours of vertex errors.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use glam::Vec3;
 use viscut_render::build::{BuildOptions, BuildReport, build_engine, scene_camera};
 use viscut_render::camera::Camera;
+use viscut_render::compare::heat;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
 use viscut_render::options::PrecomputeOverrides;
 use viscut_render::scene::Scene;
@@ -120,5 +123,41 @@ impl SceneArgs {
             report,
             build_seconds,
         })
+    }
+}
+
+/// Heat-map colours object by object: `errors` (every vertex of the scene, object after
+/// object, as [`viscut_render::compare::relative_errors`] gives them) split back into
+/// objects of `counts` vertices, each error over `scale` coloured by [`heat`].
+pub fn heat_colors_per_object(
+    errors: &[f32],
+    counts: impl IntoIterator<Item = usize>,
+    scale: f32,
+) -> Vec<Vec<Vec3>> {
+    let mut at = 0;
+    counts
+        .into_iter()
+        .map(|n| {
+            let c = errors[at..at + n].iter().map(|x| heat(x / scale)).collect();
+            at += n;
+            c
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heat_colours_are_split_back_into_objects() {
+        let errors = [0.0, 0.05, 0.1, 0.2, 0.0, 0.1];
+        let c = heat_colors_per_object(&errors, [2, 3, 1], 0.1);
+        let sizes: Vec<usize> = c.iter().map(Vec::len).collect();
+        assert_eq!(sizes, [2, 3, 1]);
+        assert_eq!(c[0], [heat(0.0), heat(0.05 / 0.1)]);
+        assert_eq!(c[1], [heat(0.1 / 0.1), heat(0.2 / 0.1), heat(0.0)]);
+        assert_eq!(c[2], [heat(1.0)]);
+        assert!(heat_colors_per_object(&errors, [], 0.1).is_empty());
     }
 }

@@ -1,16 +1,16 @@
 //! `viscut compare`: error figures of a result against a reference, for vertex colour
 //! files (.vcol) or images (.exr, .png), and an error heat map.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use viscut_render::compare::{
-    ErrorStats, VertexColors, error_stats, heat, image_heatmap, relative_errors,
+    ErrorStats, VertexColors, error_stats, image_heatmap, relative_errors,
 };
 use viscut_render::image_io::{read_image, write_image};
 use viscut_render::scene::Tonemap;
 
-use super::common::SceneArgs;
+use super::common::{SceneArgs, heat_colors_per_object};
 
 /// Arguments of `viscut compare`.
 #[derive(clap::Args, Debug)]
@@ -33,6 +33,7 @@ pub struct Args {
     pub scene: Option<PathBuf>,
 }
 
+/// The comparison: in total and per object (vertex colours only).
 #[derive(serde::Serialize)]
 struct Report {
     kind: &'static str,
@@ -40,117 +41,127 @@ struct Report {
     objects: Vec<(String, ErrorStats)>,
 }
 
+/// The file's extension, lower case.
+fn ext(p: &Path) -> String {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .unwrap_or_default()
+}
+
+/// Draws the vertex errors on the scene's objects into the heat map `h`.
+fn vertex_heatmap(a: &Args, h: &Path, r: &VertexColors, b: &VertexColors) -> Result<()> {
+    let Some(scene) = &a.scene else {
+        bail!("--heatmap on vertex colours needs --scene to draw them")
+    };
+    let args = SceneArgs {
+        scene: scene.clone(),
+        quiet: true,
+        ..Default::default()
+    };
+    let built = args.build()?;
+    let e = relative_errors(&r.flat(), &b.flat());
+    let colors = heat_colors_per_object(&e, r.objects.iter().map(|o| o.1.len()), a.scale);
+    let im = &built.scene.file.image;
+    let img = built
+        .engine
+        .draw_colors(&built.camera, &colors, im.width, im.height, im.samples);
+    write_image(h, &img, 0.0, Tonemap::Clamp)?;
+    Ok(())
+}
+
+/// Vertex colour files compared, in total and object by object.
+fn compare_vertices(a: &Args) -> Result<Report> {
+    let (r, b) = (
+        VertexColors::read(&a.result)?,
+        VertexColors::read(&a.reference)?,
+    );
+    if r.objects.len() != b.objects.len()
+        || r.objects
+            .iter()
+            .zip(&b.objects)
+            .any(|(x, y)| x.1.len() != y.1.len())
+    {
+        bail!(
+            "{} and {} do not hold the same objects and vertices",
+            a.result.display(),
+            a.reference.display()
+        );
+    }
+    if let Some(h) = &a.heatmap {
+        vertex_heatmap(a, h, &r, &b)?;
+    }
+    Ok(Report {
+        kind: "vertices",
+        total: error_stats(&r.flat(), &b.flat()),
+        objects: r
+            .objects
+            .iter()
+            .zip(&b.objects)
+            .map(|(x, y)| (x.0.clone(), error_stats(&x.1, &y.1)))
+            .collect(),
+    })
+}
+
+/// Images compared pixel by pixel.
+fn compare_images(a: &Args) -> Result<Report> {
+    let (r, b) = (read_image(&a.result)?, read_image(&a.reference)?);
+    if (r.width, r.height) != (b.width, b.height) {
+        bail!(
+            "{} is {}×{}, {} is {}×{}",
+            a.result.display(),
+            r.width,
+            r.height,
+            a.reference.display(),
+            b.width,
+            b.height
+        );
+    }
+    if let Some(h) = &a.heatmap {
+        write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
+    }
+    let v = |i: &viscut_render::raster::HdrImage| -> Vec<glam::Vec3> {
+        i.pixels.iter().map(|p| glam::Vec3::from(*p)).collect()
+    };
+    Ok(Report {
+        kind: "pixels",
+        total: error_stats(&v(&r), &v(&b)),
+        objects: vec![],
+    })
+}
+
+/// Prints the report as text.
+fn print_text(report: &Report) {
+    let t = &report.total;
+    println!(
+        "{} {}: relative RMS error {:.4}%, max {:.4} × reference RMS, mean absolute {:.4e}",
+        t.count,
+        report.kind,
+        100.0 * t.rel_rms,
+        t.max_rel,
+        t.mean_abs
+    );
+    for (name, s) in &report.objects {
+        println!(
+            "  {name}: {} vertices, relative RMS {:.4}%, max {:.4}",
+            s.count,
+            100.0 * s.rel_rms,
+            s.max_rel
+        );
+    }
+}
+
 /// Runs `viscut compare`.
 pub fn run(a: Args) -> Result<()> {
-    let ext = |p: &PathBuf| {
-        p.extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-            .unwrap_or_default()
-    };
     let report = if ext(&a.result) == "vcol" {
-        let (r, b) = (
-            VertexColors::read(&a.result)?,
-            VertexColors::read(&a.reference)?,
-        );
-        if r.objects.len() != b.objects.len()
-            || r.objects
-                .iter()
-                .zip(&b.objects)
-                .any(|(x, y)| x.1.len() != y.1.len())
-        {
-            bail!(
-                "{} and {} do not hold the same objects and vertices",
-                a.result.display(),
-                a.reference.display()
-            );
-        }
-        if let Some(h) = &a.heatmap {
-            let Some(scene) = &a.scene else {
-                bail!("--heatmap on vertex colours needs --scene to draw them")
-            };
-            let args = SceneArgs {
-                scene: scene.clone(),
-                quiet: true,
-                ..Default::default()
-            };
-            let built = args.build()?;
-            let e = relative_errors(&r.flat(), &b.flat());
-            let mut at = 0;
-            let colors: Vec<Vec<glam::Vec3>> = r
-                .objects
-                .iter()
-                .map(|o| {
-                    let c = e[at..at + o.1.len()]
-                        .iter()
-                        .map(|x| heat(x / a.scale))
-                        .collect();
-                    at += o.1.len();
-                    c
-                })
-                .collect();
-            let im = &built.scene.file.image;
-            let img =
-                built
-                    .engine
-                    .draw_colors(&built.camera, &colors, im.width, im.height, im.samples);
-            write_image(h, &img, 0.0, Tonemap::Clamp)?;
-        }
-        Report {
-            kind: "vertices",
-            total: error_stats(&r.flat(), &b.flat()),
-            objects: r
-                .objects
-                .iter()
-                .zip(&b.objects)
-                .map(|(x, y)| (x.0.clone(), error_stats(&x.1, &y.1)))
-                .collect(),
-        }
+        compare_vertices(&a)?
     } else {
-        let (r, b) = (read_image(&a.result)?, read_image(&a.reference)?);
-        if (r.width, r.height) != (b.width, b.height) {
-            bail!(
-                "{} is {}×{}, {} is {}×{}",
-                a.result.display(),
-                r.width,
-                r.height,
-                a.reference.display(),
-                b.width,
-                b.height
-            );
-        }
-        if let Some(h) = &a.heatmap {
-            write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
-        }
-        let v = |i: &viscut_render::raster::HdrImage| -> Vec<glam::Vec3> {
-            i.pixels.iter().map(|p| glam::Vec3::from(*p)).collect()
-        };
-        Report {
-            kind: "pixels",
-            total: error_stats(&v(&r), &v(&b)),
-            objects: vec![],
-        }
+        compare_images(&a)?
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        let t = &report.total;
-        println!(
-            "{} {}: relative RMS error {:.4}%, max {:.4} × reference RMS, mean absolute {:.4e}",
-            t.count,
-            report.kind,
-            100.0 * t.rel_rms,
-            t.max_rel,
-            t.mean_abs
-        );
-        for (name, s) in &report.objects {
-            println!(
-                "  {name}: {} vertices, relative RMS {:.4}%, max {:.4}",
-                s.count,
-                100.0 * s.rel_rms,
-                s.max_rel
-            );
-        }
+        print_text(&report);
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use viscut_core::format::{DataFile, SectionStats};
+use viscut_core::format::{DataFile, DataParams, SectionStats};
 
 /// Arguments of `viscut inspect`.
 #[derive(clap::Args, Debug)]
@@ -15,37 +15,20 @@ pub struct Args {
     pub json: bool,
 }
 
+/// What `--json` prints.
 #[derive(serde::Serialize)]
 struct Report<'a> {
     file: String,
     file_bytes: usize,
-    params: &'a viscut_core::format::DataParams,
+    params: &'a DataParams,
     stats: viscut_core::format::DataStats,
     height_bytes: usize,
     baseline_bytes: usize,
     ratio: f64,
 }
 
-/// Runs `viscut inspect`.
-pub fn run(a: Args) -> Result<()> {
-    let f = DataFile::open(&a.file, None)?;
-    let stats = f.stats();
-    let (hb, bb) = (stats.height_bytes(), stats.baseline_bytes());
-    let r = Report {
-        file: a.file.display().to_string(),
-        file_bytes: f.file_bytes(),
-        params: f.params(),
-        stats,
-        height_bytes: hb,
-        baseline_bytes: bb,
-        ratio: hb as f64 / bb as f64,
-    };
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
-        return Ok(());
-    }
-    let p = f.params();
-    println!("{} ({} bytes)", r.file, r.file_bytes);
+/// The parameters: directions, codings, thresholds, the fields.
+fn print_params(p: &DataParams) {
     println!(
         "  N = {} ({} ordering), coding {}, SVC values {}, VCF values {}",
         1u64 << p.directions.log2_n,
@@ -77,46 +60,70 @@ pub fn run(a: Args) -> Result<()> {
             g.height, g.params.near_rings, g.params.far_rings, g.params.sectors, g.params.near
         );
     }
-    let show = |name: &str, s: &SectionStats| {
-        println!(
-            "  {name}: {} cuts, {} nodes; size min {} median {} mean {:.1} p95 {} max {}",
-            s.cuts, s.nodes, s.min, s.median, s.mean, s.p95, s.max
-        );
-        let hist: Vec<String> = s
-            .histogram
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c > 0)
-            .map(|(b, c)| format!("{}–{}: {c}", 1u64 << b, (2u64 << b) - 1))
-            .collect();
-        println!("    histogram: {}", hist.join(", "));
-        let lin: Vec<String> = s
-            .linear_histogram
-            .iter()
-            .enumerate()
-            .map(|(b, c)| {
-                let w = s.linear_width();
-                let a = s.min + b as u32 * w;
-                format!("{}–{}: {c}", a, a + w - 1)
-            })
-            .collect();
-        println!("    in 10 equal buckets: {}", lin.join(", "));
-        println!(
-            "    bytes: height-coded {} ({:.2} MB), index-coded {} ({:.2} MB), baseline index + f32 {} ({:.2} MB)",
-            s.height_bytes,
-            s.height_bytes as f64 / 1e6,
-            s.index_bytes,
-            s.index_bytes as f64 / 1e6,
-            s.baseline_bytes,
-            s.baseline_bytes as f64 / 1e6
-        );
+}
+
+/// A section's cuts: sizes, histograms, bytes in every coding.
+fn print_section(name: &str, s: &SectionStats) {
+    println!(
+        "  {name}: {} cuts, {} nodes; size min {} median {} mean {:.1} p95 {} max {}",
+        s.cuts, s.nodes, s.min, s.median, s.mean, s.p95, s.max
+    );
+    let hist: Vec<String> = s
+        .histogram
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c > 0)
+        .map(|(b, c)| format!("{}–{}: {c}", 1u64 << b, (2u64 << b) - 1))
+        .collect();
+    println!("    histogram: {}", hist.join(", "));
+    let lin: Vec<String> = s
+        .linear_histogram
+        .iter()
+        .enumerate()
+        .map(|(b, c)| {
+            let w = s.linear_width();
+            let a = s.min + b as u32 * w;
+            format!("{}–{}: {c}", a, a + w - 1)
+        })
+        .collect();
+    println!("    in 10 equal buckets: {}", lin.join(", "));
+    println!(
+        "    bytes: height-coded {} ({:.2} MB), index-coded {} ({:.2} MB), baseline index + f32 {} ({:.2} MB)",
+        s.height_bytes,
+        s.height_bytes as f64 / 1e6,
+        s.index_bytes,
+        s.index_bytes as f64 / 1e6,
+        s.baseline_bytes,
+        s.baseline_bytes as f64 / 1e6
+    );
+}
+
+/// Runs `viscut inspect`.
+pub fn run(a: Args) -> Result<()> {
+    let f = DataFile::open(&a.file, None)?;
+    let stats = f.stats();
+    let (hb, bb) = (stats.height_bytes(), stats.baseline_bytes());
+    let r = Report {
+        file: a.file.display().to_string(),
+        file_bytes: f.file_bytes(),
+        params: f.params(),
+        stats,
+        height_bytes: hb,
+        baseline_bytes: bb,
+        ratio: hb as f64 / bb as f64,
     };
-    show("SVC", &r.stats.svc);
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
+    println!("{} ({} bytes)", r.file, r.file_bytes);
+    print_params(f.params());
+    print_section("SVC", &r.stats.svc);
     if let Some(v) = &r.stats.vcf {
-        show("VCF", v);
+        print_section("VCF", v);
     }
     if let Some(g) = &r.stats.ground {
-        show("ground field", g);
+        print_section("ground field", g);
     }
     println!(
         "  all cuts: height-coded {:.2} MB, baseline {:.2} MB, ratio {:.3}",
