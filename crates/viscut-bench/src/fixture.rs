@@ -89,40 +89,45 @@ fn scene(which: BenchScene, k: f64) -> SceneResult {
     }
 }
 
-/// A report of made-up figures: two scenes, three methods, contact errors and (with
-/// `with_sweep`) two sweep points.
-pub(crate) fn report(quick: bool, with_sweep: bool) -> BenchReport {
-    let sweep = if with_sweep {
-        vec![
-            SweepPoint {
-                function: SvcFunction::Visibility,
-                svc_error: 0.0,
-                svc_solid_angle: 0.0125,
-                data_bytes: 12_345_678,
-                baseline_bytes: 45_678_901,
-                error: error(1.5),
-            },
-            SweepPoint {
-                function: SvcFunction::VisibilityCosine,
-                svc_error: 0.04,
-                svc_solid_angle: 0.00625,
-                data_bytes: 2_345_678,
-                baseline_bytes: 5_678_901,
-                error: error(2.5),
-            },
-        ]
-    } else {
-        Vec::new()
-    };
+/// A report of made-up figures: two scenes, three methods, contact errors and two sweep
+/// points.
+pub(crate) fn full_report() -> BenchReport {
+    let sweep = vec![
+        SweepPoint {
+            function: SvcFunction::Visibility,
+            svc_error: 0.0,
+            svc_solid_angle: 0.0125,
+            data_bytes: 12_345_678,
+            baseline_bytes: 45_678_901,
+            error: error(1.5),
+        },
+        SweepPoint {
+            function: SvcFunction::VisibilityCosine,
+            svc_error: 0.04,
+            svc_solid_angle: 0.00625,
+            data_bytes: 2_345_678,
+            baseline_bytes: 5_678_901,
+            error: error(2.5),
+        },
+    ];
     BenchReport {
         machine: "Test CPU, 2 cores".into(),
         runs: 5,
-        quick,
+        quick: false,
         backend: "bvh".into(),
         scenes: vec![
             scene(BenchScene::Teapot, 1.0),
             scene(BenchScene::Bunny, 2.0),
         ],
         sweep,
+    }
+}
+
+/// The same report as the small version (`--quick`), without the sweep.
+pub(crate) fn quick_report() -> BenchReport {
+    BenchReport {
+        quick: true,
+        sweep: Vec::new(),
+        ..full_report()
     }
 }

@@ -20,19 +20,16 @@ pub fn write_json(path: &Path, r: &BenchReport) -> Result<(), BenchError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixture::report;
+    use crate::fixture::{full_report, quick_report};
 
     #[test]
     fn the_json_is_what_the_bench_always_wrote() {
-        assert_eq!(
-            to_json(&report(false, true)),
-            include_str!("testdata/full.json")
-        );
+        assert_eq!(to_json(&full_report()), include_str!("testdata/full.json"));
     }
 
     #[test]
     fn methods_are_a_list_in_report_order_with_their_names() {
-        let v: serde_json::Value = serde_json::from_str(&to_json(&report(true, false))).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&to_json(&quick_report())).unwrap();
         let methods = v["scenes"][0]["methods"].as_array().unwrap();
         let names: Vec<&str> = methods
             .iter()
@@ -47,7 +44,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("viscut-bench-json-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("report.json");
-        let r = report(false, true);
+        let r = full_report();
         write_json(&path, &r).unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), to_json(&r));
         std::fs::remove_dir_all(&dir).unwrap();

@@ -188,23 +188,17 @@ fn sweep(r: &BenchReport) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixture::report;
+    use crate::fixture::{full_report, quick_report};
 
     #[test]
     fn the_markdown_is_what_the_bench_always_wrote() {
-        assert_eq!(
-            markdown(&report(false, true)),
-            include_str!("testdata/full.md")
-        );
-        assert_eq!(
-            markdown(&report(true, false)),
-            include_str!("testdata/quick.md")
-        );
+        assert_eq!(markdown(&full_report()), include_str!("testdata/full.md"));
+        assert_eq!(markdown(&quick_report()), include_str!("testdata/quick.md"));
     }
 
     #[test]
     fn the_tables_hold_every_scene_and_method() {
-        let r = report(true, false);
+        let r = quick_report();
         let md = markdown(&r);
         assert!(
             md.contains("(quick version: N = 2^10, small fields)"),
@@ -219,12 +213,12 @@ mod tests {
         }
         // No sweep, no sweep table.
         assert!(!md.contains("| SVC |"), "{md}");
-        assert!(markdown(&report(false, true)).contains("| visibility-cosine | 0.04 |"));
+        assert!(markdown(&full_report()).contains("| visibility-cosine | 0.04 |"));
     }
 
     #[test]
     fn the_ratio_row_is_ours_over_the_baseline() {
-        let r = report(false, false);
+        let r = full_report();
         let q = r.scenes[0].ratios();
         let row = ratios(&r).lines().nth(3).unwrap().to_string();
         assert_eq!(

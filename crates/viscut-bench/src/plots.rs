@@ -201,7 +201,7 @@ mod tests {
     #[test]
     fn the_plots_are_what_the_bench_always_drew() {
         let dir = std::env::temp_dir().join(format!("viscut-bench-plots-{}", std::process::id()));
-        let paths = write_plots(&crate::fixture::report(false, true), &dir).unwrap();
+        let paths = write_plots(&crate::fixture::full_report(), &dir).unwrap();
         let want = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/testdata/plots-full");
         let names: Vec<_> = paths
             .iter()
@@ -227,7 +227,7 @@ mod tests {
             );
         }
         // Without a sweep, no error-against-size plot.
-        let paths = write_plots(&crate::fixture::report(true, false), &dir).unwrap();
+        let paths = write_plots(&crate::fixture::quick_report(), &dir).unwrap();
         assert_eq!(paths.len(), 4);
         std::fs::remove_dir_all(&dir).unwrap();
     }

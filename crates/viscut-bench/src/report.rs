@@ -161,11 +161,11 @@ pub fn machine() -> String {
 
 #[cfg(test)]
 mod tests {
-    use crate::fixture::report;
+    use crate::fixture::full_report;
 
     #[test]
     fn ratios_are_ours_and_the_papers_over_the_baseline() {
-        let r = report(false, false);
+        let r = full_report();
         let sc = &r.scenes[0];
         let q = sc.ratios();
         let (b, p, o) = (&sc.methods.baseline, &sc.methods.paper, &sc.methods.ours);
