@@ -7,7 +7,7 @@
 //!
 //! | method | cuts | merge |
 //! |---|---|---|
-//! | baseline [2] + [6] | index-coded, f32 values | overlap search |
+//! | baseline \[2\] + \[6\] | index-coded, f32 values | overlap search |
 //! | paper | height-coded, 1-bit values | the counter merge, step by step |
 //! | ours | height-coded, 1-bit values | counter merge with runs |
 //!

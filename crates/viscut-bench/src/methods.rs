@@ -2,7 +2,7 @@
 //!
 //! | method | [`MergeMethod`] | cuts | merge |
 //! |---|---|---|---|
-//! | baseline [2] + [6] | `Overlap` | index-coded, f32 values | overlap search |
+//! | baseline \[2\] + \[6\] | `Overlap` | index-coded, f32 values | overlap search |
 //! | paper | `CounterLiteral` | height-coded | the counter merge, step by step |
 //! | ours | `Counter` | height-coded | counter merge with runs |
 //!
@@ -47,7 +47,7 @@ pub(crate) fn serialize_method_name<S: Serializer>(
 /// One value per method.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PerMethod<T> {
-    /// The baseline [2]+[6] ([`MergeMethod::Overlap`]).
+    /// The baseline \[2\]+\[6\] ([`MergeMethod::Overlap`]).
     pub baseline: T,
     /// The paper's method ([`MergeMethod::CounterLiteral`]).
     pub paper: T,

@@ -41,7 +41,7 @@ impl BenchScene {
         }
     }
 
-    /// The paper's Table 1 row: vertices, objects, data [2]+[6] (MB), times [2]+[6]
+    /// The paper's Table 1 row: vertices, objects, data \[2\]+\[6\] (MB), times \[2\]+\[6\]
     /// (edit, move, s), data of the paper's method (MB), its times (edit, move, s).
     pub fn paper(self) -> PaperRow {
         match self {
@@ -104,11 +104,11 @@ pub struct PaperRow {
     pub vertices: usize,
     /// Objects.
     pub objects: usize,
-    /// Data of [2]+[6], MB.
+    /// Data of \[2\]+\[6\], MB.
     pub base_mb: f64,
-    /// BRDF edit / view / lighting time of [2]+[6], s.
+    /// BRDF edit / view / lighting time of \[2\]+\[6\], s.
     pub base_edit: f64,
-    /// Object move time of [2]+[6], s.
+    /// Object move time of \[2\]+\[6\], s.
     pub base_move: f64,
     /// Data of the paper's method, MB.
     pub paper_mb: f64,

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use serde::Serialize;
-use viscut_core::brdf::ParamValue;
+use viscut_core::brdf::{Brdf, ParamValue};
 use viscut_render::camera::Camera;
 use viscut_render::engine::{Engine, MergeMethod};
 
@@ -73,11 +73,17 @@ fn edit_exponent(run: usize) -> f32 {
     if run.is_multiple_of(2) { 70.0 } else { 15.0 }
 }
 
+/// The BRDF with run `run`'s exponent: an error for a BRDF without one.
+fn exponent_edit(brdf: &Brdf, run: usize) -> Result<Brdf, BenchError> {
+    let mut brdf = brdf.clone();
+    brdf.set("exponent", ParamValue::Scalar(edit_exponent(run)))?;
+    Ok(brdf)
+}
+
 /// A BRDF edit: the Blinn-Phong exponent (a BRDF without one is an error).
 fn time_brdf_edit(c: &mut Contender, seq: &EditSequence, run: usize) -> Result<(), BenchError> {
     let e = &mut c.engine;
-    let mut brdf = e.objects()[seq.edit_object].brdf.clone();
-    brdf.set("exponent", ParamValue::Scalar(edit_exponent(run)))?;
+    let brdf = exponent_edit(&e.objects()[seq.edit_object].brdf, run)?;
     let t = Instant::now();
     e.set_brdf(seq.edit_object, brdf);
     e.update(seq.eye);
@@ -171,6 +177,26 @@ mod tests {
         assert_eq!(turn_order(1), [CounterLiteral, Counter, Overlap]);
         assert_eq!(turn_order(2), [Counter, Overlap, CounterLiteral]);
         assert_eq!(turn_order(3), turn_order(0));
+    }
+
+    #[test]
+    fn the_exponent_edit_sets_the_exponent_or_fails() {
+        use viscut_core::brdf::{BlinnPhong, Lambert};
+        let bp = Brdf::BlinnPhong(BlinnPhong {
+            diffuse: [0.5; 3],
+            specular: [0.25; 3],
+            exponent: 15.0,
+        });
+        for (run, want) in [(0, 70.0), (1, 15.0)] {
+            match exponent_edit(&bp, run).unwrap() {
+                Brdf::BlinnPhong(b) => assert_eq!(b.exponent, want),
+                other => panic!("the model changed: {other:?}"),
+            }
+        }
+        // A wrong parameter name is an error, not a silent no-op.
+        let lambert = Brdf::Lambert(Lambert { albedo: [0.5; 3] });
+        let e = exponent_edit(&lambert, 0).unwrap_err();
+        assert!(matches!(e, BenchError::Core(_)), "{e}");
     }
 
     #[test]
