@@ -1,6 +1,7 @@
 //! One scene measured: the three engines built on the same data, checked against the
 //! brute-force reference and each other at the starting state, timed on the same
-//! sequence of edits, checked against each other again, and summarised by medians.
+//! sequence of edits, checked against each other again, and summarised by medians: one
+//! row of Table 1 (`../shared/design/METHOD.md`, "The paper's results").
 
 use std::time::Instant;
 
@@ -20,8 +21,9 @@ use crate::stats::{
     max_difference_to_ours, max_image_difference, max_pairwise_difference, median, median_count,
 };
 use crate::timing::{Contender, EditSequence, time_runs};
-use crate::{BenchError, BenchOptions, BenchScene, MethodResult, PerMethod, SceneResult};
-use crate::{load_scene, scenes::Moves};
+use crate::{
+    BenchError, BenchOptions, BenchScene, MethodResult, PerMethod, SceneResult, load_scene,
+};
 
 /// The starting state, against the brute-force reference.
 struct StartState {
@@ -149,7 +151,7 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
     let engines = three_engines(ours, &params)?;
     let mut cs = engines.map(|_, e| Contender::new(e, eye));
     let start = measure_start(&cs, eye, &params, opts)?;
-    let moves: Moves = which.moves(&scene);
+    let moves = which.moves(&scene);
     let seq = EditSequence {
         camera: &camera,
         eye,
