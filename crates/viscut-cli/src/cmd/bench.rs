@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use viscut_bench::{
-    BenchOptions, BenchScene, markdown, run as run_bench, write_figures, write_json, write_plots,
+    BenchOptions, SceneSelection, markdown, run as run_bench, write_figures, write_json,
+    write_plots,
 };
 use viscut_core::atomic::write_atomic;
 use viscut_trace::Backend;
@@ -50,10 +51,11 @@ const METHOD_TOLERANCE: f64 = 1e-4;
 
 /// Runs `viscut bench`.
 pub fn run(a: Args) -> Result<()> {
-    let scenes = match a.scene.as_str() {
-        "all" => vec![BenchScene::Teapot, BenchScene::Bunny],
-        s => vec![s.parse::<BenchScene>().map_err(anyhow::Error::msg)?],
-    };
+    let scenes = a
+        .scene
+        .parse::<SceneSelection>()
+        .map_err(anyhow::Error::msg)?
+        .scenes();
     if a.runs == 0 {
         bail!("--runs must be at least 1");
     }

@@ -10,6 +10,7 @@ use viscut_scene::reference::reference_colors;
 use viscut_trace::Backend;
 
 use super::common::SceneArgs;
+use viscut_render::raster::draw_colors;
 
 /// Arguments of `viscut reference`.
 #[derive(clap::Args, Debug)]
@@ -37,9 +38,7 @@ pub fn run(a: Args) -> Result<()> {
         !a.scene.quiet,
     )?;
     let im = &b.scene.file.image;
-    let img = b
-        .engine
-        .draw_colors(&b.camera, &colors, im.width, im.height, im.samples);
+    let img = draw_colors(&b.engine, &b.camera, &colors, im.size());
     write_image(&a.output, &img, im.exposure, im.tonemap)?;
     if let Some(p) = &a.vertex_colors {
         VertexColors {

@@ -8,6 +8,7 @@ use viscut_render::compare::VertexColors;
 use viscut_render::image_io::write_image;
 
 use super::common::SceneArgs;
+use viscut_render::raster::draw;
 
 /// Arguments of `viscut render`.
 #[derive(clap::Args, Debug)]
@@ -42,7 +43,7 @@ pub fn run(a: Args) -> Result<()> {
     let first = b.engine.last_times();
     let im = &b.scene.file.image;
     let t = Instant::now();
-    let img = b.engine.draw(&b.camera, im.width, im.height, im.samples);
+    let img = draw(&b.engine, &b.camera, im.size());
     let draw = t.elapsed().as_secs_f64();
     let t = Instant::now();
     write_image(&a.output, &img, im.exposure, im.tonemap)?;

@@ -57,8 +57,6 @@ pub use reencode::ReencodedData;
 pub use stats::{DataStats, SectionStats};
 pub use write::write_data_file;
 
-pub use crate::atomic::{make_readable, temp_beside, write_atomic}; // moved: crate::atomic
-pub use crate::svc::SvcFunction; // moved: crate::svc::SvcFunction
 
 /// The first 8 bytes of every data file.
 pub const MAGIC: [u8; 8] = *b"VISCUT\r\n";

@@ -8,6 +8,7 @@ use crate::error::{CoreError, FormatError};
 use crate::field::{FieldParams, GroundFieldParams};
 use crate::select::{ErrorMeasure, SelectParams};
 use crate::sphere::RepulsionParams;
+use crate::svc::SvcFunction;
 use crate::tree::LeafOrdering;
 
 fn sample(coding: CutCoding) -> (DataParams, CutStreams, CutStreams) {

@@ -20,7 +20,7 @@ use super::merge::Receiver;
 use super::object::{Object, ObjectKind};
 
 /// How the grounds' analytic SVC is made.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct GroundSvcParams {
     /// The cut selection.
     pub select: SelectParams,

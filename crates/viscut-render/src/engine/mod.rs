@@ -57,8 +57,6 @@ use glam::Vec3;
 use viscut_core::brdf::Brdf;
 use viscut_core::light::{EnvMap, LightTree};
 use viscut_core::merge::MergedCut;
-use viscut_core::select::SelectParams;
-use viscut_core::svc::SvcFunction;
 use viscut_core::tree::DirectionTree;
 
 pub use ground::GroundSvcParams;
@@ -68,8 +66,6 @@ pub use object::{Object, ObjectKind};
 pub use shade::NodeDirections;
 
 use crate::RenderError;
-use crate::camera::Camera;
-use crate::raster::{HdrImage, ImageSize};
 use cache::MergedCutCache;
 use field_group::InsidePoints;
 use ground::GroundSvc;
@@ -112,27 +108,6 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// An engine over `objects` lit by `env`. `svc` and `svc_function` make the
-    /// ground's analytic SVC. Nothing is merged until [`Engine::update`].
-    ///
-    /// The same as [`Engine::with_ground_svc`], which takes the last two as one struct.
-    // compat: kept with its six parameters for the callers in other crates (build,
-    // viscut-bench); the lead moves them to `Engine::with_ground_svc` and removes it.
-    pub fn new(
-        tree: Arc<DirectionTree>,
-        objects: Vec<Object>,
-        env: Environment,
-        method: MergeMethod,
-        svc: SelectParams,
-        svc_function: SvcFunction,
-    ) -> Result<Self, RenderError> {
-        let ground = GroundSvcParams {
-            select: svc,
-            function: svc_function,
-        };
-        Self::with_ground_svc(tree, objects, env, method, ground)
-    }
-
     /// An engine over `objects` lit by `env`, whose grounds' analytic SVC `ground` says
     /// how to make. Nothing is merged until [`Engine::update`].
     pub fn with_ground_svc(
@@ -311,38 +286,6 @@ impl Engine {
             shaded,
         };
         self.last
-    }
-
-    /// Draws the objects with their vertex colours (and the environment behind them);
-    /// see [`crate::raster::draw`].
-    // moved: crate::raster::draw (this wrapper stays for the callers in other crates)
-    pub fn draw(&self, camera: &Camera, width: u32, height: u32, samples: u32) -> HdrImage {
-        let size = ImageSize {
-            width,
-            height,
-            samples,
-        };
-        crate::raster::draw(self, camera, size)
-    }
-
-    /// Draws the objects with other vertex colours (a reference's, a heat map's), one
-    /// list per object; see [`crate::raster::draw_colors`].
-    // moved: crate::raster::draw_colors (this wrapper, with its six parameters, stays for
-    // the callers in other crates until the lead moves them and removes it)
-    pub fn draw_colors(
-        &self,
-        camera: &Camera,
-        colors: &[Vec<Vec3>],
-        width: u32,
-        height: u32,
-        samples: u32,
-    ) -> HdrImage {
-        let size = ImageSize {
-            width,
-            height,
-            samples,
-        };
-        crate::raster::draw_colors(self, camera, colors, size)
     }
 
     /// Centre and radius of a sphere around the non-ground objects (the whole scene if
