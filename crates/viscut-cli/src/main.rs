@@ -1,6 +1,10 @@
 //! `viscut`: the command-line program. It parses options into plain data and calls the
 //! libraries; every subcommand lives in `cmd/`.
 
+// The doc comments of the argument structs are the `--help` texts, written for the
+// terminal ("the baseline [2]", "default <out>/report.json"), not rustdoc Markdown.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 mod cmd;
 
 use clap::{Parser, Subcommand};

@@ -1,5 +1,5 @@
 //! Merge throughput: our counter merge, the paper's literal counter merge and the
-//! overlap-search merge of [2], on SVC- and VCF-like cuts at N = 32,768.
+//! overlap-search merge of \[2\], on SVC- and VCF-like cuts at N = 32,768.
 //!
 //! `cargo bench -p viscut-core --bench merge`
 //!
@@ -7,7 +7,7 @@
 //! VCF-like cuts; one iteration merges each SVC with two groups (the shading case,
 //! 1 SVC × 2 groups of 8 = 17 inputs), or with one VCF cut (a product), or interpolates
 //! one group (a weighted sum of 8). Our methods read height-coded cuts with 8-bit SVC and
-//! 1-bit VCF values; the baseline reads index-coded cuts with f32 values, as [2] stores
+//! 1-bit VCF values; the baseline reads index-coded cuts with f32 values, as \[2\] stores
 //! them, and, to separate traversal from value decoding, also index-coded cuts with the
 //! same 8-bit / 1-bit values.
 

@@ -1,4 +1,4 @@
-//! Index-coded cuts, the baseline of [1] and [2] (METHOD.md, "The compact cut"): every
+//! Index-coded cuts, the baseline of \[1\] and \[2\] (METHOD.md, "The compact cut"): every
 //! node stores its level-order index index(h, C) = 2^(H−h) − 1 + C/2^h, as little-endian
 //! u16 while 2N − 1 ≤ 65,536 ([`index_width`] 2), else u32. [`IndexCodec::encode`]
 //! writes an index, [`IndicesRef`] reads it back.

@@ -9,7 +9,7 @@
 //! heights before it, which is the paper's compact cut:
 //!
 //! - **height-coded** ([`HeightCutRef`]): 4 bits of height per node plus its value;
-//! - **index-coded** ([`IndexCutRef`], the baseline of [1] and [2]): the node's
+//! - **index-coded** ([`IndexCutRef`], the baseline of \[1\] and \[2\]): the node's
 //!   level-order index (16 bits while 2N − 1 ≤ 65,536) plus its value.
 //!
 //! The conversion is lossless both ways: index(h, C) = 2^(H−h) − 1 + C/2^h, and back

@@ -12,7 +12,7 @@ use crate::error::CoreError;
 pub enum CutCoding {
     /// 4-bit heights (the paper).
     Height,
-    /// Level-order indices (the baseline of [1], [2]).
+    /// Level-order indices (the baseline of \[1\], \[2\]).
     Index,
 }
 

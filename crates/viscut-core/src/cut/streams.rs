@@ -98,7 +98,7 @@ pub struct CutStreams {
     pub positions: Vec<u8>,
     /// Values.
     pub values: Vec<u8>,
-    /// Cut i is nodes [offsets[i], offsets[i + 1]).
+    /// Cut i is nodes `offsets[i]` up to, not including, `offsets[i + 1]`.
     pub offsets: Vec<u64>,
 }
 

@@ -40,7 +40,7 @@
 //!    cuts. SVCs are usually several times finer than VCF cuts, so most result nodes are
 //!    emitted this way.
 //!
-//! # The overlap-search merge ([`overlap_merge`], the baseline of [2])
+//! # The overlap-search merge ([`overlap_merge`], the baseline of \[2\])
 //!
 //! Index-coded cuts. Each input's current node is decoded from its index to a leaf span
 //! once, when the cut advances. A step finds the frontier (the latest start among the
@@ -58,7 +58,7 @@
 //! | `combine` | [`MergeOp`] (weighted groups), [`MergedCut`], [`Combiner`] |
 //! | `counter` | our counter merge: counters as ends, runs, zero skip |
 //! | `literal` | the paper's counter merge, step by step |
-//! | `overlap` | the overlap-search merge of [2] |
+//! | `overlap` | the overlap-search merge of \[2\] |
 
 mod combine;
 mod counter;

@@ -1,4 +1,4 @@
-//! The overlap-search merge of [2] over index-coded cuts (METHOD.md, "The cut merge":
+//! The overlap-search merge of \[2\] over index-coded cuts (METHOD.md, "The cut merge":
 //! "tests for overlap and advances again and again until the nodes overlap"). Each
 //! input's current node is decoded from its level-order index to a leaf span once, when
 //! the cut advances. A step finds the frontier (the latest start among the current
@@ -10,7 +10,7 @@ use super::combine::{Combiner, MergeOp, MergedCut};
 use super::dispatch;
 use crate::cut::IndexCutRef;
 
-/// The overlap-search merge of [2] over index-coded cuts into `out` (cleared first).
+/// The overlap-search merge of \[2\] over index-coded cuts into `out` (cleared first).
 /// `inputs` must be valid cuts of a tree of height `big_h`.
 pub fn overlap_merge(big_h: u32, inputs: &[IndexCutRef<'_>], op: &MergeOp, out: &mut MergedCut) {
     op.check(inputs.len());

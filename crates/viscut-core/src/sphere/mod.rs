@@ -1,6 +1,6 @@
 //! Sample directions on the unit sphere: point repulsion, neighbour grids and
 //! uniformity figures (METHOD.md, "Shading": N directions "spread evenly over the
-//! unit sphere by point repulsion [5]; each stands for 4π/N steradians").
+//! unit sphere by point repulsion \[5\]; each stands for 4π/N steradians").
 //!
 //! # Generation
 //!
