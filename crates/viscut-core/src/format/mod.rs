@@ -57,7 +57,6 @@ pub use reencode::ReencodedData;
 pub use stats::{DataStats, SectionStats};
 pub use write::write_data_file;
 
-
 /// The first 8 bytes of every data file.
 pub const MAGIC: [u8; 8] = *b"VISCUT\r\n";
 /// The format version this program reads and writes.
