@@ -14,43 +14,17 @@ use viscut_mesh::{LoadOptions, Mesh, Weld, load, primitives};
 use viscut_precompute::{PrecomputeParams, PrecomputeReport};
 use viscut_render::RenderError;
 use viscut_render::camera::Camera;
-use viscut_render::engine::{
-    Engine, Environment, GroundSvcParams, MergeMethod, Object, ObjectKind,
-};
+use viscut_render::engine::{Engine, Environment, GroundSvcParams, Object, ObjectKind};
 use viscut_render::envmap::load_envmap;
-use viscut_trace::Backend;
 
 use crate::BuildError;
+pub use crate::data_files::BuildOptions;
 use crate::data_files::{DataFiles, DataRequest};
 use crate::object::{
     GROUND_RESOLUTION, GROUND_SIZE, ObjectSpec, PrimitiveSpec, SPHERE_DIAMETER,
     SPHERE_SUBDIVISIONS, TEAPOT_SEGMENTS,
 };
 use crate::scene::Scene;
-
-/// How a scene is turned into an engine.
-#[derive(Clone, Debug)]
-pub struct BuildOptions {
-    /// Ray tracing back end for precomputation.
-    pub backend: Backend,
-    /// Progress bars on standard error.
-    pub progress: bool,
-    /// The merge traversal (its coding decides which data files are used).
-    pub method: MergeMethod,
-    /// Recompute data even when a current file exists.
-    pub force: bool,
-}
-
-impl Default for BuildOptions {
-    fn default() -> Self {
-        Self {
-            backend: Backend::best(),
-            progress: false,
-            method: MergeMethod::Counter,
-            force: false,
-        }
-    }
-}
 
 /// What building did.
 #[derive(Clone, Debug, Default, serde::Serialize)]

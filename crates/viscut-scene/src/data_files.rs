@@ -16,9 +16,10 @@ use viscut_precompute::{
     PrecomputeParams, PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash,
 };
 use viscut_render::RenderError;
+use viscut_render::engine::MergeMethod;
+use viscut_trace::Backend;
 
 use crate::BuildError;
-use crate::build::BuildOptions;
 
 fn sanitise(name: &str) -> String {
     name.chars()
@@ -30,6 +31,30 @@ fn sanitise(name: &str) -> String {
             }
         })
         .collect()
+}
+
+/// How a scene is turned into an engine.
+#[derive(Clone, Debug)]
+pub struct BuildOptions {
+    /// Ray tracing back end for precomputation.
+    pub backend: Backend,
+    /// Progress bars on standard error.
+    pub progress: bool,
+    /// The merge traversal (its coding decides which data files are used).
+    pub method: MergeMethod,
+    /// Recompute data even when a current file exists.
+    pub force: bool,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        Self {
+            backend: Backend::best(),
+            progress: false,
+            method: MergeMethod::Counter,
+            force: false,
+        }
+    }
 }
 
 /// The data file path of a mesh in a data folder: `{source}-{hash}-{coding}.vcut`.

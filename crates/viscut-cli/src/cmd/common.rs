@@ -29,7 +29,7 @@ pub struct SceneArgs {
     #[arg(long)]
     pub backend: Option<Backend>,
     /// Merge traversal: counter (ours), literal (the paper's), overlap (the baseline [2]).
-    #[arg(long, value_parser = parse_method)]
+    #[arg(long)]
     pub method: Option<MergeMethod>,
     /// Node directions for shading: light-weighted (default) or mean (METHOD.md's).
     #[arg(long)]
@@ -44,17 +44,6 @@ pub struct SceneArgs {
     /// No progress output.
     #[arg(short, long)]
     pub quiet: bool,
-}
-
-fn parse_method(s: &str) -> Result<MergeMethod, String> {
-    match s {
-        "counter" => Ok(MergeMethod::Counter),
-        "literal" => Ok(MergeMethod::CounterLiteral),
-        "overlap" => Ok(MergeMethod::Overlap),
-        _ => Err(format!(
-            "unknown merge method {s:?} (expected counter, literal or overlap)"
-        )),
-    }
 }
 
 /// A built scene.

@@ -4,7 +4,10 @@
 
 use glam::{DVec3, Vec3};
 
-use super::repulsion::mean_spacing;
+/// Mean spacing a = √(4π/N) of N evenly spread points on the unit sphere.
+pub fn mean_spacing(n: usize) -> f64 {
+    (4.0 * std::f64::consts::PI / n as f64).sqrt()
+}
 
 /// A uniform 3-D grid over the cube [−1, 1]³ that buckets points of the unit sphere,
 /// for neighbour queries within one cell size.

@@ -48,8 +48,8 @@ mod grid;
 mod repulsion;
 mod uniformity;
 
-pub use grid::{NearestDirection, SphereGrid};
-pub use repulsion::{MAX_LOG2_N, MIN_LOG2_N, RepulsionParams, generate_directions, mean_spacing};
+pub use grid::{NearestDirection, SphereGrid, mean_spacing};
+pub use repulsion::{MAX_LOG2_N, MIN_LOG2_N, RepulsionParams, generate_directions};
 pub use uniformity::{Uniformity, spherical_triangle_area, uniformity, voronoi_areas};
 
 #[cfg(test)]

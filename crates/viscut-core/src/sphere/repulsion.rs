@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 
-use super::grid::SphereGrid;
+use super::grid::{SphereGrid, mean_spacing};
 use crate::error::CoreError;
 
 /// Smallest supported log2 of the direction count.
@@ -85,11 +85,6 @@ impl RepulsionParams {
         }
         Ok(())
     }
-}
-
-/// Mean spacing a = √(4π/N) of N evenly spread points on the unit sphere.
-pub fn mean_spacing(n: usize) -> f64 {
-    (4.0 * std::f64::consts::PI / n as f64).sqrt()
 }
 
 /// Generates N = 2^k evenly spread unit directions by point repulsion.

@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use super::grid::SphereGrid;
-use super::repulsion::mean_spacing;
+use super::grid::mean_spacing;
 
 /// Uniformity figures of a direction set.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

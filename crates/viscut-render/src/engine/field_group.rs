@@ -19,8 +19,7 @@ use viscut_core::cut::{AnyCutRef, CutStreamsRef};
 use viscut_core::merge::MergeOp;
 use viscut_core::tree::index_height;
 
-use super::merge::Receiver;
-use super::object::{Object, ObjectKind};
+use super::object::{Object, ObjectKind, Receiver};
 
 /// What the field lookup does with sample points inside an object.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

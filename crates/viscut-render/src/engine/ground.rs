@@ -16,8 +16,7 @@ use viscut_core::select::{CutSelector, SelectParams};
 use viscut_core::svc::{SvcFunction, ground_leaf_function};
 use viscut_core::tree::DirectionTree;
 
-use super::merge::Receiver;
-use super::object::{Object, ObjectKind};
+use super::object::{Object, ObjectKind, Receiver};
 
 /// How the grounds' analytic SVC is made.
 #[derive(Clone, Copy, Debug)]

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use rayon::prelude::*;
-use viscut_core::cut::{AnyCutRef, CutCoding, CutStreams, HeightCutRef, IndexCutRef};
+use viscut_core::cut::{AnyCutRef, CutStreams, HeightCutRef, IndexCutRef};
 use viscut_core::merge::{MergeOp, MergedCut, counter_merge, counter_merge_literal, overlap_merge};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::DirectionTree;
@@ -20,30 +20,8 @@ use viscut_core::tree::DirectionTree;
 use super::Engine;
 use super::field_group::{GroupRule, InsidePoints, push_field_groups};
 use super::ground::{GroundCuts, placed_grounds};
-use super::object::{Object, ObjectKind};
-
-/// Which traversal merges the cuts.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MergeMethod {
-    /// Our counter merge (height-coded data).
-    #[default]
-    Counter,
-    /// The paper's counter merge, step by step (height-coded data).
-    CounterLiteral,
-    /// The overlap-search merge of \[2\] (index-coded data).
-    Overlap,
-}
-
-impl MergeMethod {
-    /// The cut coding the method reads.
-    pub fn coding(self) -> CutCoding {
-        match self {
-            MergeMethod::Overlap => CutCoding::Index,
-            _ => CutCoding::Height,
-        }
-    }
-}
+use super::method::MergeMethod;
+use super::object::{Object, ObjectKind, Receiver};
 
 /// How an engine merges: the traversal and what the field lookup does with points
 /// inside an object.
@@ -53,18 +31,6 @@ pub(super) struct MergeConfig {
     pub method: MergeMethod,
     /// Sample points inside an object.
     pub inside: InsidePoints,
-}
-
-/// The vertex whose cut is merged.
-pub(super) struct Receiver<'a> {
-    /// Its object's index.
-    pub object: usize,
-    /// Its object's kind.
-    pub kind: &'a ObjectKind,
-    /// Its world position.
-    pub x: Vec3,
-    /// Its normal (the ground's +Y on a ground).
-    pub normal: Option<Vec3>,
 }
 
 /// Per-thread buffers of a merge.

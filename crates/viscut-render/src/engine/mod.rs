@@ -47,6 +47,7 @@ mod field_group;
 mod ground;
 mod lighting;
 mod merge;
+mod method;
 mod object;
 mod shade;
 
@@ -61,7 +62,7 @@ use viscut_core::tree::DirectionTree;
 
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
-pub use merge::MergeMethod;
+pub use method::MergeMethod;
 pub use object::{Object, ObjectKind};
 pub use shade::NodeDirections;
 

@@ -13,7 +13,7 @@ use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::DirectionTree;
 use viscut_mesh::Mesh;
 
-use super::merge::MergeMethod;
+use super::method::MergeMethod;
 use crate::RenderError;
 
 /// What an object is, for shadows.
@@ -133,4 +133,16 @@ pub(super) fn scene_radius(objects: &[Object]) -> f32 {
             .max((b + o.translation - c).length());
     }
     r.max(1e-3)
+}
+
+/// The vertex whose cut is merged.
+pub(super) struct Receiver<'a> {
+    /// Its object's index.
+    pub object: usize,
+    /// Its object's kind.
+    pub kind: &'a ObjectKind,
+    /// Its world position.
+    pub x: Vec3,
+    /// Its normal (the ground's +Y on a ground).
+    pub normal: Option<Vec3>,
 }
