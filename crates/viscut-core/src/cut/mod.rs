@@ -49,12 +49,12 @@
 //! (LSB first). A cut is the node range [offset_i, offset_i+1) of the stream, so cuts
 //! are packed back to back with no padding; [`section_bytes`] gives the exact size.
 
-mod height;
-mod index;
-mod owned;
-mod section;
-mod streams;
-mod value;
+pub mod height;
+pub mod index;
+pub mod owned;
+pub mod section;
+pub mod streams;
+pub mod value;
 
 pub use height::{HeightCodec, HeightCutRef};
 pub use index::{IndexCodec, IndexCutRef, IndicesRef, index_width};

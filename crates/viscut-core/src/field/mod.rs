@@ -62,10 +62,10 @@
 //! | `cube` | cube-face grids on a sphere: points, nearest cell, bilinear corners |
 //! | `ground` | the ground field: [`GroundField`] and its bilinear [`GroundLookup`] |
 
-mod cube;
-mod ground;
-mod params;
-mod spheres;
+pub mod cube;
+pub mod ground;
+pub mod params;
+pub mod spheres;
 
 pub use ground::{GroundField, GroundLookup};
 pub use params::{FieldParams, GroundFieldParams, RadiusSpacing};

@@ -40,10 +40,10 @@
 //! | `projector` | [`EnvProjector`], the energy-preserving projection onto the leaves |
 //! | `tree` | [`LightTree`], lighting and light-weighted directions per node |
 
-mod env_map;
-mod projector;
-mod sky;
-mod tree;
+pub mod env_map;
+pub mod projector;
+pub mod sky;
+pub mod tree;
 
 pub use env_map::{EnvMap, Rgb, spherical_direction};
 pub use projector::EnvProjector;

@@ -60,10 +60,10 @@
 //! | `literal` | the paper's counter merge, step by step |
 //! | `overlap` | the overlap-search merge of \[2\] |
 
-mod combine;
-mod counter;
-mod literal;
-mod overlap;
+pub mod combine;
+pub mod counter;
+pub mod literal;
+pub mod overlap;
 
 pub use combine::{Combiner, MergeOp, MergedCut};
 pub use counter::counter_merge;

@@ -44,9 +44,9 @@
 //! | `grid` | neighbour grids: [`SphereGrid`], [`NearestDirection`] |
 //! | `uniformity` | [`Uniformity`] figures and exact spherical Voronoi areas |
 
-mod grid;
-mod repulsion;
-mod uniformity;
+pub mod grid;
+pub mod repulsion;
+pub mod uniformity;
 
 pub use grid::{NearestDirection, SphereGrid, mean_spacing};
 pub use repulsion::{MAX_LOG2_N, MIN_LOG2_N, RepulsionParams, generate_directions};
