@@ -14,7 +14,7 @@ use viscut_render::engine::{Engine, MergeMethod, ObjectKind};
 use viscut_render::image_io::to_srgb8;
 use viscut_render::raster::draw;
 use viscut_scene::build::{build_engine, scene_camera};
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 use crate::engines::{colors, data_bytes, encoding, three_engines};
@@ -77,9 +77,11 @@ fn measure_start(
     let (refc, _) = reference_colors(
         &cs.ours.engine,
         eye,
-        opts.backend,
-        params.ray_offset,
-        opts.progress,
+        &ReferenceOptions {
+            backend: opts.backend,
+            ray_offset: params.ray_offset,
+            progress: opts.progress,
+        },
     )?;
     let reference_seconds = t.elapsed().as_secs_f64();
     // Error near contact: ours (the methods agree).

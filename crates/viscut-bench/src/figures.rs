@@ -14,7 +14,7 @@ use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::engine::Engine;
 use viscut_render::image_io::write_image;
 use viscut_scene::build::{build_engine, scene_camera};
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 use crate::engines::colors;
@@ -62,9 +62,11 @@ impl Studio<'_> {
         let (r, _) = reference_colors(
             e,
             cam.position,
-            opts.backend,
-            scene.precompute_params().ray_offset,
-            false,
+            &ReferenceOptions {
+                backend: opts.backend,
+                ray_offset: scene.precompute_params().ray_offset,
+                progress: false,
+            },
         )?;
         let reference = dir.join(format!("{name}-reference.png"));
         write_image(

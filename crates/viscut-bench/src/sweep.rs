@@ -8,7 +8,7 @@ use viscut_core::svc::SvcFunction;
 use viscut_render::compare::error_stats;
 use viscut_render::engine::Engine;
 use viscut_scene::build::{build_engine, scene_camera};
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 use crate::engines::{baseline_bytes, colors, data_bytes};
@@ -76,9 +76,11 @@ fn reference(
     let (r, _) = reference_colors(
         e,
         eye,
-        opts.backend,
-        s.precompute_params().ray_offset,
-        opts.progress,
+        &ReferenceOptions {
+            backend: opts.backend,
+            ray_offset: s.precompute_params().ray_offset,
+            progress: opts.progress,
+        },
     )?;
     Ok(r.into_iter().flatten().collect())
 }

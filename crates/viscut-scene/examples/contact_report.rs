@@ -4,7 +4,7 @@
 //! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside]`
 use viscut_render::contact::{contact_distances, contact_errors_at, near_contact_by_object};
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 fn main() {
@@ -23,9 +23,11 @@ fn main() {
     let (r, _) = reference_colors(
         &e,
         cam.position,
-        viscut_trace::Backend::best(),
-        p.ray_offset,
-        false,
+        &ReferenceOptions {
+            backend: viscut_trace::Backend::best(),
+            ray_offset: p.ray_offset,
+            progress: false,
+        },
     )
     .expect("a reference");
     let deltas = [delta, 2.5 * delta, 5.0 * delta];

@@ -30,14 +30,29 @@ pub struct ReferenceReport {
     pub backend: String,
 }
 
+/// How the reference traces.
+#[derive(Clone, Copy, Debug)]
+pub struct ReferenceOptions {
+    /// The ray tracing back end.
+    pub backend: Backend,
+    /// Ray origin offset in bounding radii (the precomputation's, so both see the same
+    /// geometry).
+    pub ray_offset: f32,
+    /// A progress bar on standard error.
+    pub progress: bool,
+}
+
 /// Reference vertex colours of every object for a viewer at `eye`.
 pub fn reference_colors(
     engine: &Engine,
     eye: Vec3,
-    backend: Backend,
-    ray_offset: f32,
-    progress: bool,
+    opts: &ReferenceOptions,
 ) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), BuildError> {
+    let ReferenceOptions {
+        backend,
+        ray_offset,
+        progress,
+    } = *opts;
     let t0 = Instant::now();
     let occ = scene_occluder(engine, backend)?;
     let tree = engine.tree();

@@ -208,9 +208,17 @@ fn the_three_merges_shade_alike() {
 /// The brute-force reference's colours of an engine's scene, per object.
 fn reference(e: &Engine) -> Vec<Vec<Vec3>> {
     let eye = Vec3::new(3.0, 3.0, 3.0);
-    viscut_scene::reference::reference_colors(e, eye, viscut_trace::Backend::best(), 1e-4, false)
-        .unwrap()
-        .0
+    viscut_scene::reference::reference_colors(
+        e,
+        eye,
+        &viscut_scene::reference::ReferenceOptions {
+            backend: viscut_trace::Backend::best(),
+            ray_offset: 1e-4,
+            progress: false,
+        },
+    )
+    .unwrap()
+    .0
 }
 
 /// Mean absolute error against the reference `r` of the ground's vertices within

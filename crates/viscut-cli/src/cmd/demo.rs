@@ -12,7 +12,7 @@ use viscut_core::brdf::ParamValue;
 use viscut_render::compare::{error_stats, relative_errors};
 use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::write_image;
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
@@ -155,7 +155,15 @@ fn draw_start(say: &Say, b: &Built, out: &Path) -> Result<()> {
 fn check_reference(say: &Say, b: &Built, backend: Backend, out: &Path) -> Result<()> {
     let im = &b.scene.file.image;
     let offset = b.scene.precompute_params().ray_offset;
-    let (ref_colors, rep) = reference_colors(&b.engine, b.camera.position, backend, offset, false)?;
+    let (ref_colors, rep) = reference_colors(
+        &b.engine,
+        b.camera.position,
+        &ReferenceOptions {
+            backend,
+            ray_offset: offset,
+            progress: false,
+        },
+    )?;
     let ours: Vec<Vec3> = b.engine.all_colors().iter().flatten().copied().collect();
     let theirs: Vec<Vec3> = ref_colors.iter().flatten().copied().collect();
     let err = error_stats(&ours, &theirs);

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use viscut_render::compare::VertexColors;
 use viscut_render::image_io::write_image;
-use viscut_scene::reference::reference_colors;
+use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_trace::Backend;
 
 use super::common::SceneArgs;
@@ -33,9 +33,11 @@ pub fn run(a: Args) -> Result<()> {
     let (colors, rep) = reference_colors(
         &b.engine,
         b.camera.position,
-        backend,
-        offset,
-        !a.scene.quiet,
+        &ReferenceOptions {
+            backend,
+            ray_offset: offset,
+            progress: !a.scene.quiet,
+        },
     )?;
     let im = &b.scene.file.image;
     let img = draw_colors(&b.engine, &b.camera, &colors, im.size());
