@@ -61,7 +61,8 @@ pub struct Built {
 }
 
 impl SceneArgs {
-    /// Loads the scene and applies the edits and overrides.
+    /// Loads the scene and applies the edits (moves excepted: [`SceneArgs::build_scene`]
+    /// applies them to the engine) and overrides.
     pub fn load(&self) -> Result<Scene> {
         let mut scene = Scene::load(&self.scene)?;
         self.edits.apply(&mut scene)?;
@@ -85,7 +86,7 @@ impl SceneArgs {
     }
 
     /// Builds a loaded scene.
-    pub fn build_scene(&self, scene: Scene) -> Result<Built> {
+    pub fn build_scene(&self, mut scene: Scene) -> Result<Built> {
         let t = Instant::now();
         let opts = BuildOptions {
             backend: self.backend.unwrap_or_else(Backend::best),
@@ -103,6 +104,11 @@ impl SceneArgs {
             engine.set_node_directions(d);
         }
         engine.set_skip_inside(self.skip_inside_points);
+        // Moves after building: the data stays the one of the scene's own placement.
+        for (i, t) in self.edits.moves(&scene)? {
+            engine.move_object(i, t);
+            scene.file.objects[i].translation = t.into();
+        }
         let camera = scene_camera(&scene, &engine);
         engine.update(camera.position);
         Ok(Built {

@@ -1,7 +1,12 @@
 //! Scene edits from the command line: move objects, set material parameters, turn the
-//! lighting; applied to the scene before it is built.
+//! lighting. Materials, lighting and image settings are applied to the scene before it
+//! is built; moves are applied to the built engine, as the viewer moves objects, so that
+//! a move in any direction reuses the data the scene's own placement made (a ground
+//! field stays the one of the file's ground plane; off that plane the ground's vertices
+//! use the spheres, docs/DESIGN.md "Ground fields") and never starts a precomputation.
 
 use anyhow::{Context, Result, anyhow, bail};
+use glam::Vec3;
 use viscut_core::brdf::ParamValue;
 use viscut_scene::scene::Scene;
 
@@ -62,19 +67,28 @@ pub fn find_object(scene: &Scene, name: &str) -> Result<usize> {
 }
 
 impl Edits {
-    /// Applies the edits to the scene.
+    /// The moves, checked against the scene: (object index, its new translation), in the
+    /// order given (a later move of the same object wins).
+    pub fn moves(&self, scene: &Scene) -> Result<Vec<(usize, Vec3)>> {
+        self.moves
+            .iter()
+            .map(|m| {
+                let (name, xyz) = m
+                    .split_once('=')
+                    .ok_or_else(|| anyhow!("--move {m:?}: expected NAME=X,Y,Z"))?;
+                let v = floats(xyz).with_context(|| format!("--move {m:?}"))?;
+                if v.len() != 3 || v.iter().any(|c| !c.is_finite()) {
+                    bail!("--move {m:?}: expected three finite numbers");
+                }
+                Ok((find_object(scene, name)?, Vec3::new(v[0], v[1], v[2])))
+            })
+            .collect()
+    }
+
+    /// Applies the edits other than moves to the scene, and checks the moves (which
+    /// [`Edits::moves`] gives, for the built engine).
     pub fn apply(&self, scene: &mut Scene) -> Result<()> {
-        for m in &self.moves {
-            let (name, xyz) = m
-                .split_once('=')
-                .ok_or_else(|| anyhow!("--move {m:?}: expected NAME=X,Y,Z"))?;
-            let v = floats(xyz).with_context(|| format!("--move {m:?}"))?;
-            if v.len() != 3 || v.iter().any(|c| !c.is_finite()) {
-                bail!("--move {m:?}: expected three finite numbers");
-            }
-            let i = find_object(scene, name)?;
-            scene.file.objects[i].translation = [v[0], v[1], v[2]];
-        }
+        self.moves(scene)?;
         for s in &self.sets {
             let (lhs, value) = s
                 .split_once('=')
