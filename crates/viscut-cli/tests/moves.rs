@@ -101,7 +101,11 @@ fn largest_difference(a: &VertexColors, b: &VertexColors) -> f32 {
     a.objects
         .iter()
         .zip(&b.objects)
-        .flat_map(|(x, y)| x.1.iter().zip(&y.1).map(|(p, q)| (*p - *q).abs().max_element()))
+        .flat_map(|(x, y)| {
+            x.1.iter()
+                .zip(&y.1)
+                .map(|(p, q)| (*p - *q).abs().max_element())
+        })
         .fold(0.0, f32::max)
 }
 

@@ -274,3 +274,77 @@ fn a_ground_field_keeps_the_ground_beside_an_object_accurate() {
         assert_eq!(c.as_slice(), e.colors(i));
     }
 }
+
+/// 32 small balls close together on a ground, ball `moved.0` at `moved.1` if given.
+fn crowd(cache: &Path, moved: Option<(usize, [f32; 3])>) -> Scene {
+    let mut objects = String::new();
+    for k in 0..32 {
+        let mut t = [
+            (k % 8) as f32 * 0.25 - 0.875,
+            0.1,
+            (k / 8) as f32 * 0.25 - 0.375,
+        ];
+        if let Some((i, to)) = moved
+            && i == k
+        {
+            t = to;
+        }
+        objects += &format!(
+            "[[object]]\nname = \"ball{k}\"\nprimitive = \"sphere\"\nsize = 0.2\nresolution = 1\ntranslation = [{}, {}, {}]\nmaterial = {{ model = \"lambert\", albedo = [0.8, 0.7, 0.6] }}\n\n",
+            t[0], t[1], t[2]
+        );
+    }
+    let text = format!(
+        r#"
+[precompute]
+log2_n = 10
+spheres = 6
+grid = 4
+ground_rings = 8
+ground_far_rings = 4
+ground_sectors = 16
+cache = "{}"
+
+[environment]
+sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 8.0, sun_radiance = 100.0, sun_color = [1.0, 1.0, 1.0], zenith = [0.1, 0.1, 0.1], horizon = [0.1, 0.1, 0.1], ground = [0.0, 0.0, 0.0], width = 256 }}
+
+{objects}
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 3.0
+resolution = 17
+material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
+"#,
+        cache.display()
+    );
+    Scene::parse(&text, Path::new("crowd-test.toml"), Path::new(".")).unwrap()
+}
+
+#[test]
+fn a_crowd_of_32_objects_renders_and_moves_as_a_full_recompute() {
+    let d = tempfile::tempdir().unwrap();
+    let eye = Vec3::new(2.0, 2.5, 3.5);
+    let mut e = engine(&crowd(d.path(), None), MergeMethod::Counter);
+    // The balls are 0.25 apart and their fields reach 10 bounding radii: most vertices
+    // are inside more than eight other fields, more inputs than one traversal takes.
+    let (i, to) = (10, [0.3, 0.1, 0.6]);
+    e.move_object(i, Vec3::from(to));
+    e.update(eye);
+    let mut fresh = engine(&crowd(d.path(), Some((i, to))), MergeMethod::Counter);
+    fresh.update(eye);
+    let scale = fresh
+        .all_colors()
+        .iter()
+        .flat_map(|c| c.iter().map(|v| v.max_element()))
+        .fold(0.0f32, f32::max);
+    assert!(scale > 0.0, "the crowd is lit");
+    for (a, b) in e.all_colors().iter().zip(fresh.all_colors()) {
+        for (x, y) in a.iter().zip(b.iter()) {
+            assert!(
+                (*x - *y).abs().max_element() <= 1e-5 * scale,
+                "{x} against {y}"
+            );
+        }
+    }
+}

@@ -17,7 +17,7 @@ use crate::tree::{index_first_leaf, index_height};
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MergeOp {
     weights: Vec<f32>,
-    pub(super) group_ends: Vec<u8>,
+    pub(super) group_ends: Vec<u32>,
     pub(super) zero_skip: bool,
     pub(super) drop_zeros: bool,
 }
@@ -50,19 +50,23 @@ impl MergeOp {
         self.group_ends.clear();
     }
 
-    /// Appends a group of inputs with these weights.
+    /// Appends a group of inputs with these weights. An operation may hold any number;
+    /// one traversal takes at most [`MAX_INPUTS`] inputs in [`MAX_GROUPS`] groups, and
+    /// [`super::StagedMerge`] merges larger ones in stages.
     pub fn push_group(&mut self, weights: &[f32]) {
         assert!(!weights.is_empty(), "a group has at least one input");
+        assert!(
+            weights.len() <= MAX_INPUTS,
+            "a group has at most {MAX_INPUTS} inputs"
+        );
         self.weights.extend_from_slice(weights);
-        assert!(
-            self.weights.len() <= MAX_INPUTS,
-            "at most {MAX_INPUTS} inputs"
-        );
-        assert!(
-            self.group_ends.len() < MAX_GROUPS,
-            "at most {MAX_GROUPS} groups"
-        );
-        self.group_ends.push(self.weights.len() as u8);
+        self.group_ends.push(self.weights.len() as u32);
+    }
+
+    /// Whether one traversal takes this operation (at most [`MAX_INPUTS`] inputs in
+    /// [`MAX_GROUPS`] groups).
+    pub fn fits_one_traversal(&self) -> bool {
+        self.weights.len() <= MAX_INPUTS && self.group_ends.len() <= MAX_GROUPS
     }
 
     /// Skip the spans where input 0 (which must form a group of its own) is zero.
@@ -119,6 +123,10 @@ impl MergeOp {
     pub(super) fn check(&self, inputs: usize) {
         assert_eq!(inputs, self.weights.len(), "one weight per input");
         assert!(inputs > 0, "a merge needs an input");
+        assert!(
+            self.fits_one_traversal(),
+            "one traversal takes at most {MAX_INPUTS} inputs in {MAX_GROUPS} groups (StagedMerge takes any number)"
+        );
         if self.zero_skip {
             assert_eq!(
                 self.group_ends[0], 1,
@@ -209,7 +217,7 @@ impl<const K: usize> Combiner<K> {
             c.group_of[k] = g as u8;
         }
         for (g, &e) in op.group_ends.iter().enumerate() {
-            c.group_start[g + 1] = e;
+            c.group_start[g + 1] = e as u8;
         }
         c
     }

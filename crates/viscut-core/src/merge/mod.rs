@@ -64,11 +64,13 @@ pub mod combine;
 pub mod counter;
 pub mod literal;
 pub mod overlap;
+pub mod stages;
 
 pub use combine::{Combiner, MergeOp, MergedCut};
 pub use counter::counter_merge;
 pub use literal::counter_merge_literal;
 pub use overlap::overlap_merge;
+pub use stages::StagedMerge;
 
 /// Most inputs a merge takes.
 pub const MAX_INPUTS: usize = 64;

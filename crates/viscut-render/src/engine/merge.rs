@@ -13,7 +13,9 @@ use std::time::Instant;
 use glam::Vec3;
 use rayon::prelude::*;
 use viscut_core::cut::{AnyCutRef, CutStreams, HeightCutRef, IndexCutRef};
-use viscut_core::merge::{MergeOp, MergedCut, counter_merge, counter_merge_literal, overlap_merge};
+use viscut_core::merge::{
+    MergeOp, MergedCut, StagedMerge, counter_merge, counter_merge_literal, overlap_merge,
+};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::DirectionTree;
 
@@ -125,12 +127,31 @@ impl MergePass<'_> {
     }
 }
 
-/// Runs `method`'s traversal over `inputs` (all in the coding it reads).
+/// Runs `method`'s traversal over `inputs` (all in the coding it reads), in stages when
+/// there are more than one traversal takes (many objects' fields at one vertex:
+/// [`StagedMerge`]).
 fn traverse(
     method: MergeMethod,
     big_h: u32,
     inputs: &[AnyCutRef<'_>],
     op: &mut MergeOp,
+    out: &mut MergedCut,
+) {
+    let staged = StagedMerge {
+        big_h,
+        coding: method.coding(),
+    };
+    staged.run(inputs, op, out, |i, o, r| {
+        traverse_once(method, big_h, i, o, r)
+    });
+}
+
+/// One traversal of `method` over at most [`viscut_core::merge::MAX_INPUTS`] inputs.
+fn traverse_once(
+    method: MergeMethod,
+    big_h: u32,
+    inputs: &[AnyCutRef<'_>],
+    op: &MergeOp,
     out: &mut MergedCut,
 ) {
     match method {
