@@ -111,12 +111,25 @@ pub(crate) struct ChunkStore<'s> {
 }
 
 impl ChunkStore<'_> {
-    fn layout(&self, values: ValueCoding) -> ChunkLayout {
-        ChunkLayout {
+    /// The chunk at `path` holding items [a, b) of `kind`, if it is whole and of this run.
+    fn read(
+        &self,
+        path: &Path,
+        kind: ChunkKind,
+        (a, b): (usize, usize),
+        values: ValueCoding,
+    ) -> Option<CutStreams> {
+        let span = ChunkSpan {
+            kind,
+            first: a as u64,
+            count: b - a,
+        };
+        let layout = ChunkLayout {
             big_h: self.big_h,
             coding: self.coding,
             values,
-        }
+        };
+        read_chunk(path, self.hash, span, layout)
     }
 
     /// Runs a stage: traces its missing chunks, or re-encodes its donated cuts.
@@ -166,13 +179,7 @@ impl ChunkStore<'_> {
     ) -> Result<(), PrecomputeError> {
         for (c, a, b) in items.chunks() {
             let path = chunk_path(self.partial, kind, c);
-            let layout = self.layout(items.values);
-            let span = ChunkSpan {
-                kind,
-                first: a as u64,
-                count: b - a,
-            };
-            if read_chunk(&path, self.hash, span, layout).is_some() {
+            if self.read(&path, kind, (a, b), items.values).is_some() {
                 tally.chunks_resumed += 1;
                 self.bar.inc((b - a) as u64);
                 continue;
@@ -200,17 +207,13 @@ impl ChunkStore<'_> {
         let mut w = CutStreamWriter::new(self.big_h, self.coding, items.values);
         for (c, a, b) in items.chunks() {
             let path = chunk_path(self.partial, kind, c);
-            let layout = self.layout(items.values);
-            let span = ChunkSpan {
-                kind,
-                first: a as u64,
-                count: b - a,
-            };
-            let s = read_chunk(&path, self.hash, span, layout).ok_or_else(|| {
-                PrecomputeError::Params(format!(
-                    "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
-                ))
-            })?;
+            let s = self
+                .read(&path, kind, (a, b), items.values)
+                .ok_or_else(|| {
+                    PrecomputeError::Params(format!(
+                        "chunk {c} of {kind:?} vanished or changed while the run was assembling it"
+                    ))
+                })?;
             let v = s.view();
             for i in 0..v.len() {
                 w.push(&v.cut(i).to_cut(self.big_h)?);

@@ -39,14 +39,7 @@ pub fn uniformity(dirs: &[Vec3]) -> Uniformity {
     let per_point: Vec<(f64, f64)> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let mut nb: Vec<(f64, DVec3)> = Vec::with_capacity(64);
-            grid.for_each_near_f64(pts[i], |j| {
-                if j as usize != i {
-                    let q = pts[j as usize];
-                    nb.push(((pts[i] - q).length_squared(), q));
-                }
-            });
-            nb.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let nb = sorted_neighbours(&grid, &pts, i);
             let nn = nb
                 .first()
                 .map(|(_, q)| pts[i].dot(*q).clamp(-1.0, 1.0).acos())
@@ -73,6 +66,20 @@ pub fn uniformity(dirs: &[Vec3]) -> Uniformity {
     }
 }
 
+/// The points of `pts` in `grid`'s cells around point `i` (itself left out), with their
+/// squared distances to it, nearest first.
+fn sorted_neighbours(grid: &SphereGrid, pts: &[DVec3], i: usize) -> Vec<(f64, DVec3)> {
+    let mut nb: Vec<(f64, DVec3)> = Vec::with_capacity(64);
+    grid.for_each_near_f64(pts[i], |j| {
+        if j as usize != i {
+            let q = pts[j as usize];
+            nb.push(((pts[i] - q).length_squared(), q));
+        }
+    });
+    nb.sort_by(|x, y| x.0.total_cmp(&y.0));
+    nb
+}
+
 /// Exact spherical Voronoi cell areas (steradians) of unit directions `dirs`.
 pub fn voronoi_areas(dirs: &[Vec3]) -> Vec<f64> {
     let n = dirs.len();
@@ -81,14 +88,7 @@ pub fn voronoi_areas(dirs: &[Vec3]) -> Vec<f64> {
     (0..n)
         .into_par_iter()
         .map(|i| {
-            let mut nb: Vec<(f64, DVec3)> = Vec::with_capacity(64);
-            grid.for_each_near_f64(pts[i], |j| {
-                if j as usize != i {
-                    let q = pts[j as usize];
-                    nb.push(((pts[i] - q).length_squared(), q));
-                }
-            });
-            nb.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let nb = sorted_neighbours(&grid, &pts, i);
             voronoi_cell_area(pts[i], &nb, &pts, i)
         })
         .collect()
