@@ -348,3 +348,103 @@ fn a_crowd_of_32_objects_renders_and_moves_as_a_full_recompute() {
         }
     }
 }
+
+/// Two balls close enough to shadow each other, on a ground.
+fn pair(cache: &Path) -> Scene {
+    let mut s = scene(
+        cache,
+        r#"
+[[object]]
+name = "ball2"
+primitive = "sphere"
+size = 0.5
+resolution = 3
+translation = [0.75, 0.25, 0.1]
+material = { model = "blinn-phong", diffuse = [0.5, 0.3, 0.2], specular = [0.3, 0.3, 0.3], exponent = 40 }
+"#,
+    );
+    s.file.precompute.log2_n = Some(10);
+    s
+}
+
+#[test]
+fn random_moves_and_edits_leave_the_cache_equal_to_a_full_recompute() {
+    let d = tempfile::tempdir().unwrap();
+    for method in [
+        MergeMethod::Counter,
+        MergeMethod::CounterLiteral,
+        MergeMethod::Overlap,
+    ] {
+        random_edits(&mut engine(&pair(d.path()), method));
+    }
+}
+
+/// 40 random moves (drags of one object mostly, lifts, the ground too), BRDF edits,
+/// lighting rotations and views; every 8 steps the cached colours are compared with a
+/// full recompute.
+fn random_edits(e: &mut Engine) {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rnd = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f32 / (1u64 << 53) as f32
+    };
+    let mut eye = Vec3::new(2.0, 2.5, 3.5);
+    let mut last = 0;
+    for step in 0..40 {
+        let r = rnd();
+        if r < 0.6 {
+            // Mostly drags: the same object several times in a row.
+            let i = if rnd() < 0.7 {
+                last
+            } else {
+                (rnd() * 3.0) as usize % 3
+            };
+            let t = e.objects()[i].translation;
+            let lift = if rnd() < 0.2 { rnd() * 0.1 - 0.05 } else { 0.0 };
+            let to = t + Vec3::new(rnd() * 0.3 - 0.15, lift, rnd() * 0.3 - 0.15);
+            e.move_object(
+                i,
+                if i == 1 {
+                    Vec3::new(to.x, 0.0, to.z)
+                } else {
+                    to
+                },
+            );
+            last = i;
+        } else if r < 0.75 {
+            let exponent = 5.0 + rnd() * 100.0;
+            let b = BlinnPhong {
+                exponent,
+                ..Default::default()
+            };
+            e.set_brdf((rnd() * 3.0) as usize % 3, Brdf::BlinnPhong(b));
+        } else if r < 0.9 {
+            e.set_rotation(rnd() * 6.0).unwrap();
+        } else {
+            eye = Vec3::new(rnd() * 4.0 - 2.0, 1.0 + rnd() * 2.0, 3.0);
+        }
+        e.update(eye);
+        if step % 8 == 7 {
+            let cached = e.all_colors().to_vec();
+            e.invalidate_all();
+            e.update(eye);
+            let scale = e
+                .all_colors()
+                .iter()
+                .flatten()
+                .map(|c| c.max_element())
+                .fold(0.0f32, f32::max);
+            assert!(scale > 0.0, "the scene is lit");
+            for (i, (a, b)) in cached.iter().zip(e.all_colors()).enumerate() {
+                for (v, (x, y)) in a.iter().zip(b).enumerate() {
+                    assert!(
+                        (*x - *y).abs().max_element() <= 1e-5 * scale,
+                        "step {step}, object {i}, vertex {v}: {x} cached, {y} recomputed"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -147,6 +147,34 @@ impl Cut {
     }
 }
 
+impl Cut {
+    /// Makes this the cut of a sparse node list — index-coded nodes in leaf order that
+    /// need not cover every leaf, as a merge that drops zeros leaves them — with every
+    /// gap filled by value 0 in the fewest aligned nodes (greedy: at position c the
+    /// largest 2^h that divides c and fits before the next node). The nodes given are
+    /// kept as they are; an empty list gives the one-node cut {root} with value 0.
+    pub fn fill_from_sparse(&mut self, big_h: u32, indices: &[u32], values: &[f32]) {
+        self.clear();
+        let mut c = 0u64;
+        let fill_to = |cut: &mut Cut, c: &mut u64, end: u64| {
+            while *c < end {
+                let align = if *c == 0 { big_h } else { c.trailing_zeros() };
+                let room = 63 - (end - *c).leading_zeros();
+                let h = align.min(room).min(big_h);
+                cut.push(h as u8, 0.0);
+                *c += 1u64 << h;
+            }
+        };
+        for (&i, &v) in indices.iter().zip(values) {
+            let h = index_height(big_h, i);
+            fill_to(self, &mut c, index_first_leaf(big_h, i) as u64);
+            self.push(h as u8, v);
+            c += 1u64 << h;
+        }
+        fill_to(self, &mut c, 1u64 << big_h);
+    }
+}
+
 /// Checks that a height sequence tiles 2^big_h leaves with aligned nodes.
 pub fn validate_heights(
     big_h: u32,

@@ -15,72 +15,42 @@ use crate::tree::node_index;
 /// [`IndexCutRef`]).
 #[derive(Clone, Debug)]
 pub struct CutStreamWriter {
-    big_h: u32,
-    coding: CutCoding,
-    values: ValueCoding,
-    nodes: usize,
-    positions: Vec<u8>,
-    value_bytes: Vec<u8>,
-    offsets: Vec<u64>,
+    streams: CutStreams,
 }
 
 impl CutStreamWriter {
     /// A writer for a tree of height `big_h`.
     pub fn new(big_h: u32, coding: CutCoding, values: ValueCoding) -> Self {
         Self {
-            big_h,
-            coding,
-            values,
-            nodes: 0,
-            positions: Vec::new(),
-            value_bytes: Vec::new(),
-            offsets: vec![0],
+            streams: CutStreams {
+                big_h,
+                coding,
+                value_coding: values,
+                positions: Vec::new(),
+                values: Vec::new(),
+                offsets: vec![0],
+            },
         }
     }
 
     /// Appends one cut (already valid for the tree).
     pub fn push(&mut self, cut: &Cut) {
-        let len = cut.len();
-        for (h, s, v) in cut.iter() {
-            let j = self.nodes;
-            match self.coding {
-                CutCoding::Height => {
-                    HeightCodec::encode(&mut self.positions, j, HeightCodec::nibble(h, len));
-                }
-                CutCoding::Index => {
-                    IndexCodec::encode(
-                        &mut self.positions,
-                        self.big_h,
-                        node_index(self.big_h, h, s),
-                    );
-                }
-            }
-            self.values.encode(&mut self.value_bytes, j, v);
-            self.nodes += 1;
-        }
-        self.offsets.push(self.nodes as u64);
+        self.streams.push(cut);
     }
 
     /// Number of nodes written.
     pub fn nodes(&self) -> usize {
-        self.nodes
+        self.streams.nodes()
     }
 
     /// Number of cuts written.
     pub fn cuts(&self) -> usize {
-        self.offsets.len() - 1
+        self.streams.len()
     }
 
     /// The streams.
     pub fn finish(self) -> CutStreams {
-        CutStreams {
-            big_h: self.big_h,
-            coding: self.coding,
-            value_coding: self.values,
-            positions: self.positions,
-            values: self.value_bytes,
-            offsets: self.offsets,
-        }
+        self.streams
     }
 }
 
@@ -115,6 +85,37 @@ impl CutStreams {
             w.push(c);
         }
         w.finish()
+    }
+
+    /// Empties the streams, keeping their buffers (to pack other cuts in place).
+    pub fn clear(&mut self) {
+        self.positions.clear();
+        self.values.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
+    }
+
+    /// Appends one cut (already valid for the tree).
+    pub fn push(&mut self, cut: &Cut) {
+        let len = cut.len();
+        let mut j = self.nodes();
+        for (h, s, v) in cut.iter() {
+            match self.coding {
+                CutCoding::Height => {
+                    HeightCodec::encode(&mut self.positions, j, HeightCodec::nibble(h, len));
+                }
+                CutCoding::Index => {
+                    IndexCodec::encode(
+                        &mut self.positions,
+                        self.big_h,
+                        node_index(self.big_h, h, s),
+                    );
+                }
+            }
+            self.value_coding.encode(&mut self.values, j, v);
+            j += 1;
+        }
+        self.offsets.push(j as u64);
     }
 
     /// Number of cuts.

@@ -1,6 +1,7 @@
 //! Unit tests of the cut module.
 
 use super::*;
+use crate::tree::{index_first_leaf, index_height};
 
 #[test]
 fn root_only_at_h16() {
@@ -35,6 +36,56 @@ fn quantisation_round_trips() {
         let d = p.height_cut(0).to_cut();
         for (a, b) in c.values().iter().zip(d.values()) {
             assert_eq!(coding.quantise(*a), *b);
+        }
+    }
+}
+
+proptest::proptest! {
+    /// A sparse node list (a cut with some nodes dropped) filled back gives a valid cut
+    /// that keeps the nodes given and is 0 wherever a node was dropped.
+    #[test]
+    fn sparse_nodes_fill_to_a_cut(seed in 0u64..1_000_000, keep in 0u32..4) {
+        let big_h = 9;
+        // A random cut: split nodes at random from the root down.
+        let mut state = seed | 1;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut cut = Cut::default();
+        let mut stack = vec![(big_h, 0u32)];
+        while let Some((h, s)) = stack.pop() {
+            if h > 0 && rnd() % 3 != 0 {
+                stack.push((h - 1, s + (1 << (h - 1))));
+                stack.push((h - 1, s));
+            } else {
+                cut.push(h as u8, (rnd() % 7) as f32 + 1.0);
+            }
+        }
+        cut.validate(big_h).unwrap();
+        let indices = cut.indices(big_h);
+        let (mut ki, mut kv) = (Vec::new(), Vec::new());
+        for (&i, &v) in indices.iter().zip(cut.values()) {
+            if rnd() % 4 < keep as u64 {
+                ki.push(i);
+                kv.push(v);
+            }
+        }
+        let mut filled = Cut::default();
+        filled.fill_from_sparse(big_h, &ki, &kv);
+        filled.validate(big_h).unwrap();
+        let got = filled.expand(big_h);
+        let mut want = vec![0.0f32; 1 << big_h];
+        for (&i, &v) in ki.iter().zip(&kv) {
+            let (h, s) = (index_height(big_h, i), index_first_leaf(big_h, i));
+            want[s as usize..(s + (1 << h)) as usize].fill(v);
+        }
+        proptest::prop_assert_eq!(got, want);
+        let kept = filled.indices(big_h);
+        for i in &ki {
+            proptest::prop_assert!(kept.contains(i));
         }
     }
 }

@@ -20,6 +20,8 @@
 //! A vertex merged again needs shading again.
 
 use glam::Vec3;
+use rayon::prelude::*;
+use viscut_core::cut::CutStreams;
 use viscut_core::merge::MergedCut;
 
 use super::object::{Object, ObjectKind};
@@ -50,9 +52,17 @@ pub(super) struct ShadeSlot<'a> {
     pub colors: &'a mut [Vec3],
 }
 
-/// A vertex taken out of the cache to be merged again: object, vertex, and its old cut
-/// (whose buffers the merge reuses).
-pub(super) type MergeWork = (usize, usize, MergedCut);
+/// A vertex taken out of the cache to be merged again.
+pub(super) struct MergeWork {
+    /// Its object.
+    pub object: usize,
+    /// Its index in the object's mesh.
+    pub vertex: usize,
+    /// Its cut: the old one, whose buffers the merge reuses, then the new one.
+    pub merged: MergedCut,
+    /// Its partial product while another object is dragged (`super::partial`).
+    pub partial: Option<CutStreams>,
+}
 
 impl MergedCutCache {
     /// An empty cache for `objects`: every cut stale, every colour to shade.
@@ -110,8 +120,16 @@ impl MergedCutCache {
 
     /// Marks stale what moving object i from `old` to where `objects[i]` is now changes:
     /// i's own vertices, and the vertices of other objects within i's field's range before
-    /// or after the move (every other vertex, if i is a ground).
-    pub(super) fn invalidate_move(&mut self, objects: &[Object], i: usize, old: Vec3) {
+    /// or after the move (every other vertex, if i is a ground) for which `changes(j, v)`
+    /// says i's contribution to the merge differs before and after — a lookup that misses
+    /// i's field, or finds it visible everywhere, both times contributes nothing.
+    pub(super) fn invalidate_move(
+        &mut self,
+        objects: &[Object],
+        moved: (usize, Vec3),
+        changes: impl Fn(usize, usize) -> bool + Sync,
+    ) {
+        let (i, old) = moved;
         let t = objects[i].translation;
         self.stale[i].iter_mut().for_each(|s| *s = true);
         let reach: Option<(Vec3, Vec3, f32)> = match &objects[i].kind {
@@ -124,18 +142,22 @@ impl MergedCutCache {
             if j == i {
                 continue;
             }
-            match reach {
-                None => self.stale[j].iter_mut().for_each(|s| *s = true),
-                Some((a, b, r)) => {
-                    let r2 = r * r * (1.0 + 1e-5);
-                    for (v, p) in oj.mesh.positions.iter().enumerate() {
-                        let x = *p + oj.translation;
-                        if x.distance_squared(a) <= r2 || x.distance_squared(b) <= r2 {
-                            self.stale[j][v] = true;
-                        }
+            let Some((a, b, r)) = reach else {
+                self.stale[j].iter_mut().for_each(|s| *s = true);
+                continue;
+            };
+            let r2 = r * r * (1.0 + 1e-5);
+            self.stale[j]
+                .par_iter_mut()
+                .zip(oj.mesh.positions.par_iter())
+                .enumerate()
+                .for_each(|(v, (s, p))| {
+                    let x = *p + oj.translation;
+                    let near = x.distance_squared(a) <= r2 || x.distance_squared(b) <= r2;
+                    if near && !*s && changes(j, v) {
+                        *s = true;
                     }
-                }
-            }
+                });
         }
     }
 
@@ -164,7 +186,12 @@ impl MergedCutCache {
         for (i, st) in self.stale.iter_mut().enumerate() {
             for (v, s) in st.iter_mut().enumerate() {
                 if std::mem::take(s) {
-                    work.push((i, v, std::mem::take(&mut self.merged[i][v])));
+                    work.push(MergeWork {
+                        object: i,
+                        vertex: v,
+                        merged: std::mem::take(&mut self.merged[i][v]),
+                        partial: None,
+                    });
                 }
             }
         }
@@ -173,9 +200,9 @@ impl MergedCutCache {
 
     /// Puts freshly merged cuts back; their vertices need shading.
     pub(super) fn store_merged(&mut self, work: Vec<MergeWork>) {
-        for (i, v, m) in work {
-            self.merged[i][v] = m;
-            self.needs_shade[i][v] = true;
+        for w in work {
+            self.merged[w.object][w.vertex] = w.merged;
+            self.needs_shade[w.object][w.vertex] = true;
         }
     }
 

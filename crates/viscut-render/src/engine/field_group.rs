@@ -15,6 +15,7 @@
 //! out the points whose cut shows at most 1/1,000 of the sphere visible and renormalises
 //! the other weights.
 
+use glam::Vec3;
 use viscut_core::cut::{AnyCutRef, CutStreamsRef};
 use viscut_core::merge::MergeOp;
 use viscut_core::tree::index_height;
@@ -50,54 +51,102 @@ struct FieldGroup<'a, 'p> {
     weights: &'p [f32],
 }
 
-/// Adds to a merge's inputs the field groups of every object but `at`'s own: for each, a
-/// lookup in its ground field (a ground receiver on that field's plane) or its VCF.
+/// Which objects' contributions a merge's inputs take (a receiver's own object never
+/// contributes): all of them, all but one (a partial product kept while that object is
+/// dragged, see `super::partial`), or only one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Sources {
+    /// Every other object.
+    All,
+    /// Every other object but this one.
+    AllBut(usize),
+    /// This object alone.
+    Only(usize),
+}
+
+impl Sources {
+    /// Whether object j contributes.
+    pub(super) fn takes(self, j: usize) -> bool {
+        match self {
+            Sources::All => true,
+            Sources::AllBut(k) => j != k,
+            Sources::Only(k) => j == k,
+        }
+    }
+}
+
+/// Adds to a merge's inputs the field groups of the objects `sources` takes but `at`'s
+/// own: for each, a lookup in its ground field (a ground receiver on that field's plane)
+/// or its VCF.
 pub(super) fn push_field_groups<'a>(
     objects: &'a [Object],
     at: &Receiver<'_>,
+    sources: Sources,
     rule: GroupRule,
     inputs: &mut Vec<AnyCutRef<'a>>,
     op: &mut MergeOp,
 ) {
     for (j, oj) in objects.iter().enumerate() {
-        if j == at.object {
-            continue;
+        if j != at.object && sources.takes(j) {
+            push_object_group(oj, oj.translation, at, rule, inputs, op);
         }
-        let ObjectKind::Mesh {
-            data,
-            field,
-            ground,
-        } = &oj.kind
-        else {
-            continue;
-        };
-        let rel = at.x - oj.translation;
-        // A ground receiver on the plane of j's ground field looks it up there.
-        if let (ObjectKind::Ground { .. }, Some(g)) = (at.kind, ground)
-            && g.covers_height(rel.y)
-        {
-            if let Some(l) = g.lookup(rel) {
-                let cuts = data.ground_streams().expect("data with a ground field");
-                let group = FieldGroup {
-                    cuts,
-                    points: &l.points,
-                    weights: &l.weights,
-                };
-                let keep = GroupRule {
-                    inside: InsidePoints::Keep,
-                    ..rule
-                };
-                push_field_group(&group, keep, inputs, op);
-            }
-        } else if let Some(l) = field.lookup(rel) {
-            let vcf = data.vcf_streams().expect("mesh data has a field");
+    }
+}
+
+/// Whether object `oj`, standing at translation `t`, adds a field group to the merge at
+/// `at` (a lookup that hits its field and is not visible everywhere).
+pub(super) fn contributes(oj: &Object, t: Vec3, at: &Receiver<'_>, rule: GroupRule) -> bool {
+    let mut inputs = Vec::new();
+    let mut op = MergeOp::new();
+    push_object_group(oj, t, at, rule, &mut inputs, &mut op);
+    !inputs.is_empty()
+}
+
+/// Adds object `oj`'s field group at `at`, `oj` standing at translation `t`: a lookup in
+/// its ground field (a ground receiver on that field's plane) or its VCF. Nothing for a
+/// ground, or when the lookup misses the field or is visible everywhere.
+fn push_object_group<'a>(
+    oj: &'a Object,
+    t: Vec3,
+    at: &Receiver<'_>,
+    rule: GroupRule,
+    inputs: &mut Vec<AnyCutRef<'a>>,
+    op: &mut MergeOp,
+) {
+    let ObjectKind::Mesh {
+        data,
+        field,
+        ground,
+    } = &oj.kind
+    else {
+        return;
+    };
+    let rel = at.x - t;
+    // A ground receiver on the plane of j's ground field looks it up there.
+    if let (ObjectKind::Ground { .. }, Some(g)) = (at.kind, ground)
+        && g.covers_height(rel.y)
+    {
+        if let Some(l) = g.lookup(rel) {
+            let cuts = data.ground_streams().expect("data with a ground field");
             let group = FieldGroup {
-                cuts: vcf,
+                cuts,
                 points: &l.points,
                 weights: &l.weights,
             };
-            push_field_group(&group, rule, inputs, op);
+            let keep = GroupRule {
+                inside: InsidePoints::Keep,
+                ..rule
+            };
+            push_field_group(&group, keep, inputs, op);
         }
+    } else if let Some(l) = field.lookup(rel) {
+        let vcf = data.vcf_streams().expect("mesh data has a field");
+        let group = FieldGroup {
+            cuts: vcf,
+            points: &l.points,
+            weights: &l.weights,
+        };
+        push_field_group(&group, rule, inputs, op);
     }
 }
 

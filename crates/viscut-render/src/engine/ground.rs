@@ -10,12 +10,13 @@
 //!   part above x's tangent plane matters (the SVC is 0 below it). A cut visible
 //!   everywhere is left out of the merge.
 
-use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
+use viscut_core::cut::{AnyCutRef, Cut, CutCoding, CutStreams, ValueCoding};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::select::{CutSelector, SelectParams};
 use viscut_core::svc::{SvcFunction, ground_leaf_function};
 use viscut_core::tree::DirectionTree;
 
+use super::field_group::Sources;
 use super::object::{Object, ObjectKind, Receiver};
 
 /// How the grounds' analytic SVC is made.
@@ -66,37 +67,43 @@ pub(super) fn placed_grounds(objects: &[Object]) -> Vec<(usize, PlanarOccluder)>
 pub(super) struct GroundCuts {
     /// The cut being made.
     cut: Cut,
-    /// The cuts kept, packed.
-    packed: Vec<CutStreams>,
+    /// The cuts kept, packed in one set of streams reused from vertex to vertex.
+    packed: Option<CutStreams>,
 }
 
 impl GroundCuts {
-    /// Makes the occlusion cut at `at` of every ground but `at`'s own object, above its
-    /// tangent plane, and keeps those not visible everywhere, packed in `coding`.
+    /// Makes the occlusion cut at `at` of every ground `sources` takes but `at`'s own
+    /// object, above its tangent plane, and keeps those not visible everywhere, packed in
+    /// `coding`.
     pub(super) fn fill(
         &mut self,
         tree: &DirectionTree,
         coding: CutCoding,
         grounds: &[(usize, PlanarOccluder)],
-        at: &Receiver<'_>,
+        at: (&Receiver<'_>, Sources),
     ) {
+        let (at, sources) = at;
         let big_h = tree.height();
-        self.packed.clear();
+        let packed = self
+            .packed
+            .get_or_insert_with(|| CutStreams::pack(big_h, coding, ValueCoding::F32, []));
+        packed.clear();
         for (j, occluder) in grounds {
-            if *j == at.object {
+            if *j == at.object || !sources.takes(*j) {
                 continue;
             }
             occluder.cut_above(tree, at.x, at.normal, &mut self.cut);
             let c = &self.cut;
             if !(c.len() == 1 && c.values()[0] == 1.0) {
-                self.packed
-                    .push(CutStreams::pack(big_h, coding, ValueCoding::F32, [c]));
+                packed.push(c);
             }
         }
     }
 
     /// The cuts kept by the last [`GroundCuts::fill`].
-    pub(super) fn packed(&self) -> &[CutStreams] {
-        &self.packed
+    pub(super) fn packed(&self) -> impl Iterator<Item = AnyCutRef<'_>> {
+        let view = self.packed.as_ref().map(CutStreams::view);
+        view.into_iter()
+            .flat_map(|v| (0..v.len()).map(move |i| v.cut(i)))
     }
 }

@@ -10,9 +10,8 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use glam::Vec3;
 use rayon::prelude::*;
-use viscut_core::cut::{AnyCutRef, CutStreams, HeightCutRef, IndexCutRef};
+use viscut_core::cut::{AnyCutRef, Cut, CutStreams, HeightCutRef, IndexCutRef, ValueCoding};
 use viscut_core::merge::{
     MergeOp, MergedCut, StagedMerge, counter_merge, counter_merge_literal, overlap_merge,
 };
@@ -20,7 +19,8 @@ use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::DirectionTree;
 
 use super::Engine;
-use super::field_group::{GroupRule, InsidePoints, push_field_groups};
+use super::cache::MergeWork;
+use super::field_group::{GroupRule, InsidePoints, Sources, push_field_groups};
 use super::ground::{GroundCuts, placed_grounds};
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
@@ -40,6 +40,10 @@ pub(super) struct MergeConfig {
 struct Scratch {
     ground: GroundCuts,
     op: MergeOp,
+    /// A partial product as merged, before it is filled back to a whole cut.
+    partial: MergedCut,
+    /// The same, filled.
+    filled: Cut,
 }
 
 /// What every vertex merge of one update reads.
@@ -50,6 +54,17 @@ struct MergePass<'a> {
     ground_svc: &'a CutStreams,
     /// The grounds where they are now, once for all vertices.
     grounds: Vec<(usize, PlanarOccluder)>,
+    /// The object being dragged, whose partial products the merges keep and use.
+    dragged: Option<usize>,
+}
+
+/// The first input of a merge: the vertex's SVC, or its partial product.
+#[derive(Clone, Copy)]
+enum First<'p> {
+    /// The SVC (a ground's analytic one on a ground).
+    Svc,
+    /// The partial product of every input but the dragged object's (`super::partial`).
+    Partial(&'p CutStreams),
 }
 
 impl Engine {
@@ -59,6 +74,12 @@ impl Engine {
     /// shares).
     pub(super) fn merge_stale(&mut self) -> (usize, f64) {
         let mut work = self.cache.take_stale();
+        let dragged = self.partials.dragged();
+        if let Some(d) = dragged {
+            for w in work.iter_mut().filter(|w| w.object != d) {
+                w.partial = self.partials.take(w.object, w.vertex);
+            }
+        }
         let count = work.len();
         let pass = MergePass {
             tree: &self.tree,
@@ -66,13 +87,19 @@ impl Engine {
             config: self.config,
             ground_svc: &self.ground.streams,
             grounds: placed_grounds(&self.objects),
+            dragged,
         };
         let nanos = AtomicU64::new(0);
         work.par_iter_mut()
-            .for_each_init(Scratch::default, |scratch, (i, v, out)| {
-                let t = pass.merge_vertex(*i, *v, scratch, out);
+            .for_each_init(Scratch::default, |scratch, w| {
+                let t = pass.merge_vertex(w, scratch);
                 nanos.fetch_add(t, Ordering::Relaxed);
             });
+        for w in &mut work {
+            if let Some(p) = w.partial.take() {
+                self.partials.put(w.object, w.vertex, p);
+            }
+        }
         self.cache.store_merged(work);
         let threads = rayon::current_num_threads().max(1) as f64;
         (count, nanos.into_inner() as f64 * 1e-9 / threads)
@@ -80,45 +107,78 @@ impl Engine {
 }
 
 impl MergePass<'_> {
-    /// Merges the cut of vertex v of object i into `out` (what the cache holds); returns
-    /// the nanoseconds spent in the merge traversal itself.
-    fn merge_vertex(&self, i: usize, v: usize, scratch: &mut Scratch, out: &mut MergedCut) -> u64 {
+    /// Merges the cut of one stale vertex into its work item (what the cache holds):
+    /// from its partial product if another object is being dragged (made first if the
+    /// vertex has none yet), else from all its inputs. Returns the nanoseconds spent in
+    /// the merge traversal itself.
+    fn merge_vertex(&self, w: &mut MergeWork, scratch: &mut Scratch) -> u64 {
+        let at = Receiver::of(self.objects, w.object, w.vertex);
+        let Some(d) = self.dragged.filter(|&d| d != w.object) else {
+            return self.merge_inputs(&at, (First::Svc, Sources::All), scratch, &mut w.merged);
+        };
+        let mut nanos = 0;
+        if w.partial.is_none() {
+            let mut partial = std::mem::take(&mut scratch.partial);
+            nanos +=
+                self.merge_inputs(&at, (First::Svc, Sources::AllBut(d)), scratch, &mut partial);
+            let big_h = self.tree.height();
+            scratch
+                .filled
+                .fill_from_sparse(big_h, &partial.indices, &partial.values);
+            let coding = self.config.method.coding();
+            w.partial = Some(CutStreams::pack(
+                big_h,
+                coding,
+                ValueCoding::F32,
+                [&scratch.filled],
+            ));
+            scratch.partial = partial;
+        }
+        let p = w.partial.as_ref().expect("made above");
+        nanos
+            + self.merge_inputs(
+                &at,
+                (First::Partial(p), Sources::Only(d)),
+                scratch,
+                &mut w.merged,
+            )
+    }
+
+    /// Merges `first` (group 0, alone, with zero skip) times the contributions of the
+    /// objects `sources` takes — field groups and grounds' occluder cuts — into `out`,
+    /// dropping zeros. Returns the nanoseconds spent in the traversal.
+    fn merge_inputs(
+        &self,
+        at: &Receiver<'_>,
+        what: (First<'_>, Sources),
+        scratch: &mut Scratch,
+        out: &mut MergedCut,
+    ) -> u64 {
+        let (first, sources) = what;
         let big_h = self.tree.height();
-        let obj = &self.objects[i];
-        let x = obj.mesh.positions[v] + obj.translation;
+        let method = self.config.method;
         let op = &mut scratch.op;
         op.clear();
         op.set_zero_skip(true);
         op.set_drop_zeros(true);
         op.push_group(&[1.0]);
-        // Ground cuts first (they must outlive the input list). Only the part above the
-        // vertex's tangent plane matters: the SVC is 0 below it.
-        let normal = match obj.kind {
-            ObjectKind::Mesh { .. } => Some(obj.mesh.normals[v]),
-            ObjectKind::Ground { .. } => Some(Vec3::Y),
-        };
-        let at = Receiver {
-            object: i,
-            kind: &obj.kind,
-            x,
-            normal,
-        };
-        let method = self.config.method;
+        // Ground cuts first (they must outlive the input list).
         scratch
             .ground
-            .fill(self.tree, method.coding(), &self.grounds, &at);
+            .fill(self.tree, method.coding(), &self.grounds, (at, sources));
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());
-        inputs.push(match &obj.kind {
-            ObjectKind::Mesh { data, .. } => data.svc(v),
-            ObjectKind::Ground { .. } => self.ground_svc.view().cut(0),
+        inputs.push(match (first, &self.objects[at.object].kind) {
+            (First::Partial(p), _) => p.view().cut(0),
+            (First::Svc, ObjectKind::Mesh { data, .. }) => data.svc(at.vertex),
+            (First::Svc, ObjectKind::Ground { .. }) => self.ground_svc.view().cut(0),
         });
         let rule = GroupRule {
             big_h,
             inside: self.config.inside,
         };
-        push_field_groups(self.objects, &at, rule, &mut inputs, op);
+        push_field_groups(self.objects, at, sources, rule, &mut inputs, op);
         for g in scratch.ground.packed() {
-            inputs.push(g.view().cut(0));
+            inputs.push(g);
             op.push_group(&[1.0]);
         }
         let t = Instant::now();

@@ -49,6 +49,7 @@ mod lighting;
 mod merge;
 mod method;
 mod object;
+mod partial;
 mod shade;
 
 use std::sync::Arc;
@@ -68,10 +69,12 @@ pub use shade::NodeDirections;
 
 use crate::RenderError;
 use cache::MergedCutCache;
-use field_group::InsidePoints;
+use field_group::{GroupRule, InsidePoints, contributes};
 use ground::GroundSvc;
 use lighting::Lighting;
 use merge::MergeConfig;
+use object::Receiver;
+use partial::PartialProducts;
 
 /// Times of the last update, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -104,6 +107,8 @@ pub struct Engine {
     ground: GroundSvc,
     /// Merged cuts and colours per vertex, with their validity.
     cache: MergedCutCache,
+    /// Partial products of the vertices of other objects while one object is dragged.
+    partials: PartialProducts,
     /// Times of the last update.
     last: UpdateTimes,
 }
@@ -124,6 +129,7 @@ impl Engine {
         let ground = GroundSvc::new(&tree, method.coding(), &ground);
         let lighting = Lighting::new(env)?;
         let cache = MergedCutCache::new(&objects);
+        let partials = PartialProducts::new(&objects);
         Ok(Self {
             tree,
             objects,
@@ -134,6 +140,7 @@ impl Engine {
             },
             ground,
             cache,
+            partials,
             last: UpdateTimes::default(),
         })
     }
@@ -221,6 +228,7 @@ impl Engine {
     /// Marks every merge stale (a full recompute at the next update).
     pub fn invalidate_all(&mut self) {
         self.cache.invalidate_all();
+        self.partials.clear();
     }
 
     /// Moves object i to translation `t`, marking stale exactly the merges it changes.
@@ -230,7 +238,22 @@ impl Engine {
             return;
         }
         self.objects[i].translation = t;
-        self.cache.invalidate_move(&self.objects, i, old);
+        self.partials.begin_move(i);
+        let objects = &self.objects;
+        let rule = GroupRule {
+            big_h: self.tree.height(),
+            inside: self.config.inside,
+        };
+        let moved = &objects[i];
+        self.cache.invalidate_move(objects, (i, old), |j, v| {
+            let at = Receiver::of(objects, j, v);
+            contributes(moved, old, &at, rule) || contributes(moved, t, &at, rule)
+        });
+    }
+
+    /// Number of partial products kept for the dragged object's moves, and their bytes.
+    pub fn partial_footprint(&self) -> (usize, usize) {
+        self.partials.footprint()
     }
 
     /// Sets object i's material (re-shades at the next update).

@@ -139,10 +139,31 @@ pub(super) fn scene_radius(objects: &[Object]) -> f32 {
 pub(super) struct Receiver<'a> {
     /// Its object's index.
     pub object: usize,
+    /// Its index in its object's mesh.
+    pub vertex: usize,
     /// Its object's kind.
     pub kind: &'a ObjectKind,
     /// Its world position.
     pub x: Vec3,
     /// Its normal (the ground's +Y on a ground).
     pub normal: Option<Vec3>,
+}
+
+impl<'a> Receiver<'a> {
+    /// Vertex v of object i, where it is now.
+    pub(super) fn of(objects: &'a [Object], i: usize, v: usize) -> Self {
+        let obj = &objects[i];
+        // Only the part above the vertex's tangent plane matters: the SVC is 0 below it.
+        let normal = match obj.kind {
+            ObjectKind::Mesh { .. } => Some(obj.mesh.normals[v]),
+            ObjectKind::Ground { .. } => Some(Vec3::Y),
+        };
+        Self {
+            object: i,
+            vertex: v,
+            kind: &obj.kind,
+            x: obj.mesh.positions[v] + obj.translation,
+            normal,
+        }
+    }
 }
