@@ -3,7 +3,8 @@
 //! then through the bench's BRDF, view and lighting edits, and prints medians: the
 //! driver of `docs/scripts/move-breakdown.sh` (docs/BENCHMARKS.md, sections 15 and 16).
 //!
-//! Usage: `move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap]`. With
+//! Usage: `move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap] [plane]`
+//! (`plane`: the ground occludes as its whole plane). With
 //! `PERF_CTL=fifo` (and optionally `PERF_ACK`), perf record is enabled only around the
 //! timed moves (`perf record --control=fifo:ctl,ack -D -1`).
 
@@ -14,6 +15,7 @@ use viscut_bench::{BenchOptions, BenchScene, camera_of, load_scene};
 use viscut_core::brdf::ParamValue;
 use viscut_render::engine::{Engine, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
+use viscut_scene::object::{GroundOcclusion, PrimitiveSpec};
 use viscut_trace::Backend;
 
 fn med(mut v: Vec<f64>) -> f64 {
@@ -53,7 +55,7 @@ fn cpu_time() -> f64 {
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     if a.len() < 5 {
-        eprintln!("usage: move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap]");
+        eprintln!("usage: move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap] [plane]");
         std::process::exit(2);
     }
     let which: BenchScene = a[1].parse().expect("scene");
@@ -73,7 +75,15 @@ fn main() {
         sweep: false,
         progress: false,
     };
-    let scene = load_scene(which, &opts).expect("scene");
+    let mut scene = load_scene(which, &opts).expect("scene");
+    if a.get(6).map(String::as_str) == Some("plane") {
+        // The scene's grounds occlude as whole planes (`occludes = "plane"`).
+        for o in &mut scene.file.objects {
+            if let Some(PrimitiveSpec::Ground(g)) = &mut o.primitive {
+                g.occludes = Some(GroundOcclusion::Plane);
+            }
+        }
+    }
     let build = BuildOptions {
         backend: Backend::best(),
         progress: false,

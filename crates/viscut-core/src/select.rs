@@ -196,8 +196,21 @@ pub fn classifier_cut(
     mut leaf: impl FnMut(u32) -> f32,
     out: &mut Cut,
 ) {
+    classifier_subtree(big_h, 0, &mut classify, &mut leaf, out);
+}
+
+/// The same for the subtree of node `i` (level-order index) alone: the cut of that
+/// node's span that [`classifier_cut`] would make there, were every ancestor of `i`
+/// mixed.
+pub(crate) fn classifier_subtree(
+    big_h: u32,
+    i: u32,
+    mut classify: impl FnMut(u32) -> NodeClass,
+    mut leaf: impl FnMut(u32) -> f32,
+    out: &mut Cut,
+) {
     out.clear();
-    visit(big_h, 0, &mut classify, &mut leaf, out);
+    visit(big_h, i, &mut classify, &mut leaf, out);
 }
 
 fn visit(

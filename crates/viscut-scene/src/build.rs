@@ -21,7 +21,7 @@ use crate::BuildError;
 pub use crate::data_files::BuildOptions;
 use crate::data_files::{DataFiles, DataRequest};
 use crate::object::{
-    GROUND_RESOLUTION, GROUND_SIZE, ObjectSpec, PrimitiveSpec, SPHERE_DIAMETER,
+    GROUND_RESOLUTION, GROUND_SIZE, GroundOcclusion, ObjectSpec, PrimitiveSpec, SPHERE_DIAMETER,
     SPHERE_SUBDIVISIONS, TEAPOT_SEGMENTS,
 };
 use crate::scene::Scene;
@@ -194,8 +194,8 @@ impl ObjectBuild<'_> {
         let spec = &self.scene.file.objects[i];
         let name = self.scene.object_name(i);
         let mesh = object_mesh(self.scene, i, self.warnings)?;
-        let kind = if spec.is_ground() {
-            ground_kind(&mesh)
+        let kind = if let Some(PrimitiveSpec::Ground(g)) = spec.primitive {
+            ground_kind(&mesh, g.occludes.unwrap_or_default())
         } else {
             self.mesh_kind(spec, &name, &mesh)?
         };
@@ -262,8 +262,14 @@ impl ObjectBuild<'_> {
     }
 }
 
-/// A ground object: the planar occluder of its extent in the plane y = 0.
-fn ground_kind(mesh: &Mesh) -> ObjectKind {
+/// A ground object: the planar occluder of its extent in the plane y = 0, or the whole
+/// plane.
+fn ground_kind(mesh: &Mesh, occludes: GroundOcclusion) -> ObjectKind {
+    if occludes == GroundOcclusion::Plane {
+        return ObjectKind::Ground {
+            occluder: PlanarOccluder::plane(0.0),
+        };
+    }
     let (lo, hi) = mesh.bounds();
     ObjectKind::Ground {
         occluder: PlanarOccluder::ground(

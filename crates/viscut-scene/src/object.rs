@@ -74,6 +74,22 @@ pub struct GroundSpec {
     pub size: Option<f32>,
     /// Grid vertices per side (key `resolution`; default [`GROUND_RESOLUTION`]).
     pub resolution: Option<u32>,
+    /// What the ground occludes as (key `occludes`; default [`GroundOcclusion::Patch`]).
+    pub occludes: Option<GroundOcclusion>,
+}
+
+/// What a ground blocks light as (the `occludes` key of a ground).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GroundOcclusion {
+    /// Its square, as drawn (default): exact shadows of a finite floor.
+    #[default]
+    Patch,
+    /// The whole plane it lies in: a floor that reaches past the horizon, as a studio
+    /// floor does. Its occlusion cut at a point depends only on the side of the plane
+    /// the point is on, so moving an object over it leaves the object's own product of
+    /// SVC and ground cut as it was.
+    Plane,
 }
 
 /// A built-in shape with its own fields.
@@ -99,7 +115,8 @@ impl PrimitiveSpec {
 
     /// The shape of `kind` from the file's `size` and `resolution` keys (a key the
     /// shape has no use for is dropped).
-    fn from_keys(kind: Primitive, size: Option<f32>, resolution: Option<u32>) -> Self {
+    fn from_keys(kind: Primitive, keys: &ObjectKeys) -> Self {
+        let (size, resolution) = (keys.size, keys.resolution);
         match kind {
             Primitive::Teapot => PrimitiveSpec::Teapot(TeapotSpec {
                 segments: resolution,
@@ -108,16 +125,20 @@ impl PrimitiveSpec {
                 diameter: size,
                 subdivisions: resolution,
             }),
-            Primitive::Ground => PrimitiveSpec::Ground(GroundSpec { size, resolution }),
+            Primitive::Ground => PrimitiveSpec::Ground(GroundSpec {
+                size,
+                resolution,
+                occludes: keys.occludes,
+            }),
         }
     }
 
-    /// The file's `size` and `resolution` keys of this shape.
-    fn keys(&self) -> (Option<f32>, Option<u32>) {
+    /// The file's `size`, `resolution` and `occludes` keys of this shape.
+    fn keys(&self) -> (Option<f32>, Option<u32>, Option<GroundOcclusion>) {
         match *self {
-            PrimitiveSpec::Teapot(t) => (None, t.segments),
-            PrimitiveSpec::Sphere(s) => (s.diameter, s.subdivisions),
-            PrimitiveSpec::Ground(g) => (g.size, g.resolution),
+            PrimitiveSpec::Teapot(t) => (None, t.segments, None),
+            PrimitiveSpec::Sphere(s) => (s.diameter, s.subdivisions, None),
+            PrimitiveSpec::Ground(g) => (g.size, g.resolution, g.occludes),
         }
     }
 }
@@ -189,6 +210,10 @@ pub struct ObjectKeys {
     /// Ground grid vertices per side, teapot segments per patch, sphere subdivisions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub resolution: Option<u32>,
+    /// What a ground occludes as: `patch` (its square, default) or `plane` (the whole
+    /// plane).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub occludes: Option<GroundOcclusion>,
     /// Translation.
     #[serde(default)]
     pub translation: [f32; 3],
@@ -242,6 +267,12 @@ impl ObjectKeys {
             (_, kind) => kind,
         };
         self.check_numbers()?;
+        if self.occludes.is_some() && kind != Some(Primitive::Ground) {
+            return Err(ObjectFault {
+                key: Some("occludes"),
+                message: "only a ground has an occlusion extent".into(),
+            });
+        }
         let normals = self
             .normals
             .as_deref()
@@ -262,7 +293,7 @@ impl ObjectKeys {
             }
         }
         Ok(ObjectSpec {
-            primitive: kind.map(|k| PrimitiveSpec::from_keys(k, self.size, self.resolution)),
+            primitive: kind.map(|k| PrimitiveSpec::from_keys(k, &self)),
             name: self.name,
             mesh: self.mesh,
             fit: self.fit,
@@ -294,7 +325,7 @@ impl ObjectKeys {
 
 impl From<ObjectSpec> for ObjectKeys {
     fn from(o: ObjectSpec) -> Self {
-        let (size, resolution) = o.primitive.map(|p| p.keys()).unwrap_or_default();
+        let (size, resolution, occludes) = o.primitive.map(|p| p.keys()).unwrap_or_default();
         Self {
             name: o.name,
             mesh: o.mesh,
@@ -304,6 +335,7 @@ impl From<ObjectSpec> for ObjectKeys {
             normals: o.normals.map(|n| normal_mode_word(n).to_string()),
             size,
             resolution,
+            occludes,
             translation: o.translation,
             material: o.material,
         }

@@ -4,6 +4,9 @@
 //! cuts and without field interpolation, so the difference to the engine's colours is
 //! exactly what the cuts and fields cost.
 //!
+//! A ground that occludes as its whole plane blocks a ray that points towards that
+//! plane, besides its drawn triangles.
+//!
 //! Rays leave a vertex as in precomputation: from x + εn with t_near = ε, ε the ray
 //! offset times the bounding radius of the vertex's object.
 
@@ -12,6 +15,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use rayon::prelude::*;
+use viscut_core::occluder::PlanarOccluder;
 use viscut_core::shade::ShadeContext;
 use viscut_core::tree::DirectionTree;
 use viscut_render::engine::{Engine, Object, ObjectKind};
@@ -61,9 +65,20 @@ pub fn reference_colors(
         node_dirs: tree.node_dirs(),
         cosine: false,
     };
+    let planes = engine
+        .objects()
+        .iter()
+        .filter_map(|o| match &o.kind {
+            ObjectKind::Ground { occluder } if occluder.is_unbounded() => {
+                Some(occluder.translated(o.translation))
+            }
+            _ => None,
+        })
+        .collect();
     let trace = Tracing {
         tree,
         occ: &*occ,
+        planes,
         ctx: &ctx,
         eye,
         rays: AtomicU64::new(0),
@@ -110,6 +125,9 @@ fn scene_occluder(engine: &Engine, backend: Backend) -> Result<Box<dyn Occluder>
 struct Tracing<'a> {
     tree: &'a DirectionTree,
     occ: &'a dyn Occluder,
+    /// Grounds that occlude as whole planes (`occludes = "plane"`), where they are now:
+    /// the traced triangles hold only their drawn squares.
+    planes: Vec<PlanarOccluder>,
     ctx: &'a ShadeContext<'a>,
     eye: Vec3,
     rays: AtomicU64,
@@ -179,8 +197,8 @@ impl Tracing<'_> {
         hits.resize(dirs.len(), false);
         self.occ.occluded_from(x + n * eps, dirs, eps, hits);
         self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
-        for (&s, &h) in slots.iter().zip(hits.iter()) {
-            if h {
+        for ((&s, &h), d) in slots.iter().zip(hits.iter()).zip(dirs.iter()) {
+            if h || self.planes.iter().any(|p| p.blocks(x, *d)) {
                 f[s as usize] = 0.0;
             }
         }

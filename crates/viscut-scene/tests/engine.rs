@@ -7,6 +7,7 @@ use glam::Vec3;
 use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
 use viscut_render::engine::{Engine, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
+use viscut_scene::object::{GroundOcclusion, GroundSpec, PrimitiveSpec};
 use viscut_scene::scene::Scene;
 
 fn scene(cache: &Path, extra: &str) -> Scene {
@@ -377,6 +378,31 @@ fn random_moves_and_edits_leave_the_cache_equal_to_a_full_recompute() {
     ] {
         random_edits(&mut engine(&pair(d.path()), method));
     }
+    // A ground that occludes as its whole plane: a ball alone keeps its cuts as it
+    // moves over it; with a second ball, the random edits again.
+    let plane = |s: &mut Scene| {
+        s.file.objects[1].primitive = Some(PrimitiveSpec::Ground(GroundSpec {
+            size: Some(4.0),
+            resolution: Some(41),
+            occludes: Some(GroundOcclusion::Plane),
+        }))
+    };
+    let mut alone = scene(d.path(), "");
+    plane(&mut alone);
+    let mut e = engine(&alone, MergeMethod::Counter);
+    e.move_object(0, Vec3::new(0.2, 0.25, -0.1));
+    let u = e.update(Vec3::new(3.0, 3.0, 3.0));
+    let ground = e.objects()[1].mesh.positions.len();
+    assert!(
+        u.merged <= ground,
+        "only ground vertices merged ({})",
+        u.merged
+    );
+    assert_eq!(u.shaded, u.merged + e.objects()[0].mesh.positions.len());
+    let mut s = pair(d.path());
+    plane(&mut s);
+    let mut e = engine(&s, MergeMethod::Counter);
+    random_edits(&mut e);
 }
 
 /// 40 random moves (drags of one object mostly, lifts, the ground too), BRDF edits,

@@ -118,11 +118,11 @@ impl MergedCutCache {
         }
     }
 
-    /// Marks stale what moving object i from `old` to where `objects[i]` is now changes:
-    /// i's own vertices, and the vertices of other objects within i's field's range before
-    /// or after the move (every other vertex, if i is a ground) for which `changes(j, v)`
-    /// says i's contribution to the merge differs before and after — a lookup that misses
-    /// i's field, or finds it visible everywhere, both times contributes nothing.
+    /// Marks stale what moving object i from `old` to where `objects[i]` is now changes
+    /// (`super::moves`): those of i's own vertices, and of the vertices of other objects
+    /// within i's field's range before or after the move (every other vertex, if i is a
+    /// ground), for which `changes(j, v)` says the merge's inputs differ. Every vertex of
+    /// i is shaded again: it moved.
     pub(super) fn invalidate_move(
         &mut self,
         objects: &[Object],
@@ -131,7 +131,11 @@ impl MergedCutCache {
     ) {
         let (i, old) = moved;
         let t = objects[i].translation;
-        self.stale[i].iter_mut().for_each(|s| *s = true);
+        self.stale[i]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(v, s)| *s = *s || changes(i, v));
+        self.needs_shade[i].iter_mut().for_each(|s| *s = true);
         let reach: Option<(Vec3, Vec3, f32)> = match &objects[i].kind {
             ObjectKind::Mesh { field, .. } => {
                 Some((field.centre() + old, field.centre() + t, field.range()))
@@ -143,7 +147,10 @@ impl MergedCutCache {
                 continue;
             }
             let Some((a, b, r)) = reach else {
-                self.stale[j].iter_mut().for_each(|s| *s = true);
+                self.stale[j]
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(v, s)| *s = *s || changes(j, v));
                 continue;
             };
             let r2 = r * r * (1.0 + 1e-5);

@@ -73,23 +73,23 @@ pub(super) struct GroundCuts {
 
 impl GroundCuts {
     /// Makes the occlusion cut at `at` of every ground `sources` takes but `at`'s own
-    /// object, above its tangent plane, and keeps those not visible everywhere, packed in
-    /// `coding`.
+    /// object and `skip`, above its tangent plane, and keeps those not visible
+    /// everywhere, packed in `coding`.
     pub(super) fn fill(
         &mut self,
         tree: &DirectionTree,
         coding: CutCoding,
         grounds: &[(usize, PlanarOccluder)],
-        at: (&Receiver<'_>, Sources),
+        at: (&Receiver<'_>, Sources, Option<usize>),
     ) {
-        let (at, sources) = at;
+        let (at, sources, skip) = at;
         let big_h = tree.height();
         let packed = self
             .packed
             .get_or_insert_with(|| CutStreams::pack(big_h, coding, ValueCoding::F32, []));
         packed.clear();
         for (j, occluder) in grounds {
-            if *j == at.object || !sources.takes(*j) {
+            if *j == at.object || !sources.takes(*j) || skip == Some(*j) {
                 continue;
             }
             occluder.cut_above(tree, at.x, at.normal, &mut self.cut);

@@ -42,8 +42,14 @@ struct Scratch {
     op: MergeOp,
     /// A partial product as merged, before it is filled back to a whole cut.
     partial: MergedCut,
-    /// The same, filled.
+    /// A sparse cut filled back to a whole one.
     filled: Cut,
+    /// The SVC times the first ground's occlusion cut.
+    svc_ground: MergedCut,
+    /// The same filled and packed, as a merge input.
+    first: Option<CutStreams>,
+    /// Pieces of a ground's occlusion cut.
+    pieces: Cut,
 }
 
 /// What every vertex merge of one update reads.
@@ -146,7 +152,10 @@ impl MergePass<'_> {
 
     /// Merges `first` (group 0, alone, with zero skip) times the contributions of the
     /// objects `sources` takes — field groups and grounds' occluder cuts — into `out`,
-    /// dropping zeros. Returns the nanoseconds spent in the traversal.
+    /// dropping zeros. The SVC and the first ground's occlusion cut are multiplied in one
+    /// walk ([`PlanarOccluder::multiply`], shared by every method: a ground is not a
+    /// field) and go in as one input; with nothing else to merge, that product is the
+    /// result. Returns the nanoseconds spent in the traversal.
     fn merge_inputs(
         &self,
         at: &Receiver<'_>,
@@ -157,29 +166,63 @@ impl MergePass<'_> {
         let (first, sources) = what;
         let big_h = self.tree.height();
         let method = self.config.method;
-        let op = &mut scratch.op;
+        let ground = match first {
+            First::Svc => self
+                .grounds
+                .iter()
+                .find(|(j, _)| *j != at.object && sources.takes(*j)),
+            First::Partial(_) => None,
+        };
+        let Scratch {
+            ground: cuts,
+            op,
+            filled,
+            svc_ground,
+            first: packed,
+            pieces,
+            ..
+        } = scratch;
         op.clear();
         op.set_zero_skip(true);
         op.set_drop_zeros(true);
         op.push_group(&[1.0]);
         // Ground cuts first (they must outlive the input list).
-        scratch
-            .ground
-            .fill(self.tree, method.coding(), &self.grounds, (at, sources));
+        let skip = ground.map(|(j, _)| *j);
+        cuts.fill(
+            self.tree,
+            method.coding(),
+            &self.grounds,
+            (at, sources, skip),
+        );
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());
-        inputs.push(match (first, &self.objects[at.object].kind) {
+        let svc = match (first, &self.objects[at.object].kind) {
             (First::Partial(p), _) => p.view().cut(0),
             (First::Svc, ObjectKind::Mesh { data, .. }) => data.svc(at.vertex),
             (First::Svc, ObjectKind::Ground { .. }) => self.ground_svc.view().cut(0),
-        });
+        };
+        inputs.push(svc);
         let rule = GroupRule {
             big_h,
             inside: self.config.inside,
         };
         push_field_groups(self.objects, at, sources, rule, &mut inputs, op);
-        for g in scratch.ground.packed() {
+        for g in cuts.packed() {
             inputs.push(g);
             op.push_group(&[1.0]);
+        }
+        if let Some((_, occluder)) = ground {
+            occluder.multiply(self.tree, (at.x, at.normal), svc, svc_ground, pieces);
+            if inputs.len() == 1 {
+                std::mem::swap(out, svc_ground);
+                return 0;
+            }
+            filled.fill_from_sparse(big_h, &svc_ground.indices, &svc_ground.values);
+            let p = packed.get_or_insert_with(|| {
+                CutStreams::pack(big_h, method.coding(), ValueCoding::F32, [])
+            });
+            p.clear();
+            p.push(filled);
+            inputs[0] = p.view().cut(0);
         }
         let t = Instant::now();
         traverse(method, big_h, &inputs, op, out);

@@ -48,6 +48,7 @@ mod ground;
 mod lighting;
 mod merge;
 mod method;
+mod moves;
 mod object;
 mod partial;
 mod shade;
@@ -69,11 +70,10 @@ pub use shade::NodeDirections;
 
 use crate::RenderError;
 use cache::MergedCutCache;
-use field_group::{GroupRule, InsidePoints, contributes};
+use field_group::{GroupRule, InsidePoints};
 use ground::GroundSvc;
 use lighting::Lighting;
 use merge::MergeConfig;
-use object::Receiver;
 use partial::PartialProducts;
 
 /// Times of the last update, seconds.
@@ -239,16 +239,17 @@ impl Engine {
         }
         self.objects[i].translation = t;
         self.partials.begin_move(i);
-        let objects = &self.objects;
-        let rule = GroupRule {
-            big_h: self.tree.height(),
-            inside: self.config.inside,
+        let changes = moves::MoveChanges {
+            objects: &self.objects,
+            moved: i,
+            old,
+            rule: GroupRule {
+                big_h: self.tree.height(),
+                inside: self.config.inside,
+            },
         };
-        let moved = &objects[i];
-        self.cache.invalidate_move(objects, (i, old), |j, v| {
-            let at = Receiver::of(objects, j, v);
-            contributes(moved, old, &at, rule) || contributes(moved, t, &at, rule)
-        });
+        self.cache
+            .invalidate_move(&self.objects, (i, old), |j, v| changes.changes(j, v));
     }
 
     /// Number of partial products kept for the dragged object's moves, and their bytes.
