@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use viscut_bench::{BenchOptions, BenchScene, camera_of, load_scene};
 use viscut_core::brdf::ParamValue;
-use viscut_render::engine::{Engine, MergeMethod};
+use viscut_render::engine::{Engine, Fidelity, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::object::{GroundOcclusion, PrimitiveSpec};
 use viscut_trace::Backend;
@@ -103,6 +103,7 @@ fn main() {
     let moves: usize = a[3].parse().expect("moves");
     let edits: usize = a[4].parse().expect("edits");
     run_moves(&mut e, which.moves(&scene), eye, moves);
+    run_preview(&mut e, which.moves(&scene), eye, moves);
     run_edits(&mut e, &scene, which.moves(&scene).object, edits);
 }
 
@@ -140,6 +141,35 @@ fn run_moves(e: &mut Engine, mv: viscut_bench::scenes::Moves, eye: glam::Vec3, c
     );
     let samples: Vec<f64> = tm.iter().map(|x| (x * 1e4).round() / 1e4).collect();
     println!("move samples {samples:?}");
+}
+
+/// Times `count` moves under the preview, the release to exact, and the preview's
+/// relative RMS difference to the exact colours at the final position.
+fn run_preview(e: &mut Engine, mv: viscut_bench::scenes::Moves, eye: glam::Vec3, count: usize) {
+    e.set_fidelity(Fidelity::Preview);
+    let mut tm = vec![];
+    for k in 0..count {
+        let t = Instant::now();
+        e.move_object(mv.object, mv.path[(k + 3) % mv.path.len()]);
+        e.update(eye);
+        tm.push(t.elapsed().as_secs_f64());
+    }
+    let preview = e.all_colors().to_vec();
+    let t = Instant::now();
+    e.set_fidelity(Fidelity::Exact);
+    let u = e.update(eye);
+    let release = t.elapsed().as_secs_f64();
+    let (mut d2, mut r2) = (0.0f64, 0.0f64);
+    for (a, b) in preview.iter().flatten().zip(e.all_colors().iter().flatten()) {
+        d2 += (*a - *b).length_squared() as f64;
+        r2 += b.length_squared() as f64;
+    }
+    println!(
+        "preview: median move {:.4}, release {release:.4} ({} merged), preview vs exact {:.3}% rel. RMS",
+        med(tm),
+        u.merged,
+        100.0 * (d2 / r2.max(1e-30)).sqrt()
+    );
 }
 
 /// Times the bench's edits: BRDF exponent 70/15 on the moved object, a view orbit, a

@@ -18,6 +18,7 @@ use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 use crate::engines::{colors, data_bytes, encoding, three_engines};
+use crate::preview::measure_preview;
 use crate::stats::{
     max_difference_to_ours, max_image_difference, max_pairwise_difference, median, median_count,
 };
@@ -166,6 +167,7 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
     let finals = cs.map_ref(|_, c| colors(&c.engine));
     let max_diff = max_difference_to_ours(start.max_difference, &finals, start.reference_rms);
     let max_image_difference = max_image_difference(&final_images(&cs, &scene, &camera));
+    let preview = measure_preview(&mut cs.ours.engine, (&moves, eye), &params, opts)?;
     let e = &cs.baseline.engine;
     let (vertices, objects, directions) =
         (e.vertex_count(), e.objects().len(), e.tree().leaf_count());
@@ -183,5 +185,6 @@ pub fn bench_scene(which: BenchScene, opts: &BenchOptions) -> Result<SceneResult
         max_image_difference,
         contact: start.contact,
         paper: which.paper(),
+        preview: Some(preview),
     })
 }

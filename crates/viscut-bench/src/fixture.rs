@@ -86,6 +86,7 @@ fn scene(which: BenchScene, k: f64) -> SceneResult {
             },
         ],
         paper: which.paper(),
+        preview: None,
     }
 }
 

@@ -39,6 +39,8 @@ pub mod methods;
 mod options;
 mod plots;
 pub mod report;
+pub mod preview;
+pub mod scaling;
 pub mod scenes;
 pub mod stats;
 mod sweep;

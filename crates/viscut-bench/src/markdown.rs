@@ -17,6 +17,7 @@ pub fn markdown(r: &BenchReport) -> String {
     s += &breakdown(r);
     s += &ratios(r);
     s += &contact(r);
+    s += &preview(r);
     if !r.sweep.is_empty() {
         s += &sweep(r);
     }
@@ -163,6 +164,39 @@ fn contact(r: &BenchReport) -> String {
                 100.0 * c.rel_rms
             );
         }
+    }
+    s
+}
+
+/// A drag's preview on ours, where measured: its move time and error, the release.
+fn preview(r: &BenchReport) -> String {
+    let rows: Vec<String> = r
+        .scenes
+        .iter()
+        .filter_map(|sc| {
+            let p = sc.preview.as_ref()?;
+            let ours = &sc.methods.ours;
+            Some(format!(
+                "| {} | {:.4} s | {:.0} | {:.3}% | {:.4} s ({} merged) | {:.3}% | {:.4} s |\n",
+                sc.scene.name(),
+                p.move_seconds,
+                p.merged_vertices,
+                100.0 * p.error.rel_rms,
+                p.release_seconds,
+                p.release_merged,
+                100.0 * p.exact_error.rel_rms,
+                ours.object_move
+            ))
+        })
+        .collect();
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "\nA drag's preview (ours; each field lookup's nearest sample point alone), the bench's 10 moves again: its move time and error against the reference at the last position, the release to the exact result, and the exact result's error there.\n\n| scene | preview move | merged / move | preview rel. RMS | release to exact | exact rel. RMS | exact move |\n|---|---|---|---|---|---|---|\n",
+    );
+    for row in rows {
+        s += &row;
     }
     s
 }

@@ -76,6 +76,9 @@ pub struct SceneResult {
     pub contact: Vec<ContactError>,
     /// The paper's figures for this scene.
     pub paper: PaperRow,
+    /// A drag's preview on ours (absent in reports of before issue 12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preview: Option<crate::preview::PreviewResult>,
 }
 
 /// Ours (and the paper's method) over the baseline.

@@ -37,6 +37,10 @@ pub struct Args {
     /// Sweep SVC thresholds on the bunny (error against data size).
     #[arg(long)]
     pub sweep: bool,
+    /// Instead of Table 1: how a move's cost grows with the scene (grounds of 65², 129²
+    /// and 257² vertices; 2 to 32 objects), a table and a plot.
+    #[arg(long)]
+    pub scaling: bool,
     /// Ray tracing back end (default: the fastest compiled in).
     #[arg(long)]
     pub backend: Option<Backend>,
@@ -48,6 +52,21 @@ pub struct Args {
 /// Largest colour difference between methods, over the reference's RMS, that is
 /// still rounding (f32 sums in different orders).
 const METHOD_TOLERANCE: f64 = 1e-4;
+
+/// The scaling study: its JSON, table and plot under the output folder.
+fn scaling(opts: &BenchOptions) -> Result<()> {
+    let r = viscut_bench::scaling::scaling(opts)?;
+    let (json, md_path, plot) = viscut_bench::scaling::scaling_paths(&opts.out);
+    let text = serde_json::to_string_pretty(&r)?;
+    write_atomic(&json, text.as_bytes()).with_context(|| format!("writing {}", json.display()))?;
+    let md = viscut_bench::scaling::scaling_markdown(&r);
+    write_atomic(&md_path, md.as_bytes())
+        .with_context(|| format!("writing {}", md_path.display()))?;
+    viscut_bench::scaling::scaling_plot(&r, &plot)?;
+    println!("{md}");
+    println!("{}\n{}\n{}", json.display(), md_path.display(), plot.display());
+    Ok(())
+}
 
 /// Runs `viscut bench`.
 pub fn run(a: Args) -> Result<()> {
@@ -78,6 +97,9 @@ pub fn run(a: Args) -> Result<()> {
         sweep: a.sweep,
         progress: !a.quiet,
     };
+    if a.scaling {
+        return scaling(&opts);
+    }
     let report = run_bench(&opts)?;
     let json = a.json.clone().unwrap_or_else(|| a.out.join("report.json"));
     write_json(&json, &report)?;

@@ -24,6 +24,7 @@ use rayon::prelude::*;
 use viscut_core::cut::CutStreams;
 use viscut_core::merge::MergedCut;
 
+use super::merge::Fidelity;
 use super::object::{Object, ObjectKind};
 
 /// The per-vertex merged cuts and colours of an engine, with their validity.
@@ -32,6 +33,8 @@ pub(crate) struct MergedCutCache {
     merged: Vec<Vec<MergedCut>>,
     /// Whether the merged cut must be merged again.
     stale: Vec<Vec<bool>>,
+    /// Whether the merged cut is a preview's (`super::merge::Fidelity`).
+    approximate: Vec<Vec<bool>>,
     /// Colour per object and vertex.
     colors: Vec<Vec<Vec3>>,
     /// Whether the colour must be shaded again.
@@ -74,6 +77,7 @@ impl MergedCutCache {
                 .map(|&n| vec![MergedCut::default(); n])
                 .collect(),
             stale: counts.iter().map(|&n| vec![true; n]).collect(),
+            approximate: counts.iter().map(|&n| vec![false; n]).collect(),
             colors: counts.iter().map(|&n| vec![Vec3::ZERO; n]).collect(),
             needs_shade: counts.iter().map(|&n| vec![true; n]).collect(),
             shade_all: true,
@@ -205,12 +209,28 @@ impl MergedCutCache {
         work
     }
 
-    /// Puts freshly merged cuts back; their vertices need shading.
-    pub(super) fn store_merged(&mut self, work: Vec<MergeWork>) {
+    /// Puts freshly merged cuts back, merged with `fidelity`; their vertices need
+    /// shading.
+    pub(super) fn store_merged(&mut self, work: Vec<MergeWork>, fidelity: Fidelity) {
         for w in work {
             self.merged[w.object][w.vertex] = w.merged;
             self.needs_shade[w.object][w.vertex] = true;
+            self.approximate[w.object][w.vertex] = fidelity == Fidelity::Preview;
         }
+    }
+
+    /// Marks every approximate cut stale, to be merged exactly.
+    pub(super) fn refine(&mut self) {
+        for (st, ap) in self.stale.iter_mut().zip(&mut self.approximate) {
+            for (s, a) in st.iter_mut().zip(ap.iter_mut()) {
+                *s |= std::mem::take(a);
+            }
+        }
+    }
+
+    /// Whether any cached cut is a preview's.
+    pub(super) fn has_approximate(&self) -> bool {
+        self.approximate.iter().flatten().any(|a| *a)
     }
 
     /// Whether every colour is to be shaded at this pass; clears the flag.

@@ -39,7 +39,35 @@ pub(super) struct GroupRule {
     pub big_h: u32,
     /// Points inside the object.
     pub inside: InsidePoints,
+    /// Which sample points of a lookup are merged.
+    pub neighbours: Neighbours,
 }
+
+/// Which sample points of a field lookup are merged.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum Neighbours {
+    /// All of them, with their interpolation weights (exact).
+    #[default]
+    All,
+    /// The one of largest weight alone (a drag's preview: one cut instead of 8 or 4).
+    Nearest,
+}
+
+/// The sample points merged of a lookup's `points` and `weights`, by `n`.
+fn chosen<'p>(n: Neighbours, points: &'p [u32], weights: &'p [f32]) -> (&'p [u32], &'p [f32]) {
+    match n {
+        Neighbours::All => (points, weights),
+        Neighbours::Nearest => {
+            let k = (0..weights.len())
+                .max_by(|&a, &b| weights[a].total_cmp(&weights[b]))
+                .unwrap_or(0);
+            (&points[k..k + 1], &ONE)
+        }
+    }
+}
+
+/// The weight of a single point.
+const ONE: [f32; 1] = [1.0];
 
 /// The sample points of one lookup in a field and their weights.
 struct FieldGroup<'a, 'p> {
@@ -128,10 +156,11 @@ fn push_object_group<'a>(
     {
         if let Some(l) = g.lookup(rel) {
             let cuts = data.ground_streams().expect("data with a ground field");
+            let (points, weights) = chosen(rule.neighbours, &l.points, &l.weights);
             let group = FieldGroup {
                 cuts,
-                points: &l.points,
-                weights: &l.weights,
+                points,
+                weights,
             };
             let keep = GroupRule {
                 inside: InsidePoints::Keep,
@@ -141,10 +170,11 @@ fn push_object_group<'a>(
         }
     } else if let Some(l) = field.lookup(rel) {
         let vcf = data.vcf_streams().expect("mesh data has a field");
+        let (points, weights) = chosen(rule.neighbours, &l.points, &l.weights);
         let group = FieldGroup {
             cuts: vcf,
-            points: &l.points,
-            weights: &l.weights,
+            points,
+            weights,
         };
         push_field_group(&group, rule, inputs, op);
     }

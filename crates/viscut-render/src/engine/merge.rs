@@ -20,19 +20,50 @@ use viscut_core::tree::DirectionTree;
 
 use super::Engine;
 use super::cache::MergeWork;
-use super::field_group::{GroupRule, InsidePoints, Sources, push_field_groups};
+use super::field_group::{GroupRule, InsidePoints, Neighbours, Sources, push_field_groups};
 use super::ground::{GroundCuts, placed_grounds};
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
 
-/// How an engine merges: the traversal and what the field lookup does with points
-/// inside an object.
+/// How an engine merges: the traversal, what the field lookup does with points inside
+/// an object, and whether merges are exact or a drag's preview.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct MergeConfig {
     /// The traversal.
     pub method: MergeMethod,
     /// Sample points inside an object.
     pub inside: InsidePoints,
+    /// Exact, or a preview.
+    pub fidelity: Fidelity,
+}
+
+/// Whether merges are exact or a drag's preview.
+///
+/// A **preview** (while the pointer moves an object) merges each field lookup's nearest
+/// sample point alone instead of all 8 (or 4, on a ground field) with their weights:
+/// one cut in place of a weighted group, so the merge has 2 or 3 inputs where it had 10.
+/// The grounds' exact cuts stay exact. Every vertex merged so is marked approximate and
+/// merged exactly again when the engine returns to [`Fidelity::Exact`]. Partial products
+/// are always made exactly. (Keeping the moved object's own cuts instead was tried: on
+/// the teapot scene it left 6.3% relative RMS against the exact colours, where nearest
+/// points alone leave 0.23%.)
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Fidelity {
+    /// Exact merges (default).
+    #[default]
+    Exact,
+    /// A drag's preview (see above).
+    Preview,
+}
+
+impl Fidelity {
+    /// The field lookup's neighbours under this fidelity.
+    fn neighbours(self) -> Neighbours {
+        match self {
+            Fidelity::Exact => Neighbours::All,
+            Fidelity::Preview => Neighbours::Nearest,
+        }
+    }
 }
 
 /// Per-thread buffers of a merge.
@@ -106,7 +137,7 @@ impl Engine {
                 self.partials.put(w.object, w.vertex, p);
             }
         }
-        self.cache.store_merged(work);
+        self.cache.store_merged(work, self.config.fidelity);
         let threads = rayon::current_num_threads().max(1) as f64;
         (count, nanos.into_inner() as f64 * 1e-9 / threads)
     }
@@ -119,14 +150,15 @@ impl MergePass<'_> {
     /// the merge traversal itself.
     fn merge_vertex(&self, w: &mut MergeWork, scratch: &mut Scratch) -> u64 {
         let at = Receiver::of(self.objects, w.object, w.vertex);
+        let n = self.config.fidelity.neighbours();
         let Some(d) = self.dragged.filter(|&d| d != w.object) else {
-            return self.merge_inputs(&at, (First::Svc, Sources::All), scratch, &mut w.merged);
+            return self.merge_inputs(&at, (First::Svc, Sources::All, n), scratch, &mut w.merged);
         };
         let mut nanos = 0;
         if w.partial.is_none() {
             let mut partial = std::mem::take(&mut scratch.partial);
             nanos +=
-                self.merge_inputs(&at, (First::Svc, Sources::AllBut(d)), scratch, &mut partial);
+                self.merge_inputs(&at, (First::Svc, Sources::AllBut(d), Neighbours::All), scratch, &mut partial);
             let big_h = self.tree.height();
             scratch
                 .filled
@@ -144,7 +176,7 @@ impl MergePass<'_> {
         nanos
             + self.merge_inputs(
                 &at,
-                (First::Partial(p), Sources::Only(d)),
+                (First::Partial(p), Sources::Only(d), n),
                 scratch,
                 &mut w.merged,
             )
@@ -159,11 +191,11 @@ impl MergePass<'_> {
     fn merge_inputs(
         &self,
         at: &Receiver<'_>,
-        what: (First<'_>, Sources),
+        what: (First<'_>, Sources, Neighbours),
         scratch: &mut Scratch,
         out: &mut MergedCut,
     ) -> u64 {
-        let (first, sources) = what;
+        let (first, sources, neighbours) = what;
         let big_h = self.tree.height();
         let method = self.config.method;
         let ground = match first {
@@ -204,6 +236,7 @@ impl MergePass<'_> {
         let rule = GroupRule {
             big_h,
             inside: self.config.inside,
+            neighbours,
         };
         push_field_groups(self.objects, at, sources, rule, &mut inputs, op);
         for g in cuts.packed() {

@@ -64,13 +64,14 @@ use viscut_core::tree::DirectionTree;
 
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
+pub use merge::Fidelity;
 pub use method::MergeMethod;
 pub use object::{Object, ObjectKind};
 pub use shade::NodeDirections;
 
 use crate::RenderError;
 use cache::MergedCutCache;
-use field_group::{GroupRule, InsidePoints};
+use field_group::{GroupRule, InsidePoints, Neighbours};
 use ground::GroundSvc;
 use lighting::Lighting;
 use merge::MergeConfig;
@@ -137,6 +138,7 @@ impl Engine {
             config: MergeConfig {
                 method,
                 inside: InsidePoints::Keep,
+                fidelity: Fidelity::Exact,
             },
             ground,
             cache,
@@ -177,6 +179,22 @@ impl Engine {
             self.config.inside = inside;
             self.invalidate_all();
         }
+    }
+
+    /// Exact merges, or a drag's preview ([`Fidelity`]). Back to exact, every vertex
+    /// merged or kept under the preview is merged again at the next update.
+    pub fn set_fidelity(&mut self, f: Fidelity) {
+        if self.config.fidelity != f {
+            self.config.fidelity = f;
+            if f == Fidelity::Exact {
+                self.cache.refine();
+            }
+        }
+    }
+
+    /// Whether every cached cut is exact (no preview's left).
+    pub fn is_exact(&self) -> bool {
+        !self.cache.has_approximate()
     }
 
     /// Chooses the node directions shading uses (re-shades at the next update).
@@ -246,6 +264,7 @@ impl Engine {
             rule: GroupRule {
                 big_h: self.tree.height(),
                 inside: self.config.inside,
+                neighbours: Neighbours::All,
             },
         };
         self.cache
