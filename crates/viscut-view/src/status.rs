@@ -1,4 +1,5 @@
-//! The status line: the last merge, shade and draw times, vertex count, mean cut size
+//! The status line: whether the shown result is exact or a drag's preview, the last
+//! merge, shade and draw times, vertex count, mean cut size
 //! and frame rate, and the newest message (failures in red).
 
 use std::collections::VecDeque;
@@ -51,8 +52,9 @@ impl ViewerApp {
             match (&self.engine.shaded, &self.engine.info) {
                 (Some(s), Some(info)) => {
                     let fps = self.stats.fps();
+                    let kind = if s.exact { "exact" } else { "preview" };
                     ui.label(format!(
-                        "merge {:.1} ms ({} vertices) · shade {:.1} ms · draw {:.2} ms · {} vertices · mean cut {:.0} nodes · {:.0} fps",
+                        "{kind} · merge {:.1} ms ({} vertices) · shade {:.1} ms · draw {:.2} ms · {} vertices · mean cut {:.0} nodes · {:.0} fps",
                         1e3 * s.times.merge,
                         s.times.merged,
                         1e3 * s.times.shade,

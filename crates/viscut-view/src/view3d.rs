@@ -87,8 +87,8 @@ impl Controls<'_> {
                 self.orbit.orbit(self.worker, response.drag_delta());
             }
         }
-        if response.drag_stopped() {
-            self.selection.drag = None;
+        if response.drag_stopped() && self.selection.drag.take().is_some() {
+            self.worker.send(Command::Release);
         }
         if response.dragged_by(egui::PointerButton::Secondary)
             || response.dragged_by(egui::PointerButton::Middle)
@@ -141,7 +141,7 @@ impl Controls<'_> {
                 let i = dr.object;
                 if tr.is_finite() && (tr - self.translations[i]).length() > 1e-6 {
                     self.translations[i] = tr;
-                    self.worker.send(Command::Move(i, tr));
+                    self.worker.send(Command::Drag(i, tr));
                 }
             }
         }

@@ -8,6 +8,11 @@
 //! sets of all of them are merged, at the latest positions), and the interface keeps
 //! showing the last complete result until the new one is ready.
 //!
+//! While the pointer drags an object the interface sends [`Command::Drag`]: the engine
+//! merges a preview (each field lookup's nearest sample point alone), fast enough to
+//! keep the shadows with the object; [`Command::Release`] merges every preview cut
+//! exactly. Each result says whether it is exact.
+//!
 //! What an update redoes follows `../shared/design/METHOD.md`, "Rendering": a move
 //! re-merges the cuts of the vertices it touches (step 2), while BRDF, view and lighting
 //! edits redo only the vertex colours from the merged cuts kept (step 3; a new map or a
@@ -23,7 +28,7 @@ use viscut_core::brdf::Brdf;
 use viscut_core::light::EnvMap;
 use viscut_mesh::Mesh;
 use viscut_render::camera::Camera;
-use viscut_render::engine::{Engine, ObjectKind, UpdateTimes};
+use viscut_render::engine::{Engine, Fidelity, ObjectKind, UpdateTimes};
 use viscut_render::envmap::load_envmap;
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::scene::Scene;
@@ -33,8 +38,13 @@ use crate::message::Message;
 /// What the interface asks of the engine.
 #[derive(Clone, Debug)]
 pub enum Command {
-    /// Move object i to a translation.
+    /// Move object i to a translation, exactly.
     Move(usize, Vec3),
+    /// Move object i to a translation while the pointer drags it: a preview
+    /// ([`Fidelity::Preview`]) until [`Command::Release`].
+    Drag(usize, Vec3),
+    /// The drag ended: every preview cut is merged exactly.
+    Release,
     /// Set object i's material.
     Brdf(usize, Brdf),
     /// Rotate the environment (radians).
@@ -100,6 +110,8 @@ pub struct Shaded {
     pub times: UpdateTimes,
     /// Mean merged cut size.
     pub mean_cut: f64,
+    /// Whether every cut is exact (not a drag's preview).
+    pub exact: bool,
 }
 
 /// What the worker reports.
@@ -129,6 +141,7 @@ fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
         translations: e.objects().iter().map(|o| o.translation).collect(),
         times: t,
         mean_cut: e.mean_cut_size(),
+        exact: e.is_exact(),
     })
 }
 
@@ -217,7 +230,17 @@ fn apply<W: Fn()>(
 ) -> Result<(), String> {
     match c {
         Command::Move(i, t) => {
+            engine.set_fidelity(Fidelity::Exact);
             engine.move_object(i, t);
+            Ok(())
+        }
+        Command::Drag(i, t) => {
+            engine.set_fidelity(Fidelity::Preview);
+            engine.move_object(i, t);
+            Ok(())
+        }
+        Command::Release => {
+            engine.set_fidelity(Fidelity::Exact);
             Ok(())
         }
         Command::Brdf(i, b) => {
