@@ -14,6 +14,7 @@
 //! | [`light`] | projecting an environment map onto the directions, the light tree | "Rendering" 1 |
 //! | [`brdf`] | BRDF models with a parameter visitor | "Shading" |
 //! | [`shade`] | vertex colour from a merged cut, equation (3) | "Rendering" 3 |
+//! | [`lanes`] | f32 lane groups and vectorisable log2, exp2, pow for shading | "Shading" |
 //! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
 //! | [`svc`] | what an SVC is a cut of, its leaf function (the ground's analytic SVC) | "Shading" (2), "Cuts" |
@@ -31,6 +32,7 @@ pub mod cut;
 pub mod error;
 pub mod field;
 pub mod format;
+pub mod lanes;
 pub mod light;
 pub mod merge;
 pub mod occluder;

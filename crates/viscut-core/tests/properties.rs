@@ -215,7 +215,7 @@ proptest! {
         let mut rng = Rng::seed_from_u64(seed ^ 0x5eed);
         let leaves: Vec<[f64; 3]> = (0..256).map(|_| [rng.random::<f64>() * 10.0, rng.random::<f64>(), 0.5]).collect();
         let lt = LightTree::from_leaves(big_h, &leaves, t.leaf_dirs());
-        let ctx = ShadeContext { light: &lt, node_dirs: t.node_dirs(), cosine: false };
+        let ctx = ShadeContext::new(&lt, t.node_dirs(), false);
         let n = Vec3::new(0.2, 0.9, -0.3).normalize();
         let wo = Vec3::new(-0.5, 0.7, 0.2).normalize();
         for brdf in [Brdf::Lambert(Lambert::default()), Brdf::BlinnPhong(BlinnPhong { exponent: 40.0, ..Default::default() })] {

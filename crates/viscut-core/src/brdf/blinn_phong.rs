@@ -18,7 +18,10 @@
 
 use glam::Vec3;
 
-use super::{BrdfModel, ParamVisitor, PreparedBrdf, ScalarParam};
+use super::{
+    BrdfModel, ParamVisitor, PreparedBrdf, ScalarParam, lanes_diffuse_plus, lanes_inv_length,
+};
+use crate::lanes::{self, LANES, Lanes};
 
 /// Normalised Blinn-Phong BRDF.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -69,6 +72,19 @@ impl PreparedBrdf for PreparedBlinnPhong {
             return self.diffuse;
         }
         self.diffuse + self.specular * nh.powf(self.alpha)
+    }
+
+    #[inline(always)]
+    fn eval_lanes(&self, w: &[Lanes; 3], f: &mut [Lanes; 3]) {
+        let (n, wo) = (self.n, self.wo);
+        let mut nh = [0.0; LANES];
+        for j in 0..LANES {
+            let (hx, hy, hz) = (w[0][j] + wo.x, w[1][j] + wo.y, w[2][j] + wo.z);
+            let inv = lanes_inv_length(hx * hx + hy * hy + hz * hz);
+            nh[j] = n.x * (hx * inv) + n.y * (hy * inv) + n.z * (hz * inv);
+        }
+        let s = lanes::pow_above(&nh, self.cutoff, self.alpha);
+        lanes_diffuse_plus(self.diffuse, self.specular, &s, f);
     }
 }
 

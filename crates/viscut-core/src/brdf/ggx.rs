@@ -21,7 +21,8 @@
 
 use glam::Vec3;
 
-use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam};
+use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam, lanes_inv_length};
+use crate::lanes::{LANES, Lanes};
 
 /// GGX microfacet BRDF with a Lambertian base.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -80,6 +81,41 @@ impl PreparedBrdf for PreparedGgx {
         let ih = wi.dot(h).clamp(0.0, 1.0);
         let f = self.f0 + (Vec3::ONE - self.f0) * (1.0 - ih).powi(5);
         self.diffuse + f * (d * vis)
+    }
+
+    #[inline(always)]
+    fn eval_lanes(&self, w: &[Lanes; 3], f: &mut [Lanes; 3]) {
+        let (n, wo, a2) = (self.n, self.wo, self.a2);
+        // Per lane: the lobe D·vis (0 where cos θ_i ≤ 0) and the Schlick weight (1 − ω_i·h)⁵.
+        let mut dv = [0.0; LANES];
+        let mut p5 = [0.0; LANES];
+        for j in 0..LANES {
+            let (x, y, z) = (w[0][j], w[1][j], w[2][j]);
+            let cos_i = n.x * x + n.y * y + n.z * z;
+            let (hx, hy, hz) = (x + wo.x, y + wo.y, z + wo.z);
+            let inv = lanes_inv_length(hx * hx + hy * hy + hz * hz);
+            let (hx, hy, hz) = (hx * inv, hy * inv, hz * inv);
+            let nh = n.x * hx + n.y * hy + n.z * hz;
+            let nh = if nh > 0.0 { nh } else { 0.0 };
+            let t = nh * nh * (a2 - 1.0) + 1.0;
+            let d = a2 / (std::f32::consts::PI * t * t);
+            let lit = cos_i > 0.0;
+            let c = if lit { cos_i } else { 1.0 };
+            let lambda_i = (c * c * (1.0 - a2) + a2).sqrt();
+            let vis = 0.5 / (self.cos_o * lambda_i + c * self.lambda_o);
+            dv[j] = if lit { d * vis } else { 0.0 };
+            let ih = x * hx + y * hy + z * hz;
+            let ih = if ih > 0.0 { ih } else { 0.0 };
+            let q = 1.0 - if ih < 1.0 { ih } else { 1.0 };
+            let q2 = q * q;
+            p5[j] = q2 * q2 * q;
+        }
+        for (c, fc) in f.iter_mut().enumerate() {
+            let (base, f0) = (self.diffuse[c], self.f0[c]);
+            for j in 0..LANES {
+                fc[j] = base + (f0 + (1.0 - f0) * p5[j]) * dv[j];
+            }
+        }
     }
 }
 

@@ -36,6 +36,7 @@ pub use ward::Ward;
 use glam::Vec3;
 
 use crate::error::CoreError;
+use crate::lanes::{LANES, Lanes};
 
 /// The smallest cos θ_o a model works with.
 pub(crate) const MIN_COS: f32 = 1e-4;
@@ -89,6 +90,40 @@ pub trait PreparedBrdf {
     fn constant(&self) -> Option<Vec3> {
         None
     }
+    /// f_r at [`LANES`] directions at once: `w` holds their x, y and z lanes, `f`
+    /// receives the red, green and blue lanes. The models write this as loops over the
+    /// lanes without branches (vectorised by the compiler) with the same formula as
+    /// [`PreparedBrdf::eval`], powers and exponentials through [`crate::lanes`]; this
+    /// default evaluates lane by lane.
+    #[inline(always)]
+    fn eval_lanes(&self, w: &[Lanes; 3], f: &mut [Lanes; 3]) {
+        for j in 0..LANES {
+            let r = self.eval(Vec3::new(w[0][j], w[1][j], w[2][j]));
+            f[0][j] = r.x;
+            f[1][j] = r.y;
+            f[2][j] = r.z;
+        }
+    }
+}
+
+/// `f[c][j] = base[c] + scale[c] · s[j]`: a diffuse term plus a coloured lobe of
+/// per-lane strength s.
+#[inline(always)]
+pub(crate) fn lanes_diffuse_plus(base: Vec3, scale: Vec3, s: &Lanes, f: &mut [Lanes; 3]) {
+    for (c, fc) in f.iter_mut().enumerate() {
+        let (b, k) = (base[c], scale[c]);
+        for j in 0..LANES {
+            fc[j] = b + k * s[j];
+        }
+    }
+}
+
+/// `1 / |h|` per lane for h's squared length `len2`, or 0 where it is not finite: the
+/// lane form of `normalize_or_zero`.
+#[inline(always)]
+pub(crate) fn lanes_inv_length(len2: f32) -> f32 {
+    let inv = 1.0 / len2.sqrt();
+    if inv < f32::INFINITY { inv } else { 0.0 }
 }
 
 /// A scalar parameter offered to a visitor.

@@ -13,7 +13,8 @@
 
 use glam::Vec3;
 
-use super::{BrdfModel, ParamVisitor, PreparedBrdf, ScalarParam, reflect};
+use super::{BrdfModel, ParamVisitor, PreparedBrdf, ScalarParam, lanes_diffuse_plus, reflect};
+use crate::lanes::{self, LANES, Lanes};
 
 /// Normalised Phong BRDF.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -55,6 +56,17 @@ impl PreparedBrdf for PreparedPhong {
             return self.diffuse;
         }
         self.diffuse + self.specular * c.powf(self.alpha)
+    }
+
+    #[inline(always)]
+    fn eval_lanes(&self, w: &[Lanes; 3], f: &mut [Lanes; 3]) {
+        let r = self.r;
+        let mut c = [0.0; LANES];
+        for j in 0..LANES {
+            c[j] = r.x * w[0][j] + r.y * w[1][j] + r.z * w[2][j];
+        }
+        let s = lanes::pow_above(&c, self.cutoff, self.alpha);
+        lanes_diffuse_plus(self.diffuse, self.specular, &s, f);
     }
 }
 

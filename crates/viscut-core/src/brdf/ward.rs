@@ -17,7 +17,8 @@
 
 use glam::Vec3;
 
-use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam};
+use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam, lanes_diffuse_plus};
+use crate::lanes::{self, LANES, Lanes};
 
 /// Isotropic Ward BRDF (bounded-albedo form).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -64,6 +65,34 @@ impl PreparedBrdf for PreparedWard {
         let tan2 = (hh - hn2) / hn2;
         let lobe = hh / (hn2 * hn2) * (-tan2 * self.inv_a2).exp();
         self.diffuse + self.specular * lobe
+    }
+
+    #[inline(always)]
+    fn eval_lanes(&self, w: &[Lanes; 3], f: &mut [Lanes; 3]) {
+        let (n, wo) = (self.n, self.wo);
+        // Per lane: (h·h)/(h·n)⁴ and the exponent −tan²θ_h/α², which is −∞ where
+        // h·n ≤ 10⁻⁴ (no lobe).
+        let mut scale = [0.0; LANES];
+        let mut z = [0.0; LANES];
+        for j in 0..LANES {
+            let (hx, hy, hz) = (w[0][j] + wo.x, w[1][j] + wo.y, w[2][j] + wo.z);
+            let hn = hx * n.x + hy * n.y + hz * n.z;
+            let lit = hn > MIN_COS;
+            // Unlit lanes compute with a harmless h·n.
+            let hn = if lit { hn } else { 1.0 };
+            let hh = hx * hx + hy * hy + hz * hz;
+            let hn2 = hn * hn;
+            let tan2 = (hh - hn2) / hn2;
+            scale[j] = hh / (hn2 * hn2);
+            z[j] = if lit { -tan2 * self.inv_a2 } else { f32::NEG_INFINITY };
+        }
+        // Below e^−80 the lobe is under 10⁻¹⁸ of ρ_s: dropped rather than underflowing.
+        let e = lanes::exp_above(&z, -80.0);
+        let mut s = [0.0; LANES];
+        for j in 0..LANES {
+            s[j] = scale[j] * e[j];
+        }
+        lanes_diffuse_plus(self.diffuse, self.specular, &s, f);
     }
 }
 

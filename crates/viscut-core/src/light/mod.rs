@@ -39,14 +39,17 @@
 //! | `sky` | [`SkyParams`], the built-in procedural sky |
 //! | `projector` | [`EnvProjector`], the energy-preserving projection onto the leaves |
 //! | `tree` | [`LightTree`], lighting and light-weighted directions per node |
+//! | `records` | [`NodeRecords`], each node's direction and lighting side by side, for shading |
 
 pub mod env_map;
 pub mod projector;
+pub mod records;
 pub mod sky;
 pub mod tree;
 
 pub use env_map::{EnvMap, Rgb, spherical_direction};
 pub use projector::EnvProjector;
+pub use records::{NodeRecord, NodeRecords};
 pub use sky::SkyParams;
 pub use tree::LightTree;
 

@@ -1,0 +1,217 @@
+//! Times vertex shading (equation (3) over a merged cut) per BRDF model and cosine mode,
+//! in ns per cut node and µs per vertex, on one thread.
+//!
+//! `cargo run --release -p viscut-core --example shade_kernel -- [repeats] [log2 N]`
+//!
+//! The case is shaped like a bunny-scene vertex: N = 2^15 directions (repulsion with few
+//! iterations, enough for timing), a light tree of a sky gradient with a bright sun a
+//! few leaves wide, and 64 merged cuts of an SVC-like cut times two groups of 8 VCF-like
+//! cuts (about 1,500 nodes each, spread over the sphere).
+use std::time::Instant;
+
+use glam::Vec3;
+use viscut_core::brdf::{BlinnPhong, Brdf, Ggx, Lambert, Phong, Ward};
+use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
+use viscut_core::light::{LightTree, NodeRecords};
+use viscut_core::merge::{MergeOp, MergedCut, counter_merge};
+use viscut_core::select::{ErrorMeasure, SelectParams};
+use viscut_core::shade::{KernelPath, ShadeContext};
+use viscut_core::sphere::{RepulsionParams, generate_directions};
+use viscut_core::tree::{DirectionTree, LeafOrdering};
+use viscut_testkit::synth::Synth;
+
+const CUTS: usize = 64;
+
+/// A sky gradient plus a sun of about 0.5° radius, integrated per leaf (solid angle
+/// 4π/N each).
+fn light_tree(tree: &DirectionTree) -> LightTree {
+    let sun = Vec3::new(0.4, 0.7, -0.3).normalize();
+    let omega = 4.0 * std::f64::consts::PI / tree.leaf_count() as f64;
+    let leaves: Vec<[f64; 3]> = tree
+        .leaf_dirs()
+        .iter()
+        .map(|d| {
+            let up = d.y.max(0.0) as f64;
+            let mut l = [0.3 + 0.5 * up, 0.4 + 0.6 * up, 0.6 + 0.9 * up];
+            if d.y < 0.0 {
+                l = [0.15, 0.12, 0.1];
+            }
+            if d.dot(sun) > (1.5f32).to_radians().cos() {
+                l = [40_000.0, 38_000.0, 33_000.0];
+            }
+            l.map(|c| c * omega)
+        })
+        .collect();
+    LightTree::from_leaves(tree.height(), &leaves, tree.leaf_dirs())
+}
+
+/// Merged cuts with their normals, for cuts holding V·cos (`cosine == false`) or V.
+fn cuts(tree: &DirectionTree, cosine: bool) -> Vec<(MergedCut, Vec3)> {
+    let big_h = tree.height();
+    let mut s = Synth::new(tree, 7);
+    let params = SelectParams {
+        max_error: 0.02,
+        max_solid_angle: 4.0 * std::f32::consts::PI * 32.0 / tree.leaf_count() as f32,
+        measure: ErrorMeasure::MeanAbsolute,
+    };
+    let w = [0.05f32, 0.1, 0.15, 0.2, 0.1, 0.15, 0.15, 0.1];
+    let mut op = MergeOp::new();
+    op.push_group(&[1.0]);
+    op.push_group(&w);
+    op.push_group(&w);
+    op.set_zero_skip(true);
+    (0..CUTS)
+        .map(|_| {
+            let svc = if cosine {
+                s.svc_visibility(&params)
+            } else {
+                s.svc(&params)
+            };
+            let mut all: Vec<Cut> = vec![svc];
+            all.extend(s.vcf_group());
+            all.extend(s.vcf_group());
+            let packed = CutStreams::pack(big_h, CutCoding::Height, ValueCoding::F32, &all);
+            let refs: Vec<_> = (0..all.len()).map(|k| packed.height_cut(k)).collect();
+            let mut m = MergedCut::default();
+            counter_merge(big_h, &refs, &op, &mut m);
+            // The normal: the direction of the largest unoccluded value's node.
+            let n = normal_of(tree, &m);
+            (m, n)
+        })
+        .collect()
+}
+
+fn normal_of(tree: &DirectionTree, m: &MergedCut) -> Vec3 {
+    let mut s = Vec3::ZERO;
+    for (&i, &v) in m.indices.iter().zip(&m.values) {
+        s += v * tree.node_dirs()[i as usize];
+    }
+    s.normalize_or(Vec3::Y)
+}
+
+fn models() -> Vec<Brdf> {
+    vec![
+        Brdf::Lambert(Lambert::default()),
+        Brdf::BlinnPhong(BlinnPhong {
+            exponent: 70.0,
+            ..Default::default()
+        }),
+        Brdf::Phong(Phong::default()),
+        Brdf::Ward(Ward::default()),
+        Brdf::Ggx(Ggx::default()),
+    ]
+}
+
+/// One pass over every cut (8 times), in ns per node.
+fn pass(cuts: &[(MergedCut, Vec3)], f: &dyn Fn(&MergedCut, Vec3) -> Vec3) -> f64 {
+    let nodes: usize = cuts.iter().map(|(m, _)| m.len()).sum();
+    let mut sink = Vec3::ZERO;
+    let start = Instant::now();
+    for _ in 0..8 {
+        for (m, n) in cuts {
+            sink += f(m, *n);
+        }
+    }
+    std::hint::black_box(sink);
+    start.elapsed().as_secs_f64() * 1e9 / (8 * nodes) as f64
+}
+
+/// Median and minimum over `repeats` interleaved passes of each method, so that load
+/// from other processes falls on all methods alike.
+fn time_all(
+    repeats: usize,
+    cuts: &[(MergedCut, Vec3)],
+    methods: &[&dyn Fn(&MergedCut, Vec3) -> Vec3],
+) -> Vec<(f64, f64)> {
+    let mut t: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
+    for _ in 0..repeats {
+        for (k, f) in methods.iter().enumerate() {
+            t[k].push(pass(cuts, *f));
+        }
+    }
+    t.into_iter()
+        .map(|mut v| {
+            v.sort_by(f64::total_cmp);
+            (v[v.len() / 2], v[0])
+        })
+        .collect()
+}
+
+fn main() {
+    if std::env::var("SHADE_FTZ").is_ok() {
+        // Diagnostic: flush denormals to zero, to see whether any are produced.
+        #[allow(deprecated)]
+        // SAFETY: sets the FTZ and DAZ bits of this thread's MXCSR.
+        unsafe {
+            use std::arch::x86_64::{_mm_getcsr, _mm_setcsr};
+            _mm_setcsr(_mm_getcsr() | 0x8040);
+        }
+    }
+    let mut args = std::env::args().skip(1);
+    let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(9);
+    let log2_n: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
+    let mut p = RepulsionParams::with_log2_n(log2_n);
+    p.iterations = p.iterations.min(8);
+    let t0 = Instant::now();
+    let d = generate_directions(&p).expect("valid parameters");
+    let tree = DirectionTree::build(&d, LeafOrdering::MedianSplit).expect("a tree");
+    let light = light_tree(&tree);
+    eprintln!("tree and light: {:.2} s", t0.elapsed().as_secs_f64());
+    let t1 = Instant::now();
+    let lt = light_tree(&tree);
+    eprintln!("light tree alone: {:.4} s", t1.elapsed().as_secs_f64());
+    std::hint::black_box(lt);
+    let wo = Vec3::new(0.2, 0.9, 0.4).normalize();
+    for cosine in [false, true] {
+        let mut cuts = cuts(&tree, cosine);
+        if std::env::var("SHADE_LOCAL").is_ok() {
+            // Diagnostic: every cut reads the first 4,096 nodes' records only.
+            for (m, _) in &mut cuts {
+                for i in &mut m.indices {
+                    *i %= 4096;
+                }
+            }
+        }
+        let nodes: usize = cuts.iter().map(|(m, _)| m.len()).sum();
+        let mean = nodes as f64 / cuts.len() as f64;
+        println!("cosine {cosine}: {} cuts, mean {mean:.0} nodes", cuts.len());
+        let records = NodeRecords::new(&light, light.dirs());
+        let ctx = ShadeContext::new(&light, light.dirs(), cosine);
+        let kernels = [
+            ("portable", ctx.with_kernel(KernelPath::Portable)),
+            ("portable+rec", ctx.with_records(&records).with_kernel(KernelPath::Portable)),
+            ("avx2", ctx.with_kernel(KernelPath::Avx2)),
+            ("avx2+rec", ctx.with_records(&records).with_kernel(KernelPath::Avx2)),
+        ];
+        let only = std::env::var("SHADE_MODEL").ok();
+        for brdf in models() {
+            if only.as_deref().is_some_and(|m| m != brdf.name()) {
+                continue;
+            }
+            let scalar = |m: &MergedCut, n: Vec3| ctx.shade_scalar(m, &brdf, n, wo);
+            let mut names = vec!["scalar"];
+            let mut methods: Vec<Box<dyn Fn(&MergedCut, Vec3) -> Vec3 + '_>> = vec![Box::new(scalar)];
+            for (name, k) in &kernels {
+                if k.kernel.available() {
+                    names.push(name);
+                    let brdf = &brdf;
+                    methods.push(Box::new(move |m: &MergedCut, n: Vec3| k.shade(m, brdf, n, wo)));
+                }
+            }
+            let refs: Vec<&dyn Fn(&MergedCut, Vec3) -> Vec3> = methods.iter().map(|b| &**b).collect();
+            let t = time_all(repeats, &cuts, &refs);
+            let mut line = format!("  {:<12}", brdf.name());
+            for (name, (med, min)) in names.iter().zip(&t) {
+                line += &format!(" {name} {med:5.2} ({min:5.2})");
+            }
+            let best = t[1..].iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+            line += &format!(
+                " ns/node; vertex {:6.2} -> {:6.2} µs ({:.1}x)",
+                t[0].0 * mean / 1e3,
+                best * mean / 1e3,
+                t[0].0 / best
+            );
+            println!("{line}");
+        }
+    }
+}

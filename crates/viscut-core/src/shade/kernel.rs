@@ -1,0 +1,246 @@
+//! The block kernel of equation (3): the cut's nodes are taken [`LANES`] at a time,
+//! their value, direction and lighting gathered into small arrays, one per component
+//! (structure of arrays), and the cosine, the BRDF and the products evaluated over the
+//! block by loops over the lanes that the compiler vectorises. Each lane keeps its own
+//! running sum per colour channel; the lanes are added at the end in a fixed order.
+//!
+//! The same source is compiled twice, for the baseline instruction set and, on x86-64,
+//! with AVX2 enabled (chosen at run time). Both evaluate the same IEEE operations in
+//! the same order, lane j summing nodes j, j + LANES, j + 2 LANES, …, so they give the
+//! same bits. A last partial block is padded with nodes of value 0 and lighting 0 at a
+//! direction of the block, which add exactly 0.
+
+use glam::Vec3;
+
+use crate::brdf::PreparedBrdf;
+use crate::lanes::{LANES, Lanes};
+use crate::light::{NodeRecord, Rgb};
+
+/// Where a node's direction and lighting are read from, by level-order index.
+pub(super) trait Source {
+    /// (ω_k, l_k) of node `i`.
+    fn load(&self, i: u32) -> ([f32; 3], [f32; 3]);
+
+    /// Asks the memory system for the nodes `idx`, which a later block reads.
+    #[inline(always)]
+    fn prefetch(&self, idx: &[u32]) {
+        let _ = idx;
+    }
+
+    /// Fills `b`'s directions and lighting with those of the [`LANES`] nodes `idx`;
+    /// `AVX` is true only inside the AVX2 kernel.
+    #[inline(always)]
+    fn gather<const AVX: bool>(&self, idx: &[u32], b: &mut Block) {
+        for (j, &i) in idx.iter().enumerate() {
+            let (d, l) = self.load(i);
+            for c in 0..3 {
+                b.w[c][j] = d[c];
+                b.l[c][j] = l[c];
+            }
+        }
+    }
+}
+
+/// Interleaved records, for one cut whose indices are all checked to be in range: one
+/// access per node, without a bounds check per node.
+pub(super) struct Records<'a> {
+    recs: &'a [NodeRecord],
+}
+
+impl<'a> Records<'a> {
+    /// The records, for reading the nodes `indices`; panics if one is out of range.
+    pub(super) fn for_cut(recs: &'a [NodeRecord], indices: &[u32]) -> Self {
+        let max = indices.iter().fold(0, |m, &i| m.max(i));
+        assert!(
+            indices.is_empty() || (max as usize) < recs.len(),
+            "node index {max} out of range for {} records",
+            recs.len()
+        );
+        Self { recs }
+    }
+}
+
+impl Source for Records<'_> {
+    #[inline(always)]
+    fn load(&self, i: u32) -> ([f32; 3], [f32; 3]) {
+        let r = &self.recs[i as usize];
+        (r.dir, r.rgb)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn prefetch(&self, idx: &[u32]) {
+        for &i in idx {
+            super::gather::prefetch(self.recs.as_ptr().wrapping_add(i as usize));
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn gather<const AVX: bool>(&self, idx: &[u32], b: &mut Block) {
+        // SAFETY: `for_cut` checked that every index of the cut, so every one in
+        // `idx`, is in range; `AVX` is true only in `sum_avx2`, which runs where the
+        // CPU has AVX2.
+        unsafe {
+            if AVX {
+                super::gather::records_avx2(self.recs, idx, b);
+            } else {
+                super::gather::records_sse2(self.recs, idx, b);
+            }
+        }
+    }
+}
+
+/// The light tree's nodes and a direction array: two accesses per node.
+pub(super) struct Split<'a> {
+    /// l_k by level-order index.
+    pub light: &'a [Rgb],
+    /// ω_k by level-order index.
+    pub dirs: &'a [Vec3],
+}
+
+impl Source for Split<'_> {
+    #[inline(always)]
+    fn load(&self, i: u32) -> ([f32; 3], [f32; 3]) {
+        (self.dirs[i as usize].to_array(), self.light[i as usize])
+    }
+}
+
+/// A merged cut and the vertex's normal.
+#[derive(Clone, Copy)]
+pub(super) struct CutRef<'a> {
+    /// Level-order node indices.
+    pub indices: &'a [u32],
+    /// The cut's values, one per index.
+    pub values: &'a [f32],
+    /// The shading normal.
+    pub n: Vec3,
+}
+
+/// [`LANES`] nodes, one array per component.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Block {
+    /// ω_k: x, y, z lanes.
+    pub w: [Lanes; 3],
+    /// l_k: r, g, b lanes.
+    pub l: [Lanes; 3],
+    /// The cut's values.
+    pub v: Lanes,
+}
+
+/// How many blocks ahead the nodes are prefetched: the gathers of a cut are scattered
+/// over a tree larger than the L2 cache, and a block's arithmetic is short.
+const PREFETCH_BLOCKS: usize = 4;
+
+/// Per-lane sums of the three channels.
+type Acc = [Lanes; 3];
+
+/// Adds one block: Σ (v · [max(0, n·ω)]) · l · f_r(ω), or without f_r when `EVAL` is
+/// false (a constant BRDF, applied once at the end).
+#[inline(always)]
+fn step<P: PreparedBrdf, const COS: bool, const EVAL: bool>(
+    b: &Block,
+    p: &P,
+    n: Vec3,
+    acc: &mut Acc,
+) {
+    let mut wgt = b.v;
+    if COS {
+        for j in 0..LANES {
+            let c = n.x * b.w[0][j] + n.y * b.w[1][j] + n.z * b.w[2][j];
+            wgt[j] = b.v[j] * if c > 0.0 { c } else { 0.0 };
+        }
+    }
+    if EVAL {
+        let mut f = [[0.0; LANES]; 3];
+        p.eval_lanes(&b.w, &mut f);
+        for c in 0..3 {
+            for j in 0..LANES {
+                acc[c][j] += (wgt[j] * b.l[c][j]) * f[c][j];
+            }
+        }
+    } else {
+        for c in 0..3 {
+            for j in 0..LANES {
+                acc[c][j] += wgt[j] * b.l[c][j];
+            }
+        }
+    }
+}
+
+/// The sum over the cut, block by block, lanes reduced in order 0, 1, …, LANES − 1.
+#[inline(always)]
+fn sum<S: Source, P: PreparedBrdf, const COS: bool, const EVAL: bool, const AVX: bool>(
+    src: &S,
+    p: &P,
+    cut: CutRef<'_>,
+) -> Vec3 {
+    let mut acc: Acc = [[0.0; LANES]; 3];
+    let mut b = Block::default();
+    let idx = cut.indices.chunks_exact(LANES);
+    let val = cut.values.chunks_exact(LANES);
+    let (idx_tail, val_tail) = (idx.remainder(), val.remainder());
+    let mut ahead = cut.indices.chunks(LANES).skip(PREFETCH_BLOCKS);
+    for (ic, vc) in idx.zip(val) {
+        if let Some(next) = ahead.next() {
+            src.prefetch(next);
+        }
+        src.gather::<AVX>(ic, &mut b);
+        b.v.copy_from_slice(vc);
+        step::<P, COS, EVAL>(&b, p, cut.n, &mut acc);
+    }
+    if let Some(&first) = idx_tail.first() {
+        // Padding lanes repeat a node of the block with value 0: they add exactly 0.
+        let mut ic = [first; LANES];
+        ic[..idx_tail.len()].copy_from_slice(idx_tail);
+        b.v = [0.0; LANES];
+        b.v[..val_tail.len()].copy_from_slice(val_tail);
+        src.gather::<AVX>(&ic, &mut b);
+        step::<P, COS, EVAL>(&b, p, cut.n, &mut acc);
+    }
+    let mut s = [0.0f32; 3];
+    for c in 0..3 {
+        for j in 0..LANES {
+            s[c] += acc[c][j];
+        }
+    }
+    Vec3::from_array(s)
+}
+
+/// The sum for a cosine mode and the BRDF's constancy.
+#[inline(always)]
+fn dispatch<S: Source, P: PreparedBrdf, const AVX: bool>(
+    src: &S,
+    p: &P,
+    cut: CutRef<'_>,
+    cosine: bool,
+) -> Vec3 {
+    match (cosine, p.constant()) {
+        (false, Some(c)) => sum::<S, P, false, false, AVX>(src, p, cut) * c,
+        (true, Some(c)) => sum::<S, P, true, false, AVX>(src, p, cut) * c,
+        (false, None) => sum::<S, P, false, true, AVX>(src, p, cut),
+        (true, None) => sum::<S, P, true, true, AVX>(src, p, cut),
+    }
+}
+
+/// The kernel for the baseline instruction set.
+pub(super) fn sum_portable<S: Source, P: PreparedBrdf>(
+    src: &S,
+    p: &P,
+    cut: CutRef<'_>,
+    cosine: bool,
+) -> Vec3 {
+    dispatch::<S, P, false>(src, p, cut, cosine)
+}
+
+/// The kernel compiled with AVX2; the caller checks the CPU has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub(super) fn sum_avx2<S: Source, P: PreparedBrdf>(
+    src: &S,
+    p: &P,
+    cut: CutRef<'_>,
+    cosine: bool,
+) -> Vec3 {
+    dispatch::<S, P, true>(src, p, cut, cosine)
+}

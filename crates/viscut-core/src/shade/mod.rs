@@ -1,0 +1,266 @@
+//! Vertex colour from a merged cut: equation (3) of METHOD.md,
+//!
+//! ```text
+//!     B(x, ω_o) ≈ Σ_k ṽ_k · l_k · f_r(ω_k, ω_o)
+//! ```
+//!
+//! over the nodes k of x's merged cut: ṽ_k the cut's value of Ṽ = V · max(0, n·ω) in node
+//! k, l_k the light tree's node (lighting integrated over Ω_k), ω_k the node's mean
+//! direction; l_k and ω_k are found by the node's level-order index. f_r is evaluated
+//! here, at render time, so BRDF edits need no precomputation.
+//!
+//! # Cosine in the cut or at the node (choice)
+//!
+//! The paper's SVCs hold Ṽ_s = V_s · max(0, n·ω), so a node's value already carries the
+//! node's *mean* cosine. With [`ShadeContext::cosine`] set, the cuts hold visibility
+//! alone (exactly 0 or 1 on every SVC node) and the cosine is evaluated here at the
+//! node's direction, next to f_r:
+//!
+//! ```text
+//!     B(x, ω_o) ≈ Σ_k v_k · l_k · max(0, n·ω_k) · f_r(ω_k, ω_o)
+//! ```
+//!
+//! Together with light-weighted node directions ([`crate::light::LightTree::dirs`]) this
+//! shades a sun that lies inside a large node at the sun's own direction, where a mean
+//! cosine is off by up to the node's angular radius times tan θ.
+//!
+//! The model is matched once per vertex, not per node (pbrt-v4's closed set dispatched
+//! without virtual calls); when f_r is constant (Lambert) the lighting (times the
+//! cosine, if it is evaluated here) is summed first and multiplied once.
+//!
+//! # The kernel (hand-written)
+//!
+//! Shading is a gather followed by arithmetic: for each of the cut's ~1,500 nodes, read
+//! ω_k and l_k at a scattered index, evaluate f_r, accumulate. No SIMD or BLAS crate
+//! offers that shape (a gather by index, then a user formula per element, then a
+//! colour sum), and a node-at-a-time loop spends its time in latency: a branch per node
+//! that the lobe cut-off makes unpredictable, a `powf` call, a square root and a
+//! division on the critical path. So the sum is written by hand (`kernel.rs`): blocks
+//! of [`LANES`](crate::lanes::LANES) nodes gathered into per-component arrays, f_r
+//! evaluated over the block without branches ([`PreparedBrdf::eval_lanes`], with
+//! [`crate::lanes::pow`] and [`crate::lanes::exp`] in place of libm), per-lane sums
+//! added in a fixed order at the end. It is compiled for the baseline instruction set
+//! and, on x86-64, for AVX2, chosen at run time ([`KernelPath`]); both give the same
+//! bits (see `kernel.rs`). With [`ShadeContext::records`] a node's direction and
+//! lighting are read as one [`NodeRecord`](crate::light::NodeRecord).
+//!
+//! Against the node-at-a-time loop ([`ShadeContext::shade_scalar`], kept as the
+//! reference) the result differs by the order of the additions and by the error of
+//! `lanes::pow`/`lanes::exp` (about 10⁻⁶ relative): the tests bound the difference by
+//! 10⁻⁵ of the colour's largest channel.
+
+mod gather;
+mod kernel;
+mod scalar;
+
+use glam::Vec3;
+
+use crate::brdf::{Brdf, BrdfModel, PreparedBrdf, each_model};
+use crate::light::{LightTree, NodeRecords};
+use crate::merge::MergedCut;
+use kernel::{CutRef, Records, Source, Split};
+
+/// Which compiled form of the kernel runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum KernelPath {
+    /// AVX2 where the CPU has it, else the baseline.
+    #[default]
+    Auto,
+    /// The baseline instruction set (SSE2 on x86-64).
+    Portable,
+    /// AVX2; the baseline where the CPU lacks it.
+    Avx2,
+}
+
+impl KernelPath {
+    /// Whether the CPU can run this path as named.
+    pub fn available(self) -> bool {
+        match self {
+            KernelPath::Auto | KernelPath::Portable => true,
+            KernelPath::Avx2 => avx2(),
+        }
+    }
+
+    /// Whether this path runs the AVX2 form on this CPU.
+    fn uses_avx2(self) -> bool {
+        self != KernelPath::Portable && avx2()
+    }
+}
+
+#[inline]
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// What shading reads besides the cut: the light tree and the node directions.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadeContext<'a> {
+    /// Lighting per node.
+    pub light: &'a LightTree,
+    /// Direction per node: the tree's mean directions or the light tree's
+    /// light-weighted ones.
+    pub node_dirs: &'a [Vec3],
+    /// Whether cuts hold visibility alone and the cosine is applied per node.
+    pub cosine: bool,
+    /// `light`'s nodes and `node_dirs` interleaved ([`NodeRecords::new`]), read in
+    /// their place by [`ShadeContext::shade`] when present; they must hold the same
+    /// values.
+    pub records: Option<&'a NodeRecords>,
+    /// Which compiled form of the kernel runs.
+    pub kernel: KernelPath,
+}
+
+impl<'a> ShadeContext<'a> {
+    /// A context without records, running the best kernel for the CPU.
+    pub fn new(light: &'a LightTree, node_dirs: &'a [Vec3], cosine: bool) -> Self {
+        Self {
+            light,
+            node_dirs,
+            cosine,
+            records: None,
+            kernel: KernelPath::Auto,
+        }
+    }
+
+    /// The same, reading `records` (built from the same light tree and directions).
+    pub fn with_records(self, records: &'a NodeRecords) -> Self {
+        debug_assert_eq!(records.len(), self.node_dirs.len());
+        Self {
+            records: Some(records),
+            ..self
+        }
+    }
+
+    /// The same, running `kernel`.
+    pub fn with_kernel(self, kernel: KernelPath) -> Self {
+        Self { kernel, ..self }
+    }
+}
+
+impl ShadeContext<'_> {
+    /// Outgoing radiance towards `wo` of a vertex with normal `n` and merged cut `cut`.
+    pub fn shade(&self, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        assert_eq!(cut.indices.len(), cut.values.len());
+        let c = CutRef {
+            indices: &cut.indices,
+            values: &cut.values,
+            n,
+        };
+        each_model!(brdf, m => {
+            let p = m.prepare(n, wo);
+            match self.records {
+                Some(r) => self.run(&Records::for_cut(r.as_slice(), &cut.indices), &p, c),
+                None => {
+                    let src = Split { light: self.light.nodes(), dirs: self.node_dirs };
+                    self.run(&src, &p, c)
+                }
+            }
+        })
+    }
+
+    fn run<S: Source, P: PreparedBrdf>(&self, src: &S, p: &P, cut: CutRef<'_>) -> Vec3 {
+        #[cfg(target_arch = "x86_64")]
+        if self.kernel.uses_avx2() {
+            // SAFETY: the CPU has AVX2 (checked by `uses_avx2`).
+            return unsafe { kernel::sum_avx2(src, p, cut, self.cosine) };
+        }
+        kernel::sum_portable(src, p, cut, self.cosine)
+    }
+
+    /// The same as [`ShadeContext::shade`], node by node with libm's `powf` and `expf`:
+    /// the reference the kernel is tested and timed against. Reads `light` and
+    /// `node_dirs`, never `records`.
+    pub fn shade_scalar(&self, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        let (indices, values) = (&cut.indices[..], &cut.values[..]);
+        each_model!(brdf, m => if self.cosine {
+            self.scalar_cosine(&m.prepare(n, wo), n, indices, values)
+        } else {
+            self.scalar_plain(&m.prepare(n, wo), indices, values)
+        })
+    }
+
+    /// The same sum over every leaf, given Ṽ at each leaf (leaf order): the no-cut
+    /// discretisation the brute-force reference uses.
+    pub fn shade_leaves(&self, vis_cos: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        let count = vis_cos.len();
+        let first = (count - 1) as u32;
+        each_model!(brdf, m => {
+            let p = m.prepare(n, wo);
+            let light = self.light.nodes();
+            let mut s = Vec3::ZERO;
+            for (k, &v) in vis_cos.iter().enumerate() {
+                if v != 0.0 {
+                    let i = (first + k as u32) as usize;
+                    s += (v * Vec3::from(light[i])) * p.eval(self.node_dirs[i]);
+                }
+            }
+            s
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::{BlinnPhong, Lambert};
+    use crate::cut::{Cut, CutCoding, CutStreams, ValueCoding};
+    use crate::merge::{MergeOp, MergedCut, counter_merge};
+    use crate::select::{CutSelector, ErrorMeasure, SelectParams};
+    use crate::sphere::{RepulsionParams, generate_directions};
+    use crate::tree::{DirectionTree, LeafOrdering};
+
+    #[test]
+    fn full_leaf_cut_equals_leaf_shading() {
+        let d = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
+        let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
+        let leaves: Vec<[f64; 3]> = t
+            .leaf_dirs()
+            .iter()
+            .map(|d| [1.0 + d.y as f64, 0.5, 2.0 * d.x.abs() as f64])
+            .collect();
+        let lt = LightTree::from_leaves(10, &leaves, t.leaf_dirs());
+        let ctx = ShadeContext::new(&lt, t.node_dirs(), false);
+        let n = Vec3::new(0.3, 0.9, 0.1).normalize();
+        let f: Vec<f32> = t.leaf_dirs().iter().map(|d| n.dot(*d).max(0.0)).collect();
+        let cut = CutSelector::new(10).select(
+            &f,
+            &SelectParams {
+                max_error: 0.0,
+                max_solid_angle: 1e-6,
+                measure: ErrorMeasure::MeanAbsolute,
+            },
+        );
+        assert_eq!(cut.len(), 1024);
+        let packed = CutStreams::pack(10, CutCoding::Height, ValueCoding::F32, [&cut]);
+        let mut m = MergedCut::default();
+        counter_merge(
+            10,
+            &[packed.height_cut(0)],
+            &MergeOp::product(1).with_zero_skip(true),
+            &mut m,
+        );
+        for brdf in [
+            Brdf::Lambert(Lambert::default()),
+            Brdf::BlinnPhong(BlinnPhong {
+                exponent: 70.0,
+                ..Default::default()
+            }),
+        ] {
+            let wo = Vec3::new(-0.2, 0.8, 0.4).normalize();
+            let a = ctx.shade(&m, &brdf, n, wo);
+            let b = ctx.shade_leaves(&f, &brdf, n, wo);
+            assert!(
+                (a - b).abs().max_element() < 1e-4 * b.max_element(),
+                "{a} vs {b}"
+            );
+        }
+        let _ = Cut::default();
+    }
+}
