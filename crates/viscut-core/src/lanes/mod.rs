@@ -25,11 +25,14 @@
 //!   degree 7 (truncation under 6·10⁻⁹), times 2^k built from the exponent bits (in two
 //!   factors, so results down to 2⁻²⁵² stay right): under 3·10⁻⁷ relative. y is
 //!   clamped to [−252, 127]: smaller results are 2⁻²⁵² rounded to f32, that is 0.
-//! - [`pow`] = exp2(a · log2 x): the rounding of a · log2 x adds |a log2 x| · 2⁻²⁴
-//!   absolute to the exponent, so the relative error is under
-//!   4·10⁻⁷ + 4.2·10⁻⁸ · |a log2 x|: 1.2·10⁻⁶ where x^a ≥ 10⁻⁸ (|a log2 x| ≤ 26.6),
-//!   whatever a is (the shading tests check it for a up to 10,000). pow(0, a) = 0 for
-//!   a > 0; x < 0 gives 0 (BRDF lobes are clamped there).
+//! - [`pow`] = exp2(a · log2 x): an absolute error of log2 x, and the rounding of
+//!   a · log2 x, become a relative error proportional to |a log2 x|. Measured against
+//!   f64 over the tests' grid (bases from denormals to 1 and just above, exponents 1 to
+//!   10,000), the relative error stays under 4·10⁻⁷ + 1.2·10⁻⁷ · |a log2 x|: under
+//!   4·10⁻⁷ for the large terms near the lobe's peak, and 3.6·10⁻⁶ at worst where
+//!   x^a ≥ 10⁻⁸ (|a log2 x| ≤ 26.6), whatever a is. pow(0, a) = 0 for a > 0, x < 0 gives
+//!   0 (BRDF lobes are clamped there), denormal x is exact as for normal x.
+//! - [`exp`] = exp2(z · log2 e), with the same proportional term.
 
 /// The number of lanes shading works on at once (one AVX2 register of f32).
 pub const LANES: usize = 8;

@@ -14,16 +14,14 @@ use glam::Vec3;
 
 use super::LightTree;
 
-/// One node's direction ω_k and lighting l_k (RGB), padded with zeros to 32 bytes so
-/// that it can be read as two 16-byte halves.
+/// One node's direction ω_k and lighting l_k (RGB): 24 bytes, six f32 in a row.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
+#[repr(C)]
 pub struct NodeRecord {
     /// ω_k, unit.
     pub dir: [f32; 3],
     /// l_k, the lighting integrated over the node's solid angle.
     pub rgb: [f32; 3],
-    pad: [f32; 2],
 }
 
 impl NodeRecord {
@@ -32,7 +30,6 @@ impl NodeRecord {
         Self {
             dir: dir.to_array(),
             rgb,
-            pad: [0.0; 2],
         }
     }
 }

@@ -9,7 +9,7 @@
 #![cfg(target_arch = "x86_64")]
 
 use std::arch::x86_64::{
-    _MM_HINT_T0, __m128, __m256, _mm_load_ps, _mm_prefetch, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps, _mm_unpackhi_ps,
+    _MM_HINT_T0, __m128, __m256, _mm_castpd_ps, _mm_load_sd, _mm_loadu_ps, _mm_prefetch, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps, _mm_unpackhi_ps,
     _mm_unpacklo_ps, _mm256_set_m128, _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_unpackhi_ps,
     _mm256_unpacklo_ps,
 };
@@ -26,10 +26,11 @@ use crate::light::NodeRecord;
 /// field, aligned to 32.)
 #[inline(always)]
 unsafe fn halves(recs: &[NodeRecord], i: u32) -> (__m128, __m128) {
-    // SAFETY: the caller guarantees `i` is in range; a record is 8 aligned f32.
+    // SAFETY: the caller guarantees `i` is in range; a record is 6 f32, read as 4 and 2.
     unsafe {
         let p = recs.as_ptr().add(i as usize).cast::<f32>();
-        (_mm_load_ps(p), _mm_load_ps(p.add(4)))
+        let hi = _mm_castpd_ps(_mm_load_sd(p.add(4).cast::<f64>()));
+        (_mm_loadu_ps(p), hi)
     }
 }
 

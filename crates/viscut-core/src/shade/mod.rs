@@ -166,6 +166,11 @@ impl ShadeContext<'_> {
     }
 
     fn run<S: Source, P: PreparedBrdf>(&self, src: &S, p: &P, cut: CutRef<'_>) -> Vec3 {
+        if !self.cosine && p.constant().is_some() {
+            // Σ v_k l_k needs no direction: the node-at-a-time loop over the lighting
+            // alone is as short as it gets.
+            return self.scalar_plain(p, cut.indices, cut.values);
+        }
         #[cfg(target_arch = "x86_64")]
         if self.kernel.uses_avx2() {
             // SAFETY: the CPU has AVX2 (checked by `uses_avx2`).
@@ -207,60 +212,4 @@ impl ShadeContext<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::brdf::{BlinnPhong, Lambert};
-    use crate::cut::{Cut, CutCoding, CutStreams, ValueCoding};
-    use crate::merge::{MergeOp, MergedCut, counter_merge};
-    use crate::select::{CutSelector, ErrorMeasure, SelectParams};
-    use crate::sphere::{RepulsionParams, generate_directions};
-    use crate::tree::{DirectionTree, LeafOrdering};
-
-    #[test]
-    fn full_leaf_cut_equals_leaf_shading() {
-        let d = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
-        let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
-        let leaves: Vec<[f64; 3]> = t
-            .leaf_dirs()
-            .iter()
-            .map(|d| [1.0 + d.y as f64, 0.5, 2.0 * d.x.abs() as f64])
-            .collect();
-        let lt = LightTree::from_leaves(10, &leaves, t.leaf_dirs());
-        let ctx = ShadeContext::new(&lt, t.node_dirs(), false);
-        let n = Vec3::new(0.3, 0.9, 0.1).normalize();
-        let f: Vec<f32> = t.leaf_dirs().iter().map(|d| n.dot(*d).max(0.0)).collect();
-        let cut = CutSelector::new(10).select(
-            &f,
-            &SelectParams {
-                max_error: 0.0,
-                max_solid_angle: 1e-6,
-                measure: ErrorMeasure::MeanAbsolute,
-            },
-        );
-        assert_eq!(cut.len(), 1024);
-        let packed = CutStreams::pack(10, CutCoding::Height, ValueCoding::F32, [&cut]);
-        let mut m = MergedCut::default();
-        counter_merge(
-            10,
-            &[packed.height_cut(0)],
-            &MergeOp::product(1).with_zero_skip(true),
-            &mut m,
-        );
-        for brdf in [
-            Brdf::Lambert(Lambert::default()),
-            Brdf::BlinnPhong(BlinnPhong {
-                exponent: 70.0,
-                ..Default::default()
-            }),
-        ] {
-            let wo = Vec3::new(-0.2, 0.8, 0.4).normalize();
-            let a = ctx.shade(&m, &brdf, n, wo);
-            let b = ctx.shade_leaves(&f, &brdf, n, wo);
-            assert!(
-                (a - b).abs().max_element() < 1e-4 * b.max_element(),
-                "{a} vs {b}"
-            );
-        }
-        let _ = Cut::default();
-    }
-}
+mod tests;
