@@ -1,7 +1,10 @@
 //! Times vertex shading (equation (3) over a merged cut) per BRDF model and cosine mode,
-//! in ns per cut node and µs per vertex, on one thread.
+//! in ns per cut node and µs per vertex, on one thread: the node-at-a-time formula
+//! (`shade_scalar`) against the kernel on each path, with and without node records.
+//! Columns: median (minimum) over interleaved repeats.
 //!
 //! `cargo run --release -p viscut-core --example shade_kernel -- [repeats] [log2 N]`
+//! (`SHADE_MODEL=blinn-phong` times one model only)
 //!
 //! The case is shaped like a bunny-scene vertex: N = 2^15 directions (repulsion with few
 //! iterations, enough for timing), a light tree of a sky gradient with a bright sun a
@@ -102,14 +105,31 @@ fn models() -> Vec<Brdf> {
     ]
 }
 
+/// A way to shade: the node-at-a-time formula or the kernel on a path.
+struct Method<'a> {
+    name: &'static str,
+    ctx: ShadeContext<'a>,
+    scalar: bool,
+}
+
+impl Method<'_> {
+    fn shade(&self, m: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        if self.scalar {
+            self.ctx.shade_scalar(m, brdf, n, wo)
+        } else {
+            self.ctx.shade(m, brdf, n, wo)
+        }
+    }
+}
+
 /// One pass over every cut (8 times), in ns per node.
-fn pass(cuts: &[(MergedCut, Vec3)], f: &dyn Fn(&MergedCut, Vec3) -> Vec3) -> f64 {
+fn pass(cuts: &[(MergedCut, Vec3)], method: &Method<'_>, brdf: &Brdf, wo: Vec3) -> f64 {
     let nodes: usize = cuts.iter().map(|(m, _)| m.len()).sum();
     let mut sink = Vec3::ZERO;
     let start = Instant::now();
     for _ in 0..8 {
         for (m, n) in cuts {
-            sink += f(m, *n);
+            sink += method.shade(m, brdf, *n, wo);
         }
     }
     std::hint::black_box(sink);
@@ -121,12 +141,14 @@ fn pass(cuts: &[(MergedCut, Vec3)], f: &dyn Fn(&MergedCut, Vec3) -> Vec3) -> f64
 fn time_all(
     repeats: usize,
     cuts: &[(MergedCut, Vec3)],
-    methods: &[&dyn Fn(&MergedCut, Vec3) -> Vec3],
+    methods: &[Method<'_>],
+    brdf: &Brdf,
 ) -> Vec<(f64, f64)> {
+    let wo = Vec3::new(0.2, 0.9, 0.4).normalize();
     let mut t: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];
     for _ in 0..repeats {
-        for (k, f) in methods.iter().enumerate() {
-            t[k].push(pass(cuts, *f));
+        for (k, m) in methods.iter().enumerate() {
+            t[k].push(pass(cuts, m, brdf, wo));
         }
     }
     t.into_iter()
@@ -137,81 +159,63 @@ fn time_all(
         .collect()
 }
 
-fn main() {
-    if std::env::var("SHADE_FTZ").is_ok() {
-        // Diagnostic: flush denormals to zero, to see whether any are produced.
-        #[allow(deprecated)]
-        // SAFETY: sets the FTZ and DAZ bits of this thread's MXCSR.
-        unsafe {
-            use std::arch::x86_64::{_mm_getcsr, _mm_setcsr};
-            _mm_setcsr(_mm_getcsr() | 0x8040);
+/// Times every model on `cuts` and prints one line each.
+fn report(repeats: usize, light: &LightTree, cuts: &[(MergedCut, Vec3)], cosine: bool) {
+    let nodes: usize = cuts.iter().map(|(m, _)| m.len()).sum();
+    let mean = nodes as f64 / cuts.len() as f64;
+    println!("cosine {cosine}: {} cuts, mean {mean:.0} nodes", cuts.len());
+    let records = NodeRecords::new(light, light.dirs());
+    let ctx = ShadeContext::new(light, light.dirs(), cosine);
+    let method = |name, ctx, scalar| Method { name, ctx, scalar };
+    let methods: Vec<Method<'_>> = [
+        method("scalar", ctx, true),
+        method("portable", ctx.with_kernel(KernelPath::Portable), false),
+        method(
+            "portable+rec",
+            ctx.with_records(&records).with_kernel(KernelPath::Portable),
+            false,
+        ),
+        method("avx2", ctx.with_kernel(KernelPath::Avx2), false),
+        method(
+            "avx2+rec",
+            ctx.with_records(&records).with_kernel(KernelPath::Avx2),
+            false,
+        ),
+    ]
+    .into_iter()
+    .filter(|m| m.ctx.kernel.available())
+    .collect();
+    let only = std::env::var("SHADE_MODEL").ok();
+    for brdf in models() {
+        if only.as_deref().is_some_and(|m| m != brdf.name()) {
+            continue;
         }
+        let t = time_all(repeats, cuts, &methods, &brdf);
+        let mut line = format!("  {:<12}", brdf.name());
+        for (m, (med, min)) in methods.iter().zip(&t) {
+            line += &format!(" {} {med:5.2} ({min:5.2})", m.name);
+        }
+        let best = t[1..].iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+        line += &format!(
+            " ns/node; vertex {:6.2} -> {:6.2} µs ({:.1}x)",
+            t[0].0 * mean / 1e3,
+            best * mean / 1e3,
+            t[0].0 / best
+        );
+        println!("{line}");
     }
+}
+
+fn main() {
     let mut args = std::env::args().skip(1);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(9);
     let log2_n: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(15);
     let mut p = RepulsionParams::with_log2_n(log2_n);
     p.iterations = p.iterations.min(8);
-    let t0 = Instant::now();
     let d = generate_directions(&p).expect("valid parameters");
     let tree = DirectionTree::build(&d, LeafOrdering::MedianSplit).expect("a tree");
     let light = light_tree(&tree);
-    eprintln!("tree and light: {:.2} s", t0.elapsed().as_secs_f64());
-    let t1 = Instant::now();
-    let lt = light_tree(&tree);
-    eprintln!("light tree alone: {:.4} s", t1.elapsed().as_secs_f64());
-    std::hint::black_box(lt);
-    let wo = Vec3::new(0.2, 0.9, 0.4).normalize();
     for cosine in [false, true] {
-        let mut cuts = cuts(&tree, cosine);
-        if std::env::var("SHADE_LOCAL").is_ok() {
-            // Diagnostic: every cut reads the first 4,096 nodes' records only.
-            for (m, _) in &mut cuts {
-                for i in &mut m.indices {
-                    *i %= 4096;
-                }
-            }
-        }
-        let nodes: usize = cuts.iter().map(|(m, _)| m.len()).sum();
-        let mean = nodes as f64 / cuts.len() as f64;
-        println!("cosine {cosine}: {} cuts, mean {mean:.0} nodes", cuts.len());
-        let records = NodeRecords::new(&light, light.dirs());
-        let ctx = ShadeContext::new(&light, light.dirs(), cosine);
-        let kernels = [
-            ("portable", ctx.with_kernel(KernelPath::Portable)),
-            ("portable+rec", ctx.with_records(&records).with_kernel(KernelPath::Portable)),
-            ("avx2", ctx.with_kernel(KernelPath::Avx2)),
-            ("avx2+rec", ctx.with_records(&records).with_kernel(KernelPath::Avx2)),
-        ];
-        let only = std::env::var("SHADE_MODEL").ok();
-        for brdf in models() {
-            if only.as_deref().is_some_and(|m| m != brdf.name()) {
-                continue;
-            }
-            let scalar = |m: &MergedCut, n: Vec3| ctx.shade_scalar(m, &brdf, n, wo);
-            let mut names = vec!["scalar"];
-            let mut methods: Vec<Box<dyn Fn(&MergedCut, Vec3) -> Vec3 + '_>> = vec![Box::new(scalar)];
-            for (name, k) in &kernels {
-                if k.kernel.available() {
-                    names.push(name);
-                    let brdf = &brdf;
-                    methods.push(Box::new(move |m: &MergedCut, n: Vec3| k.shade(m, brdf, n, wo)));
-                }
-            }
-            let refs: Vec<&dyn Fn(&MergedCut, Vec3) -> Vec3> = methods.iter().map(|b| &**b).collect();
-            let t = time_all(repeats, &cuts, &refs);
-            let mut line = format!("  {:<12}", brdf.name());
-            for (name, (med, min)) in names.iter().zip(&t) {
-                line += &format!(" {name} {med:5.2} ({min:5.2})");
-            }
-            let best = t[1..].iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
-            line += &format!(
-                " ns/node; vertex {:6.2} -> {:6.2} µs ({:.1}x)",
-                t[0].0 * mean / 1e3,
-                best * mean / 1e3,
-                t[0].0 / best
-            );
-            println!("{line}");
-        }
+        report(repeats, &light, &cuts(&tree, cosine), cosine);
     }
 }

@@ -56,11 +56,7 @@ pub fn reference_colors(
     let t0 = Instant::now();
     let occ = scene_occluder(engine, backend)?;
     let tree = engine.tree();
-    let ctx = ShadeContext {
-        light: engine.light(),
-        node_dirs: tree.node_dirs(),
-        cosine: false,
-    };
+    let ctx = ShadeContext::new(engine.light(), tree.node_dirs(), false);
     let trace = Tracing {
         tree,
         occ: &*occ,

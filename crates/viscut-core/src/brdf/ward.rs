@@ -84,7 +84,11 @@ impl PreparedBrdf for PreparedWard {
             let hn2 = hn * hn;
             let tan2 = (hh - hn2) / hn2;
             scale[j] = hh / (hn2 * hn2);
-            z[j] = if lit { -tan2 * self.inv_a2 } else { f32::NEG_INFINITY };
+            z[j] = if lit {
+                -tan2 * self.inv_a2
+            } else {
+                f32::NEG_INFINITY
+            };
         }
         // Below e^−80 the lobe is under 10⁻¹⁸ of ρ_s: dropped rather than underflowing.
         let e = lanes::exp_above(&z, -80.0);

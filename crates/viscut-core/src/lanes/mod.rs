@@ -75,7 +75,7 @@ pub fn exp2(y: f32) -> f32 {
     let s2 = f32::from_bits((k2.wrapping_add(127) << 23) as u32);
     // ln2^i / i!, i = 1..7.
     const C: [f32; 7] = [
-        0.693_147_2,
+        std::f32::consts::LN_2,
         0.240_226_5,
         0.055_504_11,
         0.009_618_129,

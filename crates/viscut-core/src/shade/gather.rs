@@ -9,9 +9,9 @@
 #![cfg(target_arch = "x86_64")]
 
 use std::arch::x86_64::{
-    _MM_HINT_T0, __m128, __m256, _mm_castpd_ps, _mm_load_sd, _mm_loadu_ps, _mm_prefetch, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps, _mm_unpackhi_ps,
-    _mm_unpacklo_ps, _mm256_set_m128, _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_unpackhi_ps,
-    _mm256_unpacklo_ps,
+    __m128, __m256, _MM_HINT_T0, _mm_castpd_ps, _mm_load_sd, _mm_loadu_ps, _mm_movehl_ps,
+    _mm_movelh_ps, _mm_prefetch, _mm_storeu_ps, _mm_unpackhi_ps, _mm_unpacklo_ps, _mm256_set_m128,
+    _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
 };
 
 use super::kernel::Block;

@@ -102,13 +102,13 @@ fn reference(ctx: &ShadeContext<'_>, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: 
     let mut s = Vec3::ZERO;
     for (&i, &v) in cut.indices.iter().zip(&cut.values) {
         let w = ctx.node_dirs[i as usize];
-        let v = if ctx.cosine {
-            v * n.dot(w).max(0.0)
-        } else {
-            v
-        };
+        let v = if ctx.cosine { v * n.dot(w).max(0.0) } else { v };
         let vl = v * Vec3::from(light[i as usize]);
-        s += if constant { vl } else { vl * brdf.eval(n, w, wo) };
+        s += if constant {
+            vl
+        } else {
+            vl * brdf.eval(n, w, wo)
+        };
     }
     if constant { s * brdf.eval(n, n, wo) } else { s }
 }
@@ -135,7 +135,11 @@ fn cuts(t: &DirectionTree, rng: &mut Rng) -> Vec<(MergedCut, Vec3)> {
             .iter()
             .map(|d| {
                 let c = n.dot(*d);
-                if k % 2 == 0 { c.max(0.0) } else { (c > 0.0) as u32 as f32 }
+                if k % 2 == 0 {
+                    c.max(0.0)
+                } else {
+                    (c > 0.0) as u32 as f32
+                }
             })
             .collect();
         let c = sel.select(

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use viscut_core::light::{EnvMap, EnvProjector, LightTree};
+use viscut_core::light::{EnvMap, EnvProjector, LightTree, NodeRecords};
 use viscut_core::tree::DirectionTree;
 
 use super::shade::NodeDirections;
@@ -37,6 +37,10 @@ pub(super) struct Lighting {
     pub light: LightTree,
     /// Which direction of a node shading uses.
     pub node_directions: NodeDirections,
+    /// The light tree's nodes with the directions shading uses, interleaved for the
+    /// shading kernel, and the choice of directions they were built for (`None`: not
+    /// built for the current light tree).
+    records: (NodeRecords, Option<NodeDirections>),
 }
 
 impl Lighting {
@@ -47,13 +51,41 @@ impl Lighting {
             env,
             light,
             node_directions: NodeDirections::default(),
+            records: (NodeRecords::default(), None),
         })
+    }
+
+    /// The node directions shading uses: `tree`'s mean directions or the light tree's
+    /// light-weighted ones.
+    pub(super) fn node_dirs<'a>(&'a self, tree: &'a DirectionTree) -> &'a [glam::Vec3] {
+        match self.node_directions {
+            NodeDirections::Mean => tree.node_dirs(),
+            NodeDirections::LightWeighted => self.light.dirs(),
+        }
+    }
+
+    /// Builds the shading records if the light tree or the choice of directions changed
+    /// since they were built (about a millisecond at N = 2^15).
+    pub(super) fn update_records(&mut self, tree: &DirectionTree) {
+        if self.records.1 != Some(self.node_directions) {
+            self.records = (
+                NodeRecords::new(&self.light, self.node_dirs(tree)),
+                Some(self.node_directions),
+            );
+        }
+    }
+
+    /// The records [`Lighting::update_records`] built.
+    pub(super) fn records(&self) -> &NodeRecords {
+        debug_assert_eq!(self.records.1, Some(self.node_directions));
+        &self.records.0
     }
 
     /// Projects the environment again; returns the seconds it took.
     pub(super) fn relight(&mut self) -> Result<f64, RenderError> {
         let t = Instant::now();
         self.light = project(&self.env)?;
+        self.records.1 = None;
         Ok(t.elapsed().as_secs_f64())
     }
 

@@ -32,11 +32,9 @@ viscut_choice::choices! {
 impl Engine {
     /// Shades the vertices that need it for a viewer at `eye`; returns how many.
     pub(super) fn shade(&mut self, eye: Vec3) -> usize {
+        self.lighting.update_records(&self.tree);
         let lighting = &self.lighting;
-        let node_dirs = match lighting.node_directions {
-            NodeDirections::Mean => self.tree.node_dirs(),
-            NodeDirections::LightWeighted => lighting.light.dirs(),
-        };
+        let node_dirs = lighting.node_dirs(&self.tree);
         let all = self.cache.take_shade_all();
         let mut count = 0;
         for (i, obj) in self.objects.iter().enumerate() {
@@ -44,11 +42,12 @@ impl Engine {
                 ObjectKind::Mesh { data, .. } => data.params().svc_function,
                 ObjectKind::Ground { .. } => self.ground.function,
             };
-            let ctx = ShadeContext {
-                light: &lighting.light,
+            let ctx = ShadeContext::new(
+                &lighting.light,
                 node_dirs,
-                cosine: function == SvcFunction::Visibility,
-            };
+                function == SvcFunction::Visibility,
+            )
+            .with_records(lighting.records());
             let slot = self.cache.shade_slot(i);
             let merged = slot.merged;
             let is_ground = matches!(obj.kind, ObjectKind::Ground { .. });
