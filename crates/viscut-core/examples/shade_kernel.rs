@@ -15,7 +15,7 @@ use std::time::Instant;
 use glam::Vec3;
 use viscut_core::brdf::{BlinnPhong, Brdf, Ggx, Lambert, Phong, Ward};
 use viscut_core::cut::{Cut, CutCoding, CutStreams, ValueCoding};
-use viscut_core::light::{LightTree, NodeRecords};
+use viscut_core::light::{EnvMap, EnvProjector, LightTree, NodeRecords};
 use viscut_core::merge::{MergeOp, MergedCut, counter_merge};
 use viscut_core::select::{ErrorMeasure, SelectParams};
 use viscut_core::shade::{KernelPath, ShadeContext};
@@ -206,6 +206,54 @@ fn report(repeats: usize, light: &LightTree, cuts: &[(MergedCut, Vec3)], cosine:
     }
 }
 
+/// Times a lighting edit's light tree: projecting a 1024 × 512 map and building the
+/// tree from its leaves (medians).
+fn time_light_tree(repeats: usize, tree: &DirectionTree) {
+    let (w, h) = (1024, 512);
+    let texels: Vec<[f32; 3]> = (0..w * h)
+        .map(|i| {
+            let (r, c) = (i / w, i % w);
+            let v = 1.0 + ((r * 7 + c * 3) % 11) as f32 * 0.1;
+            if r < 40 && (300..310).contains(&c) {
+                [5e4; 3]
+            } else {
+                [v, v * 0.9, v * 0.8]
+            }
+        })
+        .collect();
+    let map = EnvMap::new(w, h, texels).expect("a map").0;
+    let proj =
+        EnvProjector::new(tree, w, h, EnvProjector::DEFAULT_SUBSAMPLES).expect("a projector");
+    let median = |f: &dyn Fn()| {
+        let mut t: Vec<f64> = (0..repeats)
+            .map(|_| {
+                let s = Instant::now();
+                f();
+                s.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    };
+    let project = median(&|| {
+        std::hint::black_box(proj.project(&map, 0.3).expect("same size"));
+    });
+    let leaves = proj
+        .project(&map, 0.3)
+        .expect("same size")
+        .leaves()
+        .to_vec();
+    let leaves: Vec<[f64; 3]> = leaves.iter().map(|l| l.map(f64::from)).collect();
+    let build = median(&|| {
+        std::hint::black_box(LightTree::from_leaves(
+            tree.height(),
+            &leaves,
+            tree.leaf_dirs(),
+        ));
+    });
+    println!("light tree: project {project:.2} ms (of which from_leaves {build:.2} ms)");
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(9);
@@ -215,6 +263,7 @@ fn main() {
     let d = generate_directions(&p).expect("valid parameters");
     let tree = DirectionTree::build(&d, LeafOrdering::MedianSplit).expect("a tree");
     let light = light_tree(&tree);
+    time_light_tree(repeats, &tree);
     for cosine in [false, true] {
         report(repeats, &light, &cuts(&tree, cosine), cosine);
     }

@@ -124,13 +124,21 @@ impl EnvProjector {
         let leaves = (0..self.height)
             .into_par_iter()
             .fold(
-                || vec![[0.0f64; 3]; n],
-                |mut acc, tr| {
-                    let mut prefix = vec![[0.0f64; 3]; 2 * w * sub + 1];
-                    for j in 0..2 * w * sub {
-                        let t = map.texel(tr, (j / sub) % w);
-                        for k in 0..3 {
-                            prefix[j + 1][k] = prefix[j][k] + t[k] as f64;
+                // The prefix-sum buffer (over 128 KiB, so a fresh allocation would be a
+                // fresh mapping of zeroed pages) is kept from row to row: every entry
+                // but the first (0) is rewritten for each row.
+                || (vec![[0.0f64; 3]; n], vec![[0.0f64; 3]; 2 * w * sub + 1]),
+                |(mut acc, mut prefix), tr| {
+                    // Sub-column j shows texel column (j / sub) mod w: each texel is
+                    // read once and added `sub` times (no division per entry).
+                    let mut j = 0;
+                    for c in 0..2 * w {
+                        let t = map.texel(tr, if c < w { c } else { c - w });
+                        for _ in 0..sub {
+                            for k in 0..3 {
+                                prefix[j + 1][k] = prefix[j][k] + t[k] as f64;
+                            }
+                            j += 1;
                         }
                     }
                     for sr in tr * sub..(tr + 1) * sub {
@@ -144,7 +152,9 @@ impl EnvProjector {
                                 sw
                             };
                             // World sub-column j shows map sub-column j − shift.
-                            let s0 = (run.start as i64 - shift).rem_euclid(sw) as usize;
+                            // (run.start − shift) mod sw, both in [0, sw).
+                            let s0 = run.start as i64 - shift;
+                            let s0 = if s0 < 0 { s0 + sw } else { s0 } as usize;
                             let len = (end - run.start as i64) as usize;
                             let acc_leaf = &mut acc[run.leaf as usize];
                             for k in 0..3 {
@@ -152,9 +162,10 @@ impl EnvProjector {
                             }
                         }
                     }
-                    acc
+                    (acc, prefix)
                 },
             )
+            .map(|(acc, _)| acc)
             .reduce(
                 || vec![[0.0f64; 3]; n],
                 |mut a, b| {
