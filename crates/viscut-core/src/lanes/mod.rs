@@ -34,8 +34,9 @@
 //!   0 (BRDF lobes are clamped there), denormal x is exact as for normal x.
 //! - [`exp`] = exp2(z · log2 e), with the same proportional term.
 
-/// The number of lanes shading works on at once (one AVX2 register of f32).
-pub const LANES: usize = 8;
+/// The number of lanes shading works on at once: two AVX2 registers (four SSE2 ones)
+/// of f32, so that each step has two independent chains of arithmetic to overlap.
+pub const LANES: usize = 16;
 
 /// One f32 per lane.
 pub type Lanes = [f32; LANES];

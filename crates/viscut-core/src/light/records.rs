@@ -3,10 +3,11 @@
 //!
 //! Equation (3) looks up, for each node k of a merged cut, l_k in the light tree and ω_k
 //! in a direction array, both by level-order index. The cut's nodes are scattered over
-//! the tree, so each look-up is a cache miss of its own; two arrays cost two. A
-//! [`NodeRecords`] interleaves them into one 32-byte record per node, aligned so a
-//! record never straddles a cache line. It is built from a light tree and the node
-//! directions shading uses (the tree's mean directions or the light tree's
+//! the tree, so each look-up may miss the cache; two arrays cost two. A [`NodeRecords`]
+//! interleaves them into one 24-byte record per node (1.5 MiB at H = 15, within a core's
+//! L2 cache on the machines we measure), which the shading kernel reads with two loads
+//! and transposes into its lanes in registers. It is built from a light tree and the
+//! node directions shading uses (the tree's mean directions or the light tree's
 //! light-weighted ones), once per lighting or direction change: 2^(H+1) − 1 copies,
 //! about a millisecond at H = 15.
 

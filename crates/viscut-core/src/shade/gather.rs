@@ -1,9 +1,9 @@
 //! Gathering [`LANES`] node records into a block's per-component arrays on x86-64: each
-//! 32-byte record is read as two 16-byte halves, (ω_x, ω_y, ω_z, r) and (g, b, 0, 0),
-//! and the halves of four records are transposed in registers. Moving whole records
+//! 24-byte record is read as two loads, (ω_x, ω_y, ω_z, r) and (g, b), and those of
+//! four records are transposed in registers. Moving whole records
 //! and shuffling them costs a fraction of loading each float on its own and storing
 //! it into its lane. SSE2 (every x86-64) takes four records per step; AVX2 puts two
-//! records in each 32-byte register and takes all eight at once. Loads and shuffles
+//! records in each 32-byte register and takes eight per step. Loads and shuffles
 //! move bits unchanged, so both fill the block identically.
 
 #![cfg(target_arch = "x86_64")]
@@ -18,12 +18,11 @@ use super::kernel::Block;
 use crate::lanes::LANES;
 use crate::light::NodeRecord;
 
-/// The two 16-byte halves of record `i` of `recs`.
+/// Record `i` of `recs` as (ω_x, ω_y, ω_z, r) and (g, b, 0, 0).
 ///
 /// # Safety
 ///
-/// `i` must be in range. (A [`NodeRecord`] is 32 initialised bytes, its padding a
-/// field, aligned to 32.)
+/// `i` must be in range (a [`NodeRecord`] is six f32 without padding).
 #[inline(always)]
 unsafe fn halves(recs: &[NodeRecord], i: u32) -> (__m128, __m128) {
     // SAFETY: the caller guarantees `i` is in range; a record is 6 f32, read as 4 and 2.
@@ -73,8 +72,8 @@ pub(super) unsafe fn records_sse2(recs: &[NodeRecord], idx: &[u32], b: &mut Bloc
     }
 }
 
-/// AVX2: eight records, lanes 0–3 in the low halves of the registers and 4–7 in the
-/// high halves.
+/// AVX2: eight records per step, lanes o..o + 4 in the low halves of the registers
+/// and o + 4..o + 8 in the high halves.
 ///
 /// # Safety
 ///
@@ -84,28 +83,31 @@ pub(super) unsafe fn records_sse2(recs: &[NodeRecord], idx: &[u32], b: &mut Bloc
 #[inline]
 pub(super) unsafe fn records_avx2(recs: &[NodeRecord], idx: &[u32], b: &mut Block) {
     assert!(idx.len() >= LANES);
-    let pair = |k: usize| -> (__m256, __m256) {
-        // SAFETY: the caller guarantees the indices are in range.
-        let ((la, ha), (lb, hb)) = unsafe { (halves(recs, idx[k]), halves(recs, idx[k + 4])) };
-        (_mm256_set_m128(lb, la), _mm256_set_m128(hb, ha))
-    };
-    let (l0, h0) = pair(0);
-    let (l1, h1) = pair(1);
-    let (l2, h2) = pair(2);
-    let (l3, h3) = pair(3);
-    let t0 = _mm256_unpacklo_ps(l0, l1);
-    let t1 = _mm256_unpackhi_ps(l0, l1);
-    let t2 = _mm256_unpacklo_ps(l2, l3);
-    let t3 = _mm256_unpackhi_ps(l2, l3);
-    let u0 = _mm256_unpacklo_ps(h0, h1);
-    let u1 = _mm256_unpacklo_ps(h2, h3);
-    // SAFETY: each store writes one whole 8-lane array.
-    unsafe {
-        _mm256_storeu_ps(b.w[0].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(t0, t2));
-        _mm256_storeu_ps(b.w[1].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(t0, t2));
-        _mm256_storeu_ps(b.w[2].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(t1, t3));
-        _mm256_storeu_ps(b.l[0].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(t1, t3));
-        _mm256_storeu_ps(b.l[1].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(u0, u1));
-        _mm256_storeu_ps(b.l[2].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(u0, u1));
+    for o in (0..LANES).step_by(8) {
+        let pair = |k: usize| -> (__m256, __m256) {
+            // SAFETY: the caller guarantees the indices are in range.
+            let ((la, ha), (lb, hb)) =
+                unsafe { (halves(recs, idx[o + k]), halves(recs, idx[o + k + 4])) };
+            (_mm256_set_m128(lb, la), _mm256_set_m128(hb, ha))
+        };
+        let (l0, h0) = pair(0);
+        let (l1, h1) = pair(1);
+        let (l2, h2) = pair(2);
+        let (l3, h3) = pair(3);
+        let t0 = _mm256_unpacklo_ps(l0, l1);
+        let t1 = _mm256_unpackhi_ps(l0, l1);
+        let t2 = _mm256_unpacklo_ps(l2, l3);
+        let t3 = _mm256_unpackhi_ps(l2, l3);
+        let u0 = _mm256_unpacklo_ps(h0, h1);
+        let u1 = _mm256_unpacklo_ps(h2, h3);
+        // SAFETY: each store writes lanes o..o + 8 of a LANES-lane array.
+        unsafe {
+            _mm256_storeu_ps(b.w[0][o..].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(t0, t2));
+            _mm256_storeu_ps(b.w[1][o..].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(t0, t2));
+            _mm256_storeu_ps(b.w[2][o..].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(t1, t3));
+            _mm256_storeu_ps(b.l[0][o..].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(t1, t3));
+            _mm256_storeu_ps(b.l[1][o..].as_mut_ptr(), _mm256_shuffle_ps::<0x44>(u0, u1));
+            _mm256_storeu_ps(b.l[2][o..].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(u0, u1));
+        }
     }
 }

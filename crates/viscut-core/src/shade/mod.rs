@@ -30,24 +30,35 @@
 //!
 //! # The kernel (hand-written)
 //!
-//! Shading is a gather followed by arithmetic: for each of the cut's ~1,500 nodes, read
-//! ω_k and l_k at a scattered index, evaluate f_r, accumulate. No SIMD or BLAS crate
-//! offers that shape (a gather by index, then a user formula per element, then a
-//! colour sum), and a node-at-a-time loop spends its time in latency: a branch per node
-//! that the lobe cut-off makes unpredictable, a `powf` call, a square root and a
-//! division on the critical path. So the sum is written by hand (`kernel.rs`): blocks
-//! of [`LANES`](crate::lanes::LANES) nodes gathered into per-component arrays, f_r
-//! evaluated over the block without branches ([`PreparedBrdf::eval_lanes`], with
-//! [`crate::lanes::pow`] and [`crate::lanes::exp`] in place of libm), per-lane sums
-//! added in a fixed order at the end. It is compiled for the baseline instruction set
-//! and, on x86-64, for AVX2, chosen at run time ([`KernelPath`]); both give the same
-//! bits (see `kernel.rs`). With [`ShadeContext::records`] a node's direction and
-//! lighting are read as one [`NodeRecord`](crate::light::NodeRecord).
+//! Shading (METHOD.md, "Shading", equation (3)) is a gather followed by arithmetic: for
+//! each of the cut's ~1,500 nodes, read ω_k and l_k at a scattered index, evaluate f_r,
+//! accumulate. No SIMD or BLAS crate offers that shape (a gather by index, then a
+//! user formula per element, then a colour sum), and a node-at-a-time loop spends its
+//! time in latency: a branch per node that the lobe cut-off makes unpredictable, a
+//! `powf` call, a square root and a division on the critical path. So the sum is
+//! written by hand (`kernel.rs`):
+//!
+//! - blocks of [`LANES`](crate::lanes::LANES) nodes are gathered into per-component
+//!   arrays; with [`ShadeContext::records`] a node's direction and lighting are one
+//!   [`NodeRecord`](crate::light::NodeRecord), read with two loads and transposed into
+//!   the lanes in registers (`gather.rs`), and the records of a later block are
+//!   prefetched;
+//! - the cosine and f_r are evaluated over the block without branches per node
+//!   ([`PreparedBrdf::eval_lanes`]), with [`crate::lanes::pow`] and
+//!   [`crate::lanes::exp`] in place of libm; a block where no node reaches a lobe skips
+//!   the power;
+//! - each lane keeps its own sums, added in a fixed order at the end.
+//!
+//! It is compiled for the baseline instruction set and, on x86-64, for AVX2, chosen at
+//! run time ([`KernelPath`]); both give the same bits (see `kernel.rs`), with or
+//! without records. A constant f_r with the cosine in the cut needs no direction: that
+//! sum stays the node-at-a-time loop over the lighting, which is as short as it gets.
 //!
 //! Against the node-at-a-time loop ([`ShadeContext::shade_scalar`], kept as the
 //! reference) the result differs by the order of the additions and by the error of
-//! `lanes::pow`/`lanes::exp` (about 10⁻⁶ relative): the tests bound the difference by
-//! 10⁻⁵ of the colour's largest channel.
+//! `lanes::pow`/`lanes::exp` (under 4·10⁻⁶ relative): the tests bound the difference by
+//! 10⁻⁵ of the colour's largest channel (1.3·10⁻⁶ at most in them, Blinn-Phong and
+//! Phong exponents up to 1,000 included).
 
 mod gather;
 mod kernel;
