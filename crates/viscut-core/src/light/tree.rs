@@ -4,6 +4,7 @@
 //! index, with light-weighted node directions.
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use super::env_map::Rgb;
 
@@ -56,7 +57,10 @@ impl LightTree {
             mean[i] = mean[a] + mean[b];
             weight[i] = weight[a] + weight[b];
         }
+        // Each direction and lighting value depends on its own node's sums alone, so
+        // computing them in parallel gives the same values.
         let dirs = (0..2 * n - 1)
+            .into_par_iter()
             .map(|i| {
                 if i >= n - 1 {
                     return leaf_dirs[i - (n - 1)];
@@ -72,7 +76,7 @@ impl LightTree {
         Self {
             big_h,
             nodes: sums
-                .iter()
+                .par_iter()
                 .map(|s| [s[0] as f32, s[1] as f32, s[2] as f32])
                 .collect(),
             dirs,
