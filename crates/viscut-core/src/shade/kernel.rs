@@ -41,29 +41,13 @@ pub(super) trait Source {
     }
 }
 
-/// Interleaved records, for one cut whose indices are all checked to be in range: one
-/// access per node, without a bounds check per node.
-pub(super) struct Records<'a> {
-    recs: &'a [NodeRecord],
-}
-
-impl<'a> Records<'a> {
-    /// The records, for reading the nodes `indices`; panics if one is out of range.
-    pub(super) fn for_cut(recs: &'a [NodeRecord], indices: &[u32]) -> Self {
-        let max = indices.iter().fold(0, |m, &i| m.max(i));
-        assert!(
-            indices.is_empty() || (max as usize) < recs.len(),
-            "node index {max} out of range for {} records",
-            recs.len()
-        );
-        Self { recs }
-    }
-}
+/// Interleaved records: one access per node, the indices of a block checked at once.
+pub(super) struct Records<'a>(pub &'a [NodeRecord]);
 
 impl Source for Records<'_> {
     #[inline(always)]
     fn load(&self, i: u32) -> ([f32; 3], [f32; 3]) {
-        let r = &self.recs[i as usize];
+        let r = &self.0[i as usize];
         (r.dir, r.rgb)
     }
 
@@ -71,21 +55,27 @@ impl Source for Records<'_> {
     #[inline(always)]
     fn prefetch(&self, idx: &[u32]) {
         for &i in idx {
-            super::gather::prefetch(self.recs.as_ptr().wrapping_add(i as usize));
+            super::gather::prefetch(self.0.as_ptr().wrapping_add(i as usize));
         }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn gather<const AVX: bool>(&self, idx: &[u32], b: &mut Block) {
-        // SAFETY: `for_cut` checked that every index of the cut, so every one in
-        // `idx`, is in range; `AVX` is true only in `sum_avx2`, which runs where the
-        // CPU has AVX2.
+        let idx = &idx[..LANES];
+        let max = idx.iter().fold(0, |m, &i| m.max(i));
+        assert!(
+            (max as usize) < self.0.len(),
+            "node index {max} out of range for {} records",
+            self.0.len()
+        );
+        // SAFETY: every index of `idx` is in range (checked just above); `AVX` is true
+        // only in `sum_avx2`, which runs where the CPU has AVX2.
         unsafe {
             if AVX {
-                super::gather::records_avx2(self.recs, idx, b);
+                super::gather::records_avx2(self.0, idx, b);
             } else {
-                super::gather::records_sse2(self.recs, idx, b);
+                super::gather::records_sse2(self.0, idx, b);
             }
         }
     }

@@ -167,7 +167,7 @@ impl ShadeContext<'_> {
         each_model!(brdf, m => {
             let p = m.prepare(n, wo);
             match self.records {
-                Some(r) => self.run(&Records::for_cut(r.as_slice(), &cut.indices), &p, c),
+                Some(r) => self.run(&Records(r.as_slice()), &p, c),
                 None => {
                     let src = Split { light: self.light.nodes(), dirs: self.node_dirs };
                     self.run(&src, &p, c)
