@@ -6,9 +6,10 @@
 //!
 //! The same source is compiled twice, for the baseline instruction set and, on x86-64,
 //! with AVX2 enabled (chosen at run time). Both evaluate the same IEEE operations in
-//! the same order, lane j summing nodes j, j + LANES, j + 2 LANES, …, so they give the
-//! same bits. A last partial block is padded with nodes of value 0 and lighting 0 at a
-//! direction of the block, which add exactly 0.
+//! the same order (Rust never fuses a multiply and an add on its own, and the lane
+//! functions use no library calls), lane j summing nodes j, j + LANES, j + 2 LANES, …,
+//! so they give the same bits. A last partial block is padded by repeating its first
+//! node with value 0: its terms are finite, so the padding adds exactly 0.
 
 use glam::Vec3;
 
