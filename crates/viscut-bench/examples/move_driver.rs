@@ -160,7 +160,11 @@ fn run_preview(e: &mut Engine, mv: viscut_bench::scenes::Moves, eye: glam::Vec3,
     let u = e.update(eye);
     let release = t.elapsed().as_secs_f64();
     let (mut d2, mut r2) = (0.0f64, 0.0f64);
-    for (a, b) in preview.iter().flatten().zip(e.all_colors().iter().flatten()) {
+    for (a, b) in preview
+        .iter()
+        .flatten()
+        .zip(e.all_colors().iter().flatten())
+    {
         d2 += (*a - *b).length_squared() as f64;
         r2 += b.length_squared() as f64;
     }

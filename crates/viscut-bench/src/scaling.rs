@@ -235,7 +235,10 @@ fn fit(points: &[(f64, f64)]) -> (f64, f64, f64) {
 pub fn scaling(opts: &BenchOptions) -> Result<ScalingReport, BenchError> {
     let mut base = load_scene(BenchScene::Teapot, opts)?;
     let bunny = load_scene(BenchScene::Bunny, opts)?;
-    base.file.precompute.data_dir = Some(std::path::absolute(opts.out.join("cache-scaling")).map_err(|e| BenchError::Io(opts.out.clone(), e))?);
+    base.file.precompute.data_dir = Some(
+        std::path::absolute(opts.out.join("cache-scaling"))
+            .map_err(|e| BenchError::Io(opts.out.clone(), e))?,
+    );
     let mut sphere = base.file.objects[0].clone();
     sphere.mesh = None;
     sphere.weld = None;
@@ -321,7 +324,10 @@ pub fn scaling_plot(r: &ScalingReport, path: &std::path::Path) -> Result<(), Ben
     let xmax = r.points.iter().map(|p| p.merged).fold(1.0, f64::max) * 1.1;
     let ymax = r.points.iter().map(|p| p.move_seconds).fold(1e-3, f64::max) * 1.15;
     let mut chart = ChartBuilder::on(&root)
-        .caption("One move: time against the vertices it merges", ("sans-serif", 18))
+        .caption(
+            "One move: time against the vertices it merges",
+            ("sans-serif", 18),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -343,9 +349,21 @@ pub fn scaling_plot(r: &ScalingReport, path: &std::path::Path) -> Result<(), Ben
         .label("least squares")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(120, 120, 120)));
     for (series, c, label) in [
-        ("grounds", RGBColor(60, 110, 200), "teapot scene, ground 65² / 129² / 257²"),
-        ("spread", RGBColor(40, 160, 80), "2–32 objects 13 apart on a 129² ground"),
-        ("dense", RGBColor(220, 90, 40), "2–16 objects 1.6 apart on a 129² ground"),
+        (
+            "grounds",
+            RGBColor(60, 110, 200),
+            "teapot scene, ground 65² / 129² / 257²",
+        ),
+        (
+            "spread",
+            RGBColor(40, 160, 80),
+            "2–32 objects 13 apart on a 129² ground",
+        ),
+        (
+            "dense",
+            RGBColor(220, 90, 40),
+            "2–16 objects 1.6 apart on a 129² ground",
+        ),
     ] {
         let pts: Vec<(f64, f64)> = r
             .points

@@ -3,9 +3,12 @@
 //! 1. Slider: the exponent of the first draggable object changes every frame for 200
 //!    frames (as a dragged slider does); frames per second, the median frame time and
 //!    the re-shades delivered meanwhile are recorded.
-//! 2. Drags: 5 drags of that object, each 12 frames of small moves and a release; the
-//!    time from the release to the result at the final position (its shadows updated)
-//!    is recorded.
+//! 2. Drags: 5 drags of that object, each 12 frames of small preview moves
+//!    ([`Command::Drag`]) and a release ([`Command::Release`]). The frames per second
+//!    while dragging, the share of those frames whose shown result was computed with
+//!    the object where it is drawn (its shadows with it), the time from the release to
+//!    the exact result at the final position, and the last preview's relative RMS
+//!    difference to that exact result are recorded.
 //!
 //! The record is written as JSON and the window closes.
 
@@ -35,6 +38,18 @@ pub struct Measurement {
     pub release_to_shadows: Vec<f64>,
     /// Median of those, s.
     pub release_to_shadows_median: f64,
+    /// Frames drawn while dragging (5 drags of 12 frames).
+    pub drag_frames: u32,
+    /// Their frames per second.
+    pub drag_fps: f64,
+    /// Of those frames, the share whose shown result had the dragged object where it
+    /// was drawn.
+    pub drag_frames_with_shadows: f64,
+    /// Results delivered from the first drag frame to the last release's result.
+    pub drag_results: u64,
+    /// Relative RMS difference of the last preview shown before each release to the
+    /// exact result after it (median over the drags).
+    pub preview_vs_exact_median: f64,
     /// Vertices of the scene.
     pub vertices: usize,
     /// Size of the 3-D view in pixels.
@@ -73,7 +88,26 @@ pub struct Measuring {
     results0: u64,
     release: Option<Release>,
     drags: u32,
+    drag: DragRecord,
     m: Measurement,
+}
+
+/// What the drags record as they go.
+#[derive(Default)]
+struct DragRecord {
+    /// Seconds spent in drag frames.
+    seconds: f64,
+    /// Drag frames, and those whose result had the object where it was drawn.
+    frames: u32,
+    matched: u32,
+    /// When the last drag frame started.
+    last: Option<Instant>,
+    /// Results delivered when the drags began, and at the last frame seen.
+    results: (Option<u64>, u64),
+    /// The last preview seen before the release's exact result.
+    preview: Option<std::sync::Arc<Shaded>>,
+    /// Preview-to-exact differences, one per drag.
+    differences: Vec<f64>,
 }
 
 /// What one measurement step reads and drives of the viewer.
@@ -100,6 +134,7 @@ impl Measuring {
             results0: 0,
             release: None,
             drags: 0,
+            drag: DragRecord::default(),
             m: Measurement::default(),
         }
     }
@@ -151,7 +186,11 @@ impl Measuring {
 
     /// Whether a released drag is pending (its time recorded once its result has
     /// arrived); `false` when none is.
-    fn waiting_for_release(&mut self, d: &Driven<'_>, shaded: Option<&Shaded>) -> bool {
+    fn waiting_for_release(
+        &mut self,
+        d: &Driven<'_>,
+        shaded: Option<&std::sync::Arc<Shaded>>,
+    ) -> bool {
         let Some(Release {
             at: t,
             translation: at,
@@ -159,12 +198,25 @@ impl Measuring {
         else {
             return false;
         };
-        if shaded.is_some_and(|s| s.translations[d.obj] == at) {
-            self.m.release_to_shadows.push((d.now - t).as_secs_f64());
-            self.release = None;
-            self.drags += 1;
-            self.frame = 0;
+        let Some(s) = shaded else {
+            return true;
+        };
+        if s.translations[d.obj] != at {
+            return true;
         }
+        if !s.exact {
+            self.drag.preview = Some(s.clone());
+            return true;
+        }
+        self.m.release_to_shadows.push((d.now - t).as_secs_f64());
+        if let Some(p) = self.drag.preview.take() {
+            self.drag
+                .differences
+                .push(relative_rms(&p.colors, &s.colors));
+        }
+        self.release = None;
+        self.drags += 1;
+        self.frame = 0;
         true
     }
 
@@ -175,6 +227,17 @@ impl Measuring {
         let mut r = self.m.release_to_shadows.clone();
         r.sort_by(f64::total_cmp);
         self.m.release_to_shadows_median = r[r.len() / 2];
+        let dr = &mut self.drag;
+        self.m.drag_frames = dr.frames;
+        self.m.drag_fps = dr.frames as f64 / dr.seconds.max(1e-9);
+        self.m.drag_frames_with_shadows = dr.matched as f64 / dr.frames.max(1) as f64;
+        self.m.drag_results = dr.results.1 - dr.results.0.unwrap_or(dr.results.1);
+        dr.differences.sort_by(f64::total_cmp);
+        self.m.preview_vs_exact_median = dr
+            .differences
+            .get(dr.differences.len() / 2)
+            .copied()
+            .unwrap_or(f64::NAN);
         let json = serde_json::to_string_pretty(&self.m).expect("serialises");
         let r = viscut_core::atomic::write_atomic(path, json.as_bytes())
             .map_err(|e| format!("{}: {e}", path.display()));
@@ -183,24 +246,36 @@ impl Measuring {
         self.phase = Phase::Done;
     }
 
-    /// One frame of a drag: a small move, the release at the 12th.
-    fn drag_step(&mut self, d: &Driven<'_>, translations: &mut [Vec3]) {
+    /// One frame of a drag: a small preview move, the release after the 12th; the
+    /// frame's time and whether its result had the object where it is drawn.
+    fn drag_step(&mut self, d: &Driven<'_>, translations: &mut [Vec3], shaded: Option<&Shaded>) {
         let obj = d.obj;
+        if self.frame > 0 {
+            let dr = &mut self.drag;
+            dr.seconds += dr.last.map_or(0.0, |l| (d.now - l).as_secs_f64());
+            dr.frames += 1;
+            if shaded.is_some_and(|s| s.translations[obj] == translations[obj]) {
+                dr.matched += 1;
+            }
+        }
+        self.drag.last = Some(d.now);
         let dir = if self.drags.is_multiple_of(2) {
             1.0
         } else {
             -1.0
         };
-        let t = translations[obj] + Vec3::new(0.01 * dir, 0.0, 0.005);
-        translations[obj] = t;
-        d.worker.send(Command::Move(obj, t));
-        self.frame += 1;
         if self.frame == 12 {
+            d.worker.send(Command::Release);
             self.release = Some(Release {
                 at: d.now,
-                translation: t,
+                translation: translations[obj],
             });
+            return;
         }
+        let t = translations[obj] + Vec3::new(0.01 * dir, 0.0, 0.005);
+        translations[obj] = t;
+        d.worker.send(Command::Drag(obj, t));
+        self.frame += 1;
     }
 }
 
@@ -228,16 +303,32 @@ impl ViewerApp {
         match ms.phase {
             Phase::Slider => ms.slider_step(&d, &mut self.edits.brdfs),
             Phase::Drags => {
-                if ms.waiting_for_release(&d, self.engine.shaded.as_deref()) {
+                if ms.waiting_for_release(&d, self.engine.shaded.as_ref()) {
                     return;
                 }
                 if ms.drags == 5 {
                     ms.finish(ctx, &self.outcome);
                     return;
                 }
-                ms.drag_step(&d, &mut self.edits.translations);
+                ms.drag.results.0.get_or_insert(self.results);
+                ms.drag.results.1 = self.results;
+                ms.drag_step(
+                    &d,
+                    &mut self.edits.translations,
+                    self.engine.shaded.as_deref(),
+                );
             }
             Phase::Done => {}
         }
     }
+}
+
+/// Relative RMS difference of colours `a` to `b` (all objects).
+fn relative_rms(a: &[Vec<Vec3>], b: &[Vec<Vec3>]) -> f64 {
+    let (mut d2, mut r2) = (0.0f64, 0.0f64);
+    for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+        d2 += (*x - *y).length_squared() as f64;
+        r2 += y.length_squared() as f64;
+    }
+    (d2 / r2.max(1e-30)).sqrt()
 }

@@ -64,7 +64,12 @@ fn scaling(opts: &BenchOptions) -> Result<()> {
         .with_context(|| format!("writing {}", md_path.display()))?;
     viscut_bench::scaling::scaling_plot(&r, &plot)?;
     println!("{md}");
-    println!("{}\n{}\n{}", json.display(), md_path.display(), plot.display());
+    println!(
+        "{}\n{}\n{}",
+        json.display(),
+        md_path.display(),
+        plot.display()
+    );
     Ok(())
 }
 

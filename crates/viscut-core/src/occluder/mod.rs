@@ -328,7 +328,7 @@ mod tests {
                 }
                 let mut got = MergedCut::default();
                 let mut buf = Cut::default();
-                g.multiply(&t, (x, Some(n)), a.view().cut(0), &mut got, &mut buf);
+                g.multiply(&t, (x, Some(n)), a.view().cut(0), (&mut got, &mut buf));
                 assert_eq!(got, want, "case {case} at {x}, normal {n}, {coding:?}");
             }
         }
@@ -407,7 +407,7 @@ mod tests {
         let mut want = MergedCut::default();
         counter_merge(big_h, &[a.height_cut(0), b.height_cut(0)], &op, &mut want);
         let (mut got, mut buf) = (MergedCut::default(), Cut::default());
-        plane.multiply(&t, (x, Some(n)), a.view().cut(0), &mut got, &mut buf);
+        plane.multiply(&t, (x, Some(n)), a.view().cut(0), (&mut got, &mut buf));
         assert_eq!(got, want);
         assert!(
             got.len() < svc.len(),

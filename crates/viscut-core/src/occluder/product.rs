@@ -146,16 +146,16 @@ impl PlanarOccluder {
     /// `svc` (a cut of `tree`) times this polygon's occlusion cut at x above x's tangent
     /// plane ([`PlanarOccluder::cut_above`]), with zero skip and dropped zeros, into `out`
     /// (cleared first): what a merge of the two gives, without making the whole
-    /// occlusion cut (see the module docs). `g` is a buffer for the occlusion cut's
-    /// pieces.
+    /// occlusion cut (see the module docs). `at` is x and its normal; `out` holds the
+    /// result and a buffer for the occlusion cut's pieces.
     pub fn multiply(
         &self,
         tree: &DirectionTree,
         at: (Vec3, Option<Vec3>),
         svc: AnyCutRef<'_>,
-        out: &mut MergedCut,
-        g: &mut Cut,
+        out: (&mut MergedCut, &mut Cut),
     ) {
+        let (out, g) = out;
         out.clear();
         let big_h = tree.height();
         let mut cur = Cursor::new(svc, big_h);

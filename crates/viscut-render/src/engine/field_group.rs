@@ -109,14 +109,14 @@ impl Sources {
 pub(super) fn push_field_groups<'a>(
     objects: &'a [Object],
     at: &Receiver<'_>,
-    sources: Sources,
-    rule: GroupRule,
+    how: (Sources, GroupRule),
     inputs: &mut Vec<AnyCutRef<'a>>,
     op: &mut MergeOp,
 ) {
+    let (sources, rule) = how;
     for (j, oj) in objects.iter().enumerate() {
         if j != at.object && sources.takes(j) {
-            push_object_group(oj, oj.translation, at, rule, inputs, op);
+            push_object_group((oj, oj.translation), at, rule, inputs, op);
         }
     }
 }
@@ -126,7 +126,7 @@ pub(super) fn push_field_groups<'a>(
 pub(super) fn contributes(oj: &Object, t: Vec3, at: &Receiver<'_>, rule: GroupRule) -> bool {
     let mut inputs = Vec::new();
     let mut op = MergeOp::new();
-    push_object_group(oj, t, at, rule, &mut inputs, &mut op);
+    push_object_group((oj, t), at, rule, &mut inputs, &mut op);
     !inputs.is_empty()
 }
 
@@ -134,13 +134,13 @@ pub(super) fn contributes(oj: &Object, t: Vec3, at: &Receiver<'_>, rule: GroupRu
 /// its ground field (a ground receiver on that field's plane) or its VCF. Nothing for a
 /// ground, or when the lookup misses the field or is visible everywhere.
 fn push_object_group<'a>(
-    oj: &'a Object,
-    t: Vec3,
+    object: (&'a Object, Vec3),
     at: &Receiver<'_>,
     rule: GroupRule,
     inputs: &mut Vec<AnyCutRef<'a>>,
     op: &mut MergeOp,
 ) {
+    let (oj, t) = object;
     let ObjectKind::Mesh {
         data,
         field,

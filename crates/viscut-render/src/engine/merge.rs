@@ -157,8 +157,12 @@ impl MergePass<'_> {
         let mut nanos = 0;
         if w.partial.is_none() {
             let mut partial = std::mem::take(&mut scratch.partial);
-            nanos +=
-                self.merge_inputs(&at, (First::Svc, Sources::AllBut(d), Neighbours::All), scratch, &mut partial);
+            nanos += self.merge_inputs(
+                &at,
+                (First::Svc, Sources::AllBut(d), Neighbours::All),
+                scratch,
+                &mut partial,
+            );
             let big_h = self.tree.height();
             scratch
                 .filled
@@ -238,13 +242,13 @@ impl MergePass<'_> {
             inside: self.config.inside,
             neighbours,
         };
-        push_field_groups(self.objects, at, sources, rule, &mut inputs, op);
+        push_field_groups(self.objects, at, (sources, rule), &mut inputs, op);
         for g in cuts.packed() {
             inputs.push(g);
             op.push_group(&[1.0]);
         }
         if let Some((_, occluder)) = ground {
-            occluder.multiply(self.tree, (at.x, at.normal), svc, svc_ground, pieces);
+            occluder.multiply(self.tree, (at.x, at.normal), svc, (svc_ground, pieces));
             if inputs.len() == 1 {
                 std::mem::swap(out, svc_ground);
                 return 0;
