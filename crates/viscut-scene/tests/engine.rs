@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
-use viscut_render::engine::{Engine, MergeMethod};
+use viscut_render::engine::{Engine, Fidelity, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::object::{GroundOcclusion, GroundSpec, PrimitiveSpec};
 use viscut_scene::scene::Scene;
@@ -473,4 +473,47 @@ fn random_edits(e: &mut Engine) {
             }
         }
     }
+}
+
+/// Relative RMS difference of colours `a` to `b`.
+fn rel_rms(a: &[Vec<Vec3>], b: &[Vec<Vec3>]) -> f64 {
+    let (mut d2, mut r2) = (0.0f64, 0.0f64);
+    for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+        d2 += (*x - *y).length_squared() as f64;
+        r2 += y.length_squared() as f64;
+    }
+    (d2 / r2).sqrt()
+}
+
+#[test]
+fn a_drag_preview_stays_within_its_bound_and_the_release_is_exact() {
+    let d = tempfile::tempdir().unwrap();
+    let mut e = engine(&pair(d.path()), MergeMethod::Counter);
+    let eye = Vec3::new(3.0, 3.0, 3.0);
+    e.set_fidelity(Fidelity::Preview);
+    for k in 1..=6 {
+        let k = k as f32;
+        e.move_object(2, Vec3::new(0.75 - 0.04 * k, 0.25, 0.1 + 0.03 * k));
+        e.update(eye);
+    }
+    assert!(!e.is_exact(), "a preview is marked approximate");
+    let preview = e.all_colors().to_vec();
+    let r = reference(&e);
+    e.set_fidelity(Fidelity::Exact);
+    e.update(eye);
+    assert!(e.is_exact(), "the release merges every preview cut exactly");
+    let exact = e.all_colors().to_vec();
+    let (p, x) = (rel_rms(&preview, &r), rel_rms(&exact, &r));
+    // The bound the preview is held to: 2% relative RMS against the reference.
+    assert!(p <= 0.02, "preview {p} against the reference (exact: {x})");
+    assert!(
+        rel_rms(&preview, &exact) > 0.0,
+        "the preview differs from exact"
+    );
+    e.invalidate_all();
+    e.update(eye);
+    assert!(
+        rel_rms(&exact, e.all_colors()) <= 1e-5,
+        "released = full recompute"
+    );
 }
