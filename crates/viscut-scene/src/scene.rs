@@ -33,6 +33,12 @@
 //! weld = 1e-6                  # weld vertices closer than this × bbox diagonal
 //! translation = [0.0, 0.0, 0.0]
 //! material = { model = "blinn-phong", exponent = 15 }
+//!
+//! [[object]]
+//! primitive = "ground"
+//! size = 4.0                   # edge of the square
+//! resolution = 65              # grid vertices per side
+//! occludes = "patch"           # or "plane": occludes as its whole plane
 //! ```
 //!
 //! Reading a scene is two steps: TOML into the file's keys ([`SceneKeys`]), then the
