@@ -374,4 +374,34 @@ mod tests {
         assert_eq!(o.normals, Some(NormalMode::Area));
         assert_eq!(ObjectKeys::from(o), keys);
     }
+
+    #[test]
+    fn occludes_is_a_ground_key_and_writes_back() {
+        let keys = ObjectKeys {
+            primitive: Some(Primitive::Ground),
+            occludes: Some(GroundOcclusion::Plane),
+            ..ObjectKeys::default()
+        };
+        let o = keys.clone().check(Path::to_path_buf).unwrap();
+        assert!(matches!(
+            o.primitive,
+            Some(PrimitiveSpec::Ground(GroundSpec {
+                occludes: Some(GroundOcclusion::Plane),
+                ..
+            }))
+        ));
+        assert_eq!(ObjectKeys::from(o), keys);
+        let sphere = ObjectKeys {
+            primitive: Some(Primitive::Sphere),
+            ..keys
+        };
+        let e = sphere.check(Path::to_path_buf).unwrap_err();
+        assert_eq!(e.key, Some("occludes"));
+        let parsed: ObjectKeys =
+            toml::from_str("primitive = \"ground\"\noccludes = \"plane\"").unwrap();
+        assert_eq!(parsed.occludes, Some(GroundOcclusion::Plane));
+        assert!(
+            toml::from_str::<ObjectKeys>("primitive = \"ground\"\noccludes = \"disc\"").is_err()
+        );
+    }
 }
