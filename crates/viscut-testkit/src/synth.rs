@@ -26,7 +26,8 @@ pub struct Synth<'t> {
     f: Vec<f32>,
 }
 
-fn random_unit(rng: &mut rand_pcg::Pcg64) -> Vec3 {
+/// A uniformly random unit vector (rejection sampling in the unit ball).
+pub fn random_unit(rng: &mut rand_pcg::Pcg64) -> Vec3 {
     loop {
         let v = Vec3::new(
             rng.random::<f32>() * 2.0 - 1.0,

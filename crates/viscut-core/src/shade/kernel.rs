@@ -13,6 +13,7 @@
 
 use glam::Vec3;
 
+pub(super) use super::gather::Block;
 use crate::brdf::PreparedBrdf;
 use crate::lanes::{LANES, Lanes};
 use crate::light::{NodeRecord, Rgb};
@@ -106,17 +107,6 @@ pub(super) struct CutRef<'a> {
     pub values: &'a [f32],
     /// The shading normal.
     pub n: Vec3,
-}
-
-/// [`LANES`] nodes, one array per component.
-#[derive(Clone, Copy, Default)]
-pub(super) struct Block {
-    /// ω_k: x, y, z lanes.
-    pub w: [Lanes; 3],
-    /// l_k: r, g, b lanes.
-    pub l: [Lanes; 3],
-    /// The cut's values.
-    pub v: Lanes,
 }
 
 /// How many blocks ahead the nodes are prefetched: the gathers of a cut are scattered

@@ -14,19 +14,7 @@ use crate::tree::{DirectionTree, LeafOrdering};
 
 type Rng = rand_pcg::Pcg64;
 
-fn random_unit(rng: &mut Rng) -> Vec3 {
-    loop {
-        let v = Vec3::new(
-            rng.random::<f32>() * 2.0 - 1.0,
-            rng.random::<f32>() * 2.0 - 1.0,
-            rng.random::<f32>() * 2.0 - 1.0,
-        );
-        let l = v.length_squared();
-        if l > 1e-3 && l <= 1.0 {
-            return v / l.sqrt();
-        }
-    }
-}
+use viscut_testkit::synth::random_unit;
 
 /// A tree of 2^10 directions and a light tree of a sky with a sun a few leaves wide.
 fn scene() -> (DirectionTree, LightTree) {

@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use viscut_core::cut::CutStreams;
 use viscut_core::merge::MergedCut;
 
-use super::merge::Fidelity;
+use super::fidelity::Fidelity;
 use super::object::{Object, ObjectKind};
 
 /// The per-vertex merged cuts and colours of an engine, with their validity.

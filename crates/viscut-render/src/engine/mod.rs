@@ -43,6 +43,7 @@
 //! the raster side ([`crate::raster::draw`]).
 
 mod cache;
+mod fidelity;
 mod field_group;
 mod ground;
 mod lighting;
@@ -62,9 +63,9 @@ use viscut_core::light::{EnvMap, LightTree};
 use viscut_core::merge::MergedCut;
 use viscut_core::tree::DirectionTree;
 
+pub use fidelity::Fidelity;
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
-pub use merge::Fidelity;
 pub use method::MergeMethod;
 pub use object::{Object, ObjectKind};
 pub use shade::NodeDirections;
