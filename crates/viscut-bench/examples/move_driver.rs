@@ -186,6 +186,7 @@ fn run_edits(e: &mut Engine, scene: &viscut_scene::scene::Scene, obj: usize, cou
     let eye = cam.position;
     e.update(eye);
     let (mut be, mut ve, mut le, mut lt) = (vec![], vec![], vec![], vec![]);
+    let (mut vs, mut ls) = (vec![], vec![]);
     for run in 0..count {
         let mut brdf = e.objects()[obj].brdf.clone();
         let exponent = if run % 2 == 0 { 70.0 } else { 15.0 };
@@ -197,7 +198,7 @@ fn run_edits(e: &mut Engine, scene: &viscut_scene::scene::Scene, obj: usize, cou
         be.push(t.elapsed().as_secs_f64());
         let other = cam.orbit(0.25 + 0.05 * run as f32, 0.05).position;
         let t = Instant::now();
-        e.update(other);
+        vs.push(e.update(other).shade);
         ve.push(t.elapsed().as_secs_f64());
         e.update(eye);
         let t = Instant::now();
@@ -206,12 +207,15 @@ fn run_edits(e: &mut Engine, scene: &viscut_scene::scene::Scene, obj: usize, cou
         let u = e.update(eye);
         le.push(t.elapsed().as_secs_f64());
         lt.push(u.light);
+        ls.push(u.shade);
     }
     println!(
-        "median BRDF edit {:.4} view {:.4} lighting {:.4} (light tree {:.4})",
+        "median BRDF edit {:.4} view {:.4} (shading {:.4}) lighting {:.4} (light tree {:.4}, shading {:.4})",
         med(be),
         med(ve),
+        med(vs),
         med(le),
-        med(lt)
+        med(lt),
+        med(ls)
     );
 }
