@@ -405,9 +405,9 @@ fn random_moves_and_edits_leave_the_cache_equal_to_a_full_recompute() {
     random_edits(&mut e);
 }
 
-/// 40 random moves (drags of one object mostly, lifts, the ground too), BRDF edits,
-/// lighting rotations and views; every 8 steps the cached colours are compared with a
-/// full recompute.
+/// 40 random moves (drags of one object mostly, some of them previews, lifts, the ground
+/// too), BRDF edits, lighting rotations and views; every 8 steps, back to exact, the
+/// cached colours are compared with a full recompute.
 fn random_edits(e: &mut Engine) {
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let mut rnd = move || {
@@ -430,6 +430,10 @@ fn random_edits(e: &mut Engine) {
             let t = e.objects()[i].translation;
             let lift = if rnd() < 0.2 { rnd() * 0.1 - 0.05 } else { 0.0 };
             let to = t + Vec3::new(rnd() * 0.3 - 0.15, lift, rnd() * 0.3 - 0.15);
+            // Some drags are previews, refined at the next checkpoint.
+            if rnd() < 0.3 {
+                e.set_fidelity(Fidelity::Preview);
+            }
             e.move_object(
                 i,
                 if i == 1 {
@@ -453,6 +457,9 @@ fn random_edits(e: &mut Engine) {
         }
         e.update(eye);
         if step % 8 == 7 {
+            e.set_fidelity(Fidelity::Exact);
+            e.update(eye);
+            assert!(e.is_exact());
             let cached = e.all_colors().to_vec();
             e.invalidate_all();
             e.update(eye);

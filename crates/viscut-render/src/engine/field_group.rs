@@ -81,7 +81,8 @@ struct FieldGroup<'a, 'p> {
 
 /// Which objects' contributions a merge's inputs take (a receiver's own object never
 /// contributes): all of them, all but one (a partial product kept while that object is
-/// dragged, see `super::partial`), or only one.
+/// dragged, see `super::partial`), only one, or only the grounds or only the meshes'
+/// fields (the dragged object's own products under a preview).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Sources {
     /// Every other object.
@@ -90,15 +91,21 @@ pub(super) enum Sources {
     AllBut(usize),
     /// This object alone.
     Only(usize),
+    /// The grounds alone.
+    Grounds,
+    /// The meshes' fields alone.
+    Fields,
 }
 
 impl Sources {
-    /// Whether object j contributes.
-    pub(super) fn takes(self, j: usize) -> bool {
+    /// Whether object j, a ground or not, contributes.
+    pub(super) fn takes(self, j: usize, ground: bool) -> bool {
         match self {
             Sources::All => true,
             Sources::AllBut(k) => j != k,
             Sources::Only(k) => j == k,
+            Sources::Grounds => ground,
+            Sources::Fields => !ground,
         }
     }
 }
@@ -115,7 +122,7 @@ pub(super) fn push_field_groups<'a>(
 ) {
     let (sources, rule) = how;
     for (j, oj) in objects.iter().enumerate() {
-        if j != at.object && sources.takes(j) {
+        if j != at.object && sources.takes(j, false) {
             push_object_group((oj, oj.translation), at, rule, inputs, op);
         }
     }

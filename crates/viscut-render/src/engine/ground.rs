@@ -89,7 +89,7 @@ impl GroundCuts {
             .get_or_insert_with(|| CutStreams::pack(big_h, coding, ValueCoding::F32, []));
         packed.clear();
         for (j, occluder) in grounds {
-            if *j == at.object || !sources.takes(*j) || skip == Some(*j) {
+            if *j == at.object || !sources.takes(*j, true) || skip == Some(*j) {
                 continue;
             }
             occluder.cut_above(tree, at.x, at.normal, &mut self.cut);

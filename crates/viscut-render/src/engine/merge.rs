@@ -85,8 +85,14 @@ impl Engine {
         let mut work = self.cache.take_stale();
         let dragged = self.partials.dragged();
         if let Some(d) = dragged {
-            for w in work.iter_mut().filter(|w| w.object != d) {
-                w.partial = self.partials.take(w.object, w.vertex);
+            let preview = self.config.fidelity == Fidelity::Preview;
+            for w in work.iter_mut() {
+                let p = self.partials.take(w.object, w.vertex);
+                // An exact merge of the dragged object's own vertex drops the product a
+                // preview kept for it: it was made where the object was then.
+                if w.object != d || preview {
+                    w.partial = p;
+                }
             }
         }
         let count = work.len();
@@ -122,40 +128,54 @@ impl MergePass<'_> {
     /// the merge traversal itself.
     fn merge_vertex(&self, w: &mut MergeWork, scratch: &mut Scratch) -> u64 {
         let at = Receiver::of(self.objects, w.object, w.vertex);
-        let n = self.config.fidelity.neighbours();
-        let Some(d) = self.dragged.filter(|&d| d != w.object) else {
-            return self.merge_inputs(&at, (First::Svc, Sources::All, n), scratch, &mut w.merged);
+        let fidelity = self.config.fidelity;
+        let n = fidelity.neighbours();
+        // What the kept product holds, and what is merged with it.
+        let (kept, rest) = match self.dragged {
+            Some(d) if d != w.object => (Sources::AllBut(d), Sources::Only(d)),
+            Some(_) if fidelity == Fidelity::Preview => (Sources::Grounds, Sources::Fields),
+            _ => {
+                return self.merge_inputs(
+                    &at,
+                    (First::Svc, Sources::All, n),
+                    scratch,
+                    &mut w.merged,
+                );
+            }
         };
         let mut nanos = 0;
         if w.partial.is_none() {
-            let mut partial = std::mem::take(&mut scratch.partial);
-            nanos += self.merge_inputs(
-                &at,
-                (First::Svc, Sources::AllBut(d), Neighbours::All),
-                scratch,
-                &mut partial,
-            );
-            let big_h = self.tree.height();
-            scratch
-                .filled
-                .fill_from_sparse(big_h, &partial.indices, &partial.values);
-            let coding = self.config.method.coding();
-            w.partial = Some(CutStreams::pack(
-                big_h,
-                coding,
-                ValueCoding::F32,
-                [&scratch.filled],
-            ));
-            scratch.partial = partial;
+            let (p, t) = self.make_partial(&at, kept, scratch);
+            w.partial = Some(p);
+            nanos += t;
         }
         let p = w.partial.as_ref().expect("made above");
-        nanos
-            + self.merge_inputs(
-                &at,
-                (First::Partial(p), Sources::Only(d), n),
-                scratch,
-                &mut w.merged,
-            )
+        nanos + self.merge_inputs(&at, (First::Partial(p), rest, n), scratch, &mut w.merged)
+    }
+
+    /// The product of the SVC and the contributions `sources` takes (exact), filled back
+    /// to a whole cut and packed in the merge's coding; and the traversal's nanoseconds.
+    fn make_partial(
+        &self,
+        at: &Receiver<'_>,
+        sources: Sources,
+        scratch: &mut Scratch,
+    ) -> (CutStreams, u64) {
+        let mut partial = std::mem::take(&mut scratch.partial);
+        let nanos = self.merge_inputs(
+            at,
+            (First::Svc, sources, Neighbours::All),
+            scratch,
+            &mut partial,
+        );
+        let big_h = self.tree.height();
+        scratch
+            .filled
+            .fill_from_sparse(big_h, &partial.indices, &partial.values);
+        let coding = self.config.method.coding();
+        let packed = CutStreams::pack(big_h, coding, ValueCoding::F32, [&scratch.filled]);
+        scratch.partial = partial;
+        (packed, nanos)
     }
 
     /// Merges `first` (group 0, alone, with zero skip) times the contributions of the
@@ -178,7 +198,7 @@ impl MergePass<'_> {
             First::Svc => self
                 .grounds
                 .iter()
-                .find(|(j, _)| *j != at.object && sources.takes(*j)),
+                .find(|(j, _)| *j != at.object && sources.takes(*j, true)),
             First::Partial(_) => None,
         };
         let Scratch {

@@ -21,6 +21,11 @@
 //! [`viscut_core::merge::StagedMerge`]. The moved object's own vertices are merged in
 //! full: all their inputs move with them.
 //!
+//! Under a drag's preview ([`super::Fidelity::Preview`]) d's own vertices keep a product
+//! too: their SVC times the grounds' exact cuts, made at the first preview move and
+//! reused (approximately: d has moved on since) until an exact merge of the vertex, which
+//! drops it.
+//!
 //! P_x stays valid while d is the last object moved and the merge itself is unchanged:
 //! a move of another object, or a change of the merge, drops every P_x. Each P_x is made
 //! the first time a move of d makes x stale.
