@@ -13,6 +13,7 @@ use std::time::Instant;
 
 use viscut_bench::{BenchOptions, BenchScene, camera_of, load_scene};
 use viscut_core::brdf::ParamValue;
+use viscut_render::compare::error_stats;
 use viscut_render::engine::{Engine, Fidelity, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::object::{GroundOcclusion, PrimitiveSpec};
@@ -159,20 +160,13 @@ fn run_preview(e: &mut Engine, mv: viscut_bench::scenes::Moves, eye: glam::Vec3,
     e.set_fidelity(Fidelity::Exact);
     let u = e.update(eye);
     let release = t.elapsed().as_secs_f64();
-    let (mut d2, mut r2) = (0.0f64, 0.0f64);
-    for (a, b) in preview
-        .iter()
-        .flatten()
-        .zip(e.all_colors().iter().flatten())
-    {
-        d2 += (*a - *b).length_squared() as f64;
-        r2 += b.length_squared() as f64;
-    }
+    let flat = |c: &[Vec<glam::Vec3>]| c.iter().flatten().copied().collect::<Vec<_>>();
+    let diff = error_stats(&flat(&preview), &flat(e.all_colors())).rel_rms;
     println!(
         "preview: median move {:.4}, release {release:.4} ({} merged), preview vs exact {:.3}% rel. RMS",
         med(tm),
         u.merged,
-        100.0 * (d2 / r2.max(1e-30)).sqrt()
+        100.0 * diff
     );
 }
 

@@ -13,7 +13,7 @@ use viscut_core::format::{DataFile, SectionStats};
 use viscut_precompute::PrecomputeParams;
 use viscut_render::engine::{Engine, GroundSvcParams, MergeMethod, Object, ObjectKind};
 
-use crate::{BenchError, PerMethod};
+use crate::{BenchError, BenchOptions, PerMethod};
 
 /// Re-encodes an object's data file for the baseline (index coding, f32 values),
 /// reusing a current one.
@@ -122,4 +122,24 @@ pub(crate) fn encoding(method: MergeMethod, params: &PrecomputeParams) -> String
 /// Every vertex colour of the scene, object after object.
 pub(crate) fn colors(e: &Engine) -> Vec<Vec3> {
     e.all_colors().iter().flatten().copied().collect()
+}
+
+/// The brute-force reference colours of `e` seen from `eye`, every object's in one list,
+/// rays leaving a vertex `ray_offset` bounding radii off it (the precomputation's).
+pub(crate) fn reference(
+    e: &Engine,
+    eye: Vec3,
+    ray_offset: f32,
+    opts: &BenchOptions,
+) -> Result<Vec<Vec3>, BenchError> {
+    let (r, _) = viscut_scene::reference::reference_colors(
+        e,
+        eye,
+        &viscut_scene::reference::ReferenceOptions {
+            backend: opts.backend,
+            ray_offset,
+            progress: opts.progress,
+        },
+    )?;
+    Ok(r.into_iter().flatten().collect())
 }

@@ -10,9 +10,8 @@ use serde::Serialize;
 use viscut_precompute::PrecomputeParams;
 use viscut_render::compare::{ErrorStats, error_stats};
 use viscut_render::engine::{Engine, Fidelity};
-use viscut_scene::reference::{ReferenceOptions, reference_colors};
 
-use crate::engines::colors;
+use crate::engines::{colors, reference};
 use crate::scenes::Moves;
 use crate::stats::{median, median_count};
 use crate::{BenchError, BenchOptions};
@@ -59,16 +58,7 @@ pub(crate) fn measure_preview(
     e.set_fidelity(Fidelity::Exact);
     let u = e.update(eye);
     let release_seconds = start.elapsed().as_secs_f64();
-    let (r, _) = reference_colors(
-        e,
-        eye,
-        &ReferenceOptions {
-            backend: opts.backend,
-            ray_offset: params.ray_offset,
-            progress: opts.progress,
-        },
-    )?;
-    let r: Vec<Vec3> = r.into_iter().flatten().collect();
+    let r = reference(e, eye, params.ray_offset, opts)?;
     let result = PreviewResult {
         move_seconds: median(&times),
         merged_vertices: median_count(&merged),

@@ -26,6 +26,7 @@ use viscut_scene::build::build_engine;
 use viscut_scene::object::{ObjectSpec, PrimitiveSpec, SphereSpec};
 use viscut_scene::scene::Scene;
 
+use crate::scenes::bench_path;
 use crate::stats::median;
 use crate::{BenchError, BenchOptions, BenchScene, load_scene};
 
@@ -182,9 +183,7 @@ fn measure(s: &Scene, cfg: Config, opts: &BenchOptions) -> Result<ScalingPoint, 
     let i = moved_object(s);
     let start = Vec3::from(s.file.objects[i].translation);
     let (mut tm, mut mg, mut sh, mut nm, mut ns) = (vec![], vec![], vec![], vec![], vec![]);
-    for k in 1..=cfg.moves {
-        let a = k as f32 * 0.45;
-        let to = start + Vec3::new(-0.35 * (1.0 - a.cos()), 0.0, 0.4 * a.sin());
+    for to in bench_path(start, cfg.moves) {
         let t = Instant::now();
         e.move_object(i, to);
         let u = e.update(eye);

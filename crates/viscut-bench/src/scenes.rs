@@ -65,14 +65,22 @@ impl BenchScene {
             BenchScene::Teapot => (1, Vec3::from(scene.file.objects[1].translation)),
             BenchScene::Bunny => (0, Vec3::from(scene.file.objects[0].translation)),
         };
-        let path = (1..=10)
-            .map(|k| {
-                let a = k as f32 * 0.45;
-                start + Vec3::new(-0.35 * (1.0 - a.cos()), 0.0, 0.4 * a.sin())
-            })
-            .collect();
-        Moves { object: i, path }
+        Moves {
+            object: i,
+            path: bench_path(start, 10),
+        }
     }
+}
+
+/// The bench's translations from `start`: `count` points along an arc in the
+/// horizontal plane, 0.45 rad apart.
+pub fn bench_path(start: Vec3, count: usize) -> Vec<Vec3> {
+    (1..=count)
+        .map(|k| {
+            let a = k as f32 * 0.45;
+            start + Vec3::new(-0.35 * (1.0 - a.cos()), 0.0, 0.4 * a.sin())
+        })
+        .collect()
 }
 
 viscut_choice::choices! {

@@ -6,12 +6,10 @@ use glam::Vec3;
 use viscut_core::cut::ValueCoding;
 use viscut_core::svc::SvcFunction;
 use viscut_render::compare::error_stats;
-use viscut_render::engine::Engine;
 use viscut_scene::build::{build_engine, scene_camera};
-use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
-use crate::engines::{baseline_bytes, colors, data_bytes};
+use crate::engines::{baseline_bytes, colors, data_bytes, reference};
 use crate::{BenchError, BenchOptions, BenchScene, SweepPoint, load_scene};
 
 /// One setting of the sweep.
@@ -66,25 +64,6 @@ const CONFIGS: [SweepConfig; 8] = [
     SweepConfig::new(SvcFunction::VisibilityCosine, 0.005, 0.00625),
 ];
 
-/// The brute-force reference colours of the engine seen from `eye`.
-fn reference(
-    s: &Scene,
-    e: &Engine,
-    eye: Vec3,
-    opts: &BenchOptions,
-) -> Result<Vec<Vec3>, BenchError> {
-    let (r, _) = reference_colors(
-        e,
-        eye,
-        &ReferenceOptions {
-            backend: opts.backend,
-            ray_offset: s.precompute_params().ray_offset,
-            progress: opts.progress,
-        },
-    )?;
-    Ok(r.into_iter().flatten().collect())
-}
-
 /// The SVC threshold sweep on the bunny: data size and error for the visibility SVCs
 /// under several solid-angle thresholds, and for the paper's V·cos SVCs under several
 /// error thresholds.
@@ -106,7 +85,12 @@ pub fn sweep(opts: &BenchOptions) -> Result<Vec<SweepPoint>, BenchError> {
         let cam = scene_camera(&s, &e);
         e.update(cam.position);
         if reference_colours.is_none() {
-            reference_colours = Some(reference(&s, &e, cam.position, opts)?);
+            reference_colours = Some(reference(
+                &e,
+                cam.position,
+                s.precompute_params().ray_offset,
+                opts,
+            )?);
         }
         let reference = reference_colours.as_ref().expect("computed above");
         let error = error_stats(&colors(&e), reference);

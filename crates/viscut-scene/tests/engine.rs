@@ -409,13 +409,7 @@ fn random_moves_and_edits_leave_the_cache_equal_to_a_full_recompute() {
 /// too), BRDF edits, lighting rotations and views; every 8 steps, back to exact, the
 /// cached colours are compared with a full recompute.
 fn random_edits(e: &mut Engine) {
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut rnd = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f32 / (1u64 << 53) as f32
-    };
+    let mut rnd = viscut_testkit::synth::uniform(0x9e37_79b9_7f4a_7c15);
     let mut eye = Vec3::new(2.0, 2.5, 3.5);
     let mut last = 0;
     for step in 0..40 {
@@ -484,12 +478,8 @@ fn random_edits(e: &mut Engine) {
 
 /// Relative RMS difference of colours `a` to `b`.
 fn rel_rms(a: &[Vec<Vec3>], b: &[Vec<Vec3>]) -> f64 {
-    let (mut d2, mut r2) = (0.0f64, 0.0f64);
-    for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
-        d2 += (*x - *y).length_squared() as f64;
-        r2 += y.length_squared() as f64;
-    }
-    (d2 / r2).sqrt()
+    let flat = |c: &[Vec<Vec3>]| c.iter().flatten().copied().collect::<Vec<_>>();
+    viscut_render::compare::error_stats(&flat(a), &flat(b)).rel_rms
 }
 
 #[test]

@@ -26,6 +26,12 @@ pub struct Synth<'t> {
     f: Vec<f32>,
 }
 
+/// A seeded stream of uniform numbers in [0, 1), for tests that draw many.
+pub fn uniform(seed: u64) -> impl FnMut() -> f32 {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    move || rng.random::<f32>()
+}
+
 /// A uniformly random unit vector (rejection sampling in the unit ball).
 pub fn random_unit(rng: &mut rand_pcg::Pcg64) -> Vec3 {
     loop {

@@ -325,10 +325,6 @@ impl ViewerApp {
 
 /// Relative RMS difference of colours `a` to `b` (all objects).
 fn relative_rms(a: &[Vec<Vec3>], b: &[Vec<Vec3>]) -> f64 {
-    let (mut d2, mut r2) = (0.0f64, 0.0f64);
-    for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
-        d2 += (*x - *y).length_squared() as f64;
-        r2 += y.length_squared() as f64;
-    }
-    (d2 / r2.max(1e-30)).sqrt()
+    let flat = |c: &[Vec<Vec3>]| c.iter().flatten().copied().collect::<Vec<_>>();
+    viscut_render::compare::error_stats(&flat(a), &flat(b)).rel_rms
 }

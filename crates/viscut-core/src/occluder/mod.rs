@@ -207,6 +207,23 @@ mod tests {
     use crate::sphere::{RepulsionParams, generate_directions};
     use crate::tree::LeafOrdering;
 
+    /// The zero-threshold cut of `occ`'s leaf-wise visibility from x, and that
+    /// visibility (1 visible, 0 blocked, leaf order).
+    fn leafwise_cut(
+        t: &DirectionTree,
+        sel: &mut CutSelector,
+        p: &SelectParams,
+        occ: &PlanarOccluder,
+        x: Vec3,
+    ) -> (Cut, Vec<f32>) {
+        let f: Vec<f32> = t
+            .leaf_dirs()
+            .iter()
+            .map(|w| if occ.blocks(x, *w) { 0.0 } else { 1.0 })
+            .collect();
+        (sel.select(&f, p), f)
+    }
+
     #[test]
     fn exact_cut_equals_brute_force_selection() {
         let d = generate_directions(&RepulsionParams::with_log2_n(12)).unwrap();
@@ -225,12 +242,7 @@ mod tests {
             Vec3::new(0.0, -0.3, 0.0),
             Vec3::new(0.0, 4.0, 0.0),
         ] {
-            let f: Vec<f32> = t
-                .leaf_dirs()
-                .iter()
-                .map(|w| if g.blocks(x, *w) { 0.0 } else { 1.0 })
-                .collect();
-            let want = sel.select(&f, &p);
+            let (want, _) = leafwise_cut(&t, &mut sel, &p, &g, x);
             let mut got = Cut::default();
             g.cut(&t, x, &mut got);
             assert_eq!(got, want, "at {x}");
@@ -286,13 +298,7 @@ mod tests {
             measure: ErrorMeasure::MeanAbsolute,
         };
         let mut sel = CutSelector::new(big_h);
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f32 / (1u64 << 53) as f32
-        };
+        let mut rnd = viscut_testkit::synth::uniform(0x2545_f491_4f6c_dd1d);
         let op = MergeOp::product(2)
             .with_zero_skip(true)
             .with_drop_zeros(true);
@@ -358,12 +364,7 @@ mod tests {
             Vec3::new(50.0, 3.0, -7.0),
             Vec3::new(-2.0, 1e3, 0.5),
         ] {
-            let f: Vec<f32> = t
-                .leaf_dirs()
-                .iter()
-                .map(|w| if plane.blocks(x, *w) { 0.0 } else { 1.0 })
-                .collect();
-            let want = sel.select(&f, &p);
+            let (want, f) = leafwise_cut(&t, &mut sel, &p, &plane, x);
             let mut got = Cut::default();
             plane.cut(&t, x, &mut got);
             assert_eq!(got, want, "at {x}");

@@ -258,16 +258,12 @@ impl Engine {
         }
         self.objects[i].translation = t;
         self.partials.begin_move(i);
-        let changes = moves::MoveChanges {
-            objects: &self.objects,
-            moved: i,
-            old,
-            rule: GroupRule {
-                big_h: self.tree.height(),
-                inside: self.config.inside,
-                neighbours: Neighbours::All,
-            },
+        let rule = GroupRule {
+            big_h: self.tree.height(),
+            inside: self.config.inside,
+            neighbours: Neighbours::All,
         };
+        let changes = moves::MoveChanges::new(&self.objects, i, old, rule);
         self.cache
             .invalidate_move(&self.objects, (i, old), |j, v| changes.changes(j, v));
     }

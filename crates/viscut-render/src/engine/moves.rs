@@ -20,38 +20,62 @@
 //! direction changed): the cache re-shades every vertex of the moved object.
 
 use glam::Vec3;
-use viscut_core::occluder::OcclusionKey;
+use viscut_core::occluder::{OcclusionKey, PlanarOccluder};
 
 use super::field_group::{GroupRule, contributes};
+use super::ground::placed_grounds;
 use super::object::{Object, ObjectKind, Receiver};
 
-/// A move of object `moved` from translation `old` to where it is now.
+/// A move of object `moved` from translation `old` to where it is now, with what every
+/// vertex's test reads made once: the grounds where they are, and the moved object's
+/// occluder before and after if it is a ground.
 pub(super) struct MoveChanges<'a> {
-    /// The objects, the moved one at its new place.
-    pub objects: &'a [Object],
-    /// The moved object.
-    pub moved: usize,
-    /// Its translation before the move.
-    pub old: Vec3,
-    /// How field groups are formed.
-    pub rule: GroupRule,
+    objects: &'a [Object],
+    moved: usize,
+    old: Vec3,
+    rule: GroupRule,
+    /// The grounds where they are now, with their indices.
+    grounds: Vec<(usize, PlanarOccluder)>,
+    /// The moved object's occluder before and after the move, if it is a ground.
+    moved_ground: Option<(PlanarOccluder, PlanarOccluder)>,
 }
 
-impl MoveChanges<'_> {
+/// Whether an occlusion cut with key `a` before and `b` after may differ.
+fn changed(a: OcclusionKey, b: OcclusionKey) -> bool {
+    a != b || a == OcclusionKey::Position
+}
+
+impl<'a> MoveChanges<'a> {
+    /// The move of `objects[moved]` (now at its new place) from translation `old`.
+    pub(super) fn new(objects: &'a [Object], moved: usize, old: Vec3, rule: GroupRule) -> Self {
+        let d = &objects[moved];
+        let moved_ground = match &d.kind {
+            ObjectKind::Ground { occluder } => {
+                Some((occluder.translated(old), occluder.translated(d.translation)))
+            }
+            ObjectKind::Mesh { .. } => None,
+        };
+        Self {
+            objects,
+            moved,
+            old,
+            rule,
+            grounds: placed_grounds(objects),
+            moved_ground,
+        }
+    }
+
     /// Whether the merged cut of vertex v of object j changes.
     pub(super) fn changes(&self, j: usize, v: usize) -> bool {
         let at = Receiver::of(self.objects, j, v);
         if j != self.moved {
             let d = &self.objects[self.moved];
-            return match &d.kind {
-                ObjectKind::Ground { occluder } => {
-                    let a = occluder.translated(self.old).occlusion_key(at.x, at.normal);
-                    let b = occluder
-                        .translated(d.translation)
-                        .occlusion_key(at.x, at.normal);
-                    a != b || a == OcclusionKey::Position
-                }
-                ObjectKind::Mesh { .. } => {
+            return match &self.moved_ground {
+                Some((before, after)) => changed(
+                    before.occlusion_key(at.x, at.normal),
+                    after.occlusion_key(at.x, at.normal),
+                ),
+                None => {
                     contributes(d, self.old, &at, self.rule)
                         || contributes(d, d.translation, &at, self.rule)
                 }
@@ -61,20 +85,19 @@ impl MoveChanges<'_> {
             x: at.x - self.objects[j].translation + self.old,
             ..at
         };
-        self.objects.iter().enumerate().any(|(k, o)| {
-            k != j
-                && match &o.kind {
-                    ObjectKind::Ground { occluder } => {
-                        let g = occluder.translated(o.translation);
-                        let a = g.occlusion_key(before.x, before.normal);
-                        let b = g.occlusion_key(at.x, at.normal);
-                        a != b || a == OcclusionKey::Position
-                    }
-                    ObjectKind::Mesh { .. } => {
-                        contributes(o, o.translation, &before, self.rule)
-                            || contributes(o, o.translation, &at, self.rule)
-                    }
-                }
-        })
+        let ground_changes = self.grounds.iter().any(|(k, g)| {
+            *k != j
+                && changed(
+                    g.occlusion_key(before.x, before.normal),
+                    g.occlusion_key(at.x, at.normal),
+                )
+        });
+        ground_changes
+            || self.objects.iter().enumerate().any(|(k, o)| {
+                k != j
+                    && matches!(o.kind, ObjectKind::Mesh { .. })
+                    && (contributes(o, o.translation, &before, self.rule)
+                        || contributes(o, o.translation, &at, self.rule))
+            })
     }
 }
