@@ -134,11 +134,10 @@ fn slider_drag_and_rotation_update_the_view() {
         .threshold(2.0)
         .max_failed_pixels(400)
         .output_path(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots"));
-    // The status line carries timings, which differ from run to run.
-    h.mask(egui::Rect::from_min_max(
-        egui::pos2(0.0, 530.0),
-        egui::pos2(900.0, 560.0),
-    ));
+    // The status line carries timings, which differ from run to run: masked in both
+    // snapshots.
+    let status = egui::Rect::from_min_max(egui::pos2(0.0, 530.0), egui::pos2(900.0, 560.0));
+    h.mask(status);
     h.snapshot_options("viewer-initial", &snap);
 
     drag_the_exponent_slider(&mut h);
@@ -146,6 +145,7 @@ fn slider_drag_and_rotation_update_the_view() {
     rotate_the_lighting(&mut h);
     h.remove_cursor();
     h.run_steps(2);
+    h.mask(status);
     h.snapshot_options("viewer-edited", &snap);
 }
 
@@ -192,8 +192,10 @@ fn drag_the_ball(h: &mut Harness<'_, ViewerApp>) {
         (t1 - t0).length() > 0.05 && (t1.y - t0.y).abs() < 1e-6,
         "ball moved along the ground: {t0} → {t1}"
     );
-    wait_for(h, "the move's result", |a| {
-        a.results > results && a.shaded().unwrap().translations[0] == t1
+    // The drag's frames are previews; the release's result is exact.
+    wait_for(h, "the move's exact result", |a| {
+        let s = a.shaded().unwrap();
+        a.results > results && s.translations[0] == t1 && s.exact
     });
 }
 
