@@ -19,7 +19,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Precompute SVCs and VCF cuts of a mesh (or of every object of a scene).
+    /// Precompute SVCs and VCF cuts of one mesh (.obj, .ply, .gltf, .glb) into a data
+    /// file; `render` and `view` precompute a scene's objects themselves.
     Precompute(cmd::precompute::Args),
     /// Show a data file's parameters, cut sizes and bytes in both encodings.
     Inspect(cmd::inspect::Args),
@@ -42,7 +43,20 @@ enum Command {
     CheckImage(cmd::check_image::Args),
 }
 
+/// Lets a closed standard output end the program quietly, as it ends `cat` or `ls`:
+/// Rust ignores SIGPIPE, so `println!` into a pipe whose reader is gone (`viscut … |
+/// head -1`) would panic instead.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any other thread exists; restoring a
+    // signal's default disposition has no other effect on the process.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() {
+    default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Precompute(a) => cmd::precompute::run(a),

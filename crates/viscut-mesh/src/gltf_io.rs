@@ -1,89 +1,448 @@
 //! glTF 2.0 (`.gltf` with its buffers, or `.glb`) through the gltf crate: every
 //! triangle primitive of every mesh instanced in the default scene (or every mesh when
 //! there is no scene), with its node's world transform applied.
+//!
+//! The gltf crate parses the JSON and the GLB container; everything it would trust is
+//! checked here first, at the depth where it is declared:
+//! - every accessor a primitive names exists (gltf-json 1.4.1 indexes it unchecked
+//!   while validating);
+//! - the node hierarchy is a forest, as the specification requires: no node has two
+//!   parents and no scene root has one, so a walk visits each node once (no cycle, no
+//!   exponential instancing) and is iterative (no stack overflow on deep chains);
+//! - buffers are read here, not by `gltf::import_buffers`: `data:` URIs are decoded,
+//!   other URIs must be relative paths inside the file's folder (no scheme, no
+//!   absolute path, no `..`), read up to the buffer's declared length;
+//! - every accessor read is the type viscut needs (`POSITION`/`NORMAL` FLOAT VEC3,
+//!   indices unsigned SCALAR) and lies inside its view and buffer, sparse parts
+//!   included; a bad one is an error naming the accessor, never skipped.
 
-use std::path::Path;
+use std::io::Read;
+use std::path::{Component, Path};
 
 use glam::{Mat3, Mat4, Vec3};
+use gltf::accessor::{DataType, Dimensions};
+use gltf::mesh::Semantic;
 
-use crate::{MeshErrorKind, Raw};
+use crate::{MeshErrorKind, MeshLimits, Raw};
 
-pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
-    let gltf = gltf::Gltf::open(path).map_err(|e| match e {
-        gltf::Error::Io(io) => MeshErrorKind::Io(io),
-        other => MeshErrorKind::Parse(other.to_string()),
-    })?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    let buffers = gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone())
-        .map_err(|e| MeshErrorKind::Parse(e.to_string()))?;
-    let mut raw = Raw::default();
-    let mut normals: Vec<[f32; 3]> = Vec::new();
-    let mut all_normals = true;
-    let mut add = |mesh: gltf::Mesh<'_>, m: Mat4, raw: &mut Raw| -> Result<(), MeshErrorKind> {
+fn parse_err(m: String) -> MeshErrorKind {
+    MeshErrorKind::Parse(m)
+}
+
+/// Reads a glTF or GLB file's bytes; `base` is its folder (external buffers are
+/// refused without one).
+pub(crate) fn read(
+    bytes: &[u8],
+    base: Option<&Path>,
+    limits: &MeshLimits,
+) -> Result<Raw, MeshErrorKind> {
+    let gltf::Gltf { document, blob } =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| parse_err(e.to_string()))?;
+    let root = document.into_json();
+    check_references(&root)?;
+    let document = gltf::Document::from_json(root).map_err(|e| parse_err(e.to_string()))?;
+    let buffers = buffer_data(&document, blob, base)?;
+    let instances = instances(&document)?;
+    let mut out = Gathered {
+        raw: Raw::default(),
+        normals: Vec::new(),
+        all_normals: true,
+    };
+    let mut skipped = 0usize;
+    for (mesh, m) in instances {
         let nm = Mat3::from_mat4(m).inverse().transpose();
         for prim in mesh.primitives() {
             if prim.mode() != gltf::mesh::Mode::Triangles {
+                skipped += 1;
                 continue;
             }
-            let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-            let Some(pos) = reader.read_positions() else {
-                continue;
-            };
-            let first = raw.positions.len() as u64;
-            for p in pos {
-                let w = m.transform_point3(Vec3::from(p));
-                raw.positions.push([w.x as f64, w.y as f64, w.z as f64]);
-            }
-            let count = raw.positions.len() as u64 - first;
-            match reader.read_normals() {
-                Some(ns) => {
-                    normals.extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array()))
+            primitive(&prim, &buffers, limits, (m, nm), &mut out)?;
+        }
+    }
+    let mut raw = out.raw;
+    if skipped > 0 {
+        raw.warnings.push(format!(
+            "skipped {skipped} primitives that are not triangles (points, lines or strips)"
+        ));
+    }
+    if out.all_normals && out.normals.len() == raw.positions.len() {
+        raw.normals = Some(out.normals);
+    }
+    Ok(raw)
+}
+
+/// What the primitives read so far made: geometry, normals, and whether every
+/// primitive had normals.
+struct Gathered {
+    raw: Raw,
+    normals: Vec<[f32; 3]>,
+    all_normals: bool,
+}
+
+/// Refuses a primitive naming an accessor that does not exist, before the gltf crate's
+/// validation would index it.
+fn check_references(root: &gltf::json::Root) -> Result<(), MeshErrorKind> {
+    let n = root.accessors.len();
+    for (mi, mesh) in root.meshes.iter().enumerate() {
+        for (pi, p) in mesh.primitives.iter().enumerate() {
+            let named = p.attributes.values().chain(p.indices.iter()).chain(
+                p.targets.iter().flatten().flat_map(|t| {
+                    t.positions
+                        .iter()
+                        .chain(t.normals.iter())
+                        .chain(t.tangents.iter())
+                }),
+            );
+            for a in named {
+                if a.value() >= n {
+                    return Err(parse_err(format!(
+                        "mesh {mi} primitive {pi} names accessor {}, but there are {n}",
+                        a.value()
+                    )));
                 }
-                None => all_normals = false,
-            }
-            let idx: Vec<u64> = match reader.read_indices() {
-                Some(i) => i.into_u32().map(|x| x as u64).collect(),
-                None => (0..count).collect(),
-            };
-            if !idx.len().is_multiple_of(3) {
-                return Err(MeshErrorKind::Parse(format!(
-                    "mesh {:?} has {} indices, not a multiple of 3",
-                    mesh.name().unwrap_or(""),
-                    idx.len()
-                )));
-            }
-            for t in idx.chunks_exact(3) {
-                // Indices are local to the primitive; out-of-range ones stay out of range.
-                raw.triangles.push(
-                    [first + t[0], first + t[1], first + t[2]]
-                        .map(|i| if i - first >= count { u64::MAX } else { i }),
-                );
             }
         }
-        Ok(())
+    }
+    Ok(())
+}
+
+/// The data of every buffer, checked against its declared length.
+fn buffer_data(
+    doc: &gltf::Document,
+    blob: Option<Vec<u8>>,
+    base: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, MeshErrorKind> {
+    let mut out = Vec::new();
+    let mut blob = blob;
+    for b in doc.buffers() {
+        let i = b.index();
+        let data = match b.source() {
+            gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
+                parse_err(format!(
+                    "buffer {i} is the GLB's binary chunk, which the file lacks"
+                ))
+            })?,
+            gltf::buffer::Source::Uri(uri) => uri_data(uri, base, b.length())
+                .map_err(|m| parse_err(format!("buffer {i} ({}): {m}", short(uri))))?,
+        };
+        if data.len() < b.length() {
+            return Err(parse_err(format!(
+                "buffer {i} declares {} bytes but holds {}",
+                b.length(),
+                data.len()
+            )));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// A URI shortened for a message (data URIs are long).
+fn short(uri: &str) -> String {
+    let s: String = uri.chars().take(60).collect();
+    if s.len() < uri.len() {
+        format!("{s}…")
+    } else {
+        s
+    }
+}
+
+/// The bytes a buffer URI names: a base64 `data:` URI, or a relative path inside
+/// `base` (read up to `length` bytes).
+fn uri_data(uri: &str, base: Option<&Path>, length: usize) -> Result<Vec<u8>, String> {
+    use base64::Engine;
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let (_, data) = rest
+            .split_once(";base64,")
+            .ok_or("a data URI that is not base64")?;
+        return base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .map_err(|e| format!("bad base64: {e}"));
+    }
+    let rel = inside_path(uri)?;
+    let base = base.ok_or("an external file, but the glTF was given as bytes")?;
+    let path = base.join(rel);
+    let f = std::fs::File::open(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !f.metadata().map(|m| m.is_file()).unwrap_or(false) {
+        return Err(format!("{} is not a regular file", path.display()));
+    }
+    let mut data = Vec::new();
+    f.take(length as u64)
+        .read_to_end(&mut data)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(data)
+}
+
+/// A URI as a path that stays inside the glTF's folder: percent-decoded, relative,
+/// without `..`; anything else is refused with the reason.
+pub(crate) fn inside_path(uri: &str) -> Result<std::path::PathBuf, String> {
+    if uri.contains(':') {
+        return Err("only data: URIs and relative paths are read".into());
+    }
+    let decoded = percent_decode(uri).ok_or("a badly percent-encoded URI")?;
+    let p = Path::new(&decoded);
+    if decoded.starts_with(['/', '\\']) || p.is_absolute() {
+        return Err("an absolute path; buffers must lie in the glTF's folder".into());
+    }
+    if decoded.contains('\\') || p.components().any(|c| !matches!(c, Component::Normal(_))) {
+        return Err("a path that leaves the glTF's folder (\"..\" or \"\\\")".into());
+    }
+    Ok(p.to_path_buf())
+}
+
+/// Percent-decoding (RFC 3986) into UTF-8; `None` on a bad escape or bytes that are
+/// not UTF-8.
+fn percent_decode(s: &str) -> Option<String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// Every mesh instance of the default scene (or of the first, or every mesh when there
+/// is no scene) with its world transform, after checking that the nodes form a forest.
+fn instances(doc: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, MeshErrorKind> {
+    let nodes: Vec<gltf::Node<'_>> = doc.nodes().collect();
+    let mut parent = vec![None::<usize>; nodes.len()];
+    for n in &nodes {
+        for c in n.children() {
+            if let Some(p) = parent[c.index()] {
+                return Err(parse_err(format!(
+                    "node {} is a child of nodes {p} and {}; glTF node hierarchies are trees",
+                    c.index(),
+                    n.index()
+                )));
+            }
+            parent[c.index()] = Some(n.index());
+        }
+    }
+    let Some(scene) = doc.default_scene().or_else(|| doc.scenes().next()) else {
+        return Ok(doc.meshes().map(|m| (m, Mat4::IDENTITY)).collect());
     };
-    fn walk<'a>(n: gltf::Node<'a>, parent: Mat4, out: &mut Vec<(gltf::Mesh<'a>, Mat4)>) {
-        let m = parent * Mat4::from_cols_array_2d(&n.transform().matrix());
+    let mut out = Vec::new();
+    let mut stack = Vec::new();
+    for root in scene.nodes() {
+        if let Some(p) = parent[root.index()] {
+            return Err(parse_err(format!(
+                "node {} is a root of scene {} and a child of node {p}",
+                root.index(),
+                scene.index()
+            )));
+        }
+        stack.push((root, Mat4::IDENTITY));
+    }
+    // Each node has at most one parent and roots have none, so every node is pushed at
+    // most once per root it descends from, and roots are distinct trees.
+    let mut seen = vec![false; nodes.len()];
+    while let Some((n, parent_m)) = stack.pop() {
+        if std::mem::replace(&mut seen[n.index()], true) {
+            return Err(parse_err(format!(
+                "node {} is listed twice in the scene",
+                n.index()
+            )));
+        }
+        let m = parent_m * Mat4::from_cols_array_2d(&n.transform().matrix());
         if let Some(mesh) = n.mesh() {
             out.push((mesh, m));
         }
-        for c in n.children() {
-            walk(c, m, out);
+        stack.extend(n.children().map(|c| (c, m)));
+    }
+    Ok(out)
+}
+
+/// What an accessor must be for the role it is read in.
+#[derive(Clone, Copy)]
+enum Role {
+    Position,
+    Normal,
+    Indices,
+}
+
+impl Role {
+    fn name(self) -> &'static str {
+        match self {
+            Role::Position => "POSITION",
+            Role::Normal => "NORMAL",
+            Role::Indices => "indices",
         }
     }
-    let mut instances = Vec::new();
-    if let Some(scene) = gltf.default_scene().or_else(|| gltf.scenes().next()) {
-        for n in scene.nodes() {
-            walk(n, Mat4::IDENTITY, &mut instances);
+}
+
+/// Refuses an accessor of the wrong type for its role, or one whose data (dense or
+/// sparse) does not lie inside its views and buffers.
+fn check_accessor(
+    a: &gltf::Accessor<'_>,
+    role: Role,
+    buffers: &[Vec<u8>],
+    limits: &MeshLimits,
+) -> Result<(), MeshErrorKind> {
+    let err = |m: String| parse_err(format!("accessor {} ({}): {m}", a.index(), role.name()));
+    let ok_type = match role {
+        Role::Position | Role::Normal => {
+            a.data_type() == DataType::F32 && a.dimensions() == Dimensions::Vec3 && !a.normalized()
         }
-    } else {
-        instances.extend(gltf.meshes().map(|m| (m, Mat4::IDENTITY)));
+        Role::Indices => {
+            matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
+                && a.dimensions() == Dimensions::Scalar
+        }
+    };
+    if !ok_type {
+        let want = match role {
+            Role::Indices => "an unsigned integer SCALAR",
+            _ => "FLOAT VEC3 (quantized meshes are not read)",
+        };
+        return Err(err(format!(
+            "is {:?} {:?}, but {} must be {want}",
+            a.data_type(),
+            a.dimensions(),
+            role.name()
+        )));
     }
-    for (mesh, m) in instances {
-        add(mesh, m, &mut raw)?;
+    match role {
+        Role::Indices => limits.check_triangles(a.count() as u64 / 3),
+        _ => limits.check_vertices(a.count() as u64),
+    }?;
+    if let Some(v) = a.view() {
+        in_view(&v, a.offset(), a.count(), a.size(), buffers).map_err(err)?;
     }
-    if all_normals && normals.len() == raw.positions.len() {
-        raw.normals = Some(normals);
+    if let Some(s) = a.sparse() {
+        if s.count() > a.count() {
+            return Err(err(format!(
+                "{} sparse values for {} elements",
+                s.count(),
+                a.count()
+            )));
+        }
+        let isize = match s.indices().index_type() {
+            gltf::accessor::sparse::IndexType::U8 => 1,
+            gltf::accessor::sparse::IndexType::U16 => 2,
+            gltf::accessor::sparse::IndexType::U32 => 4,
+        };
+        let (iv, vv) = (s.indices().view(), s.values().view());
+        for (view, offset, size) in [
+            (&iv, s.indices().offset(), isize),
+            (&vv, s.values().offset(), a.size()),
+        ] {
+            if view.stride().is_some() {
+                return Err(err("a sparse view has a stride".into()));
+            }
+            in_view(view, offset, s.count(), size, buffers)
+                .map_err(|m| err(format!("sparse part: {m}")))?;
+        }
     }
-    Ok(raw)
+    Ok(())
+}
+
+/// Checks that `count` elements of `size` bytes from `offset` lie inside the view, and
+/// the view inside its buffer.
+fn in_view(
+    v: &gltf::buffer::View<'_>,
+    offset: usize,
+    count: usize,
+    size: usize,
+    buffers: &[Vec<u8>],
+) -> Result<(), String> {
+    let buffer = buffers.get(v.buffer().index()).map_or(0, Vec::len) as u64;
+    let (vo, vl) = (v.offset() as u64, v.length() as u64);
+    if vo.checked_add(vl).is_none_or(|end| end > buffer) {
+        return Err(format!(
+            "view {} ({vl} bytes at {vo}) lies outside its buffer of {buffer} bytes",
+            v.index()
+        ));
+    }
+    let stride = v.stride().unwrap_or(size) as u64;
+    if stride < size as u64 {
+        return Err(format!("a stride of {stride} bytes for elements of {size}"));
+    }
+    if count == 0 {
+        return Ok(());
+    }
+    let end = (count as u64 - 1)
+        .checked_mul(stride)
+        .and_then(|x| x.checked_add(offset as u64 + size as u64));
+    if end.is_none_or(|e| e > vl) {
+        return Err(format!(
+            "{count} elements of {size} bytes (stride {stride}) from byte {offset} overrun view {} of {vl} bytes",
+            v.index()
+        ));
+    }
+    Ok(())
+}
+
+/// Adds one triangle primitive placed by `(m, nm)`, its node's world transform and
+/// the normals' transform.
+fn primitive(
+    prim: &gltf::Primitive<'_>,
+    buffers: &[Vec<u8>],
+    limits: &MeshLimits,
+    (m, nm): (Mat4, Mat3),
+    out: &mut Gathered,
+) -> Result<(), MeshErrorKind> {
+    let Some(pos) = prim.get(&Semantic::Positions) else {
+        return Ok(());
+    };
+    let (raw, normals) = (&mut out.raw, &mut out.normals);
+    check_accessor(&pos, Role::Position, buffers, limits)?;
+    limits.check_vertices(raw.positions.len() as u64 + pos.count() as u64)?;
+    let normal = prim.get(&Semantic::Normals);
+    if let Some(n) = &normal {
+        check_accessor(n, Role::Normal, buffers, limits)?;
+    }
+    let indices = prim.indices();
+    if let Some(i) = &indices {
+        check_accessor(i, Role::Indices, buffers, limits)?;
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d[..]));
+    let unreadable = |what: &str| parse_err(format!("cannot read the {what} of a primitive"));
+    let first = raw.positions.len() as u64;
+    for p in reader
+        .read_positions()
+        .ok_or_else(|| unreadable("positions"))?
+    {
+        let w = m.transform_point3(Vec3::from(p));
+        raw.positions.push([w.x as f64, w.y as f64, w.z as f64]);
+    }
+    let count = raw.positions.len() as u64 - first;
+    match (&normal, reader.read_normals()) {
+        (Some(n), Some(ns)) if n.count() as u64 == count => {
+            normals.extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array()));
+        }
+        _ => out.all_normals = false,
+    }
+    let idx: Vec<u64> = match (&indices, reader.read_indices()) {
+        (Some(_), Some(i)) => i.into_u32().map(u64::from).collect(),
+        (Some(_), None) => return Err(unreadable("indices")),
+        (None, _) => (0..count).collect(),
+    };
+    if !idx.len().is_multiple_of(3) {
+        return Err(parse_err(format!(
+            "a primitive has {} indices, not a multiple of 3",
+            idx.len()
+        )));
+    }
+    limits.check_triangles(raw.triangles.len() as u64 + idx.len() as u64 / 3)?;
+    for t in idx.chunks_exact(3) {
+        // Indices are local to the primitive: an index past its own vertices is out of
+        // range even where the mesh as a whole has that many.
+        if let Some(&index) = t.iter().find(|&&i| i >= count) {
+            return Err(MeshErrorKind::IndexOutOfRange {
+                triangle: raw.triangles.len(),
+                index,
+                count: count as usize,
+            });
+        }
+        raw.triangles
+            .push([first + t[0], first + t[1], first + t[2]]);
+    }
+    Ok(())
 }

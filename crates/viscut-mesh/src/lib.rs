@@ -3,12 +3,17 @@
 //! Triangle meshes as viscut needs them: positions, one smooth normal per vertex (the
 //! SVC of a vertex is taken about its normal) and triangles.
 //!
-//! - [`load`] reads OBJ (tobj), PLY (binary and ASCII, ply-rs) and glTF 2.0 (`.gltf`
-//!   and `.glb`, the gltf crate), with optional welding of duplicated vertices and smooth
-//!   normals, and refuses bad meshes with a message naming the file and the problem
-//!   ([`MeshError`]): non-finite coordinates, indices out of range, no triangles.
-//!   Degenerate triangles are skipped and reported in [`Loaded::warnings`]; the checks
-//!   and repairs, in order, are in the `prepare` module.
+//! - [`load`] reads OBJ (tobj), PLY (binary and ASCII, our own reader) and glTF 2.0
+//!   (`.gltf` and `.glb`, the gltf crate behind our checks), with optional welding of
+//!   duplicated vertices and smooth normals, and refuses bad meshes with a message
+//!   naming the file and the problem ([`MeshError`]): non-finite or untraceably large
+//!   coordinates, indices out of range or negative, no triangles, more than
+//!   [`MeshLimits`] allows. Degenerate triangles are skipped and reported in
+//!   [`Loaded::warnings`]; the checks and repairs, in order, are in the `prepare`
+//!   module. [`decode`] does the same from bytes in memory (what the fuzz targets
+//!   call).
+//! - No count a file declares is trusted: allocations grow with the bytes actually
+//!   read, so a small file never leads to a large allocation.
 //! - [`primitives`] makes the built-in objects: the Newell teapot from its public patch
 //!   data, an icosphere and a ground grid.
 //!
@@ -29,6 +34,8 @@ mod teapot_data;
 mod weld;
 
 use std::path::{Path, PathBuf};
+
+pub use prepare::{MAX_COORDINATE, MIN_EXTENT};
 
 use glam::Vec3;
 
@@ -62,6 +69,32 @@ pub enum MeshErrorKind {
     /// A coordinate is NaN or infinite.
     #[error("vertex {0} has a non-finite coordinate")]
     NonFinite(usize),
+    /// A coordinate is too large to trace in single precision.
+    #[error(
+        "vertex {vertex} has the coordinate {value:.3e}, beyond ±{MAX_COORDINATE:e}, the range viscut traces in; rescale the mesh (`fit` in a scene, --fit on the command line)"
+    )]
+    CoordinateRange {
+        /// The vertex.
+        vertex: usize,
+        /// The coordinate.
+        value: f64,
+    },
+    /// The mesh is too small to trace in single precision.
+    #[error(
+        "the mesh is only {extent:.3e} across, below {MIN_EXTENT:e}; rescale it (`fit` in a scene, --fit on the command line)"
+    )]
+    TooSmall {
+        /// The largest extent of its bounding box.
+        extent: f64,
+    },
+    /// A face lists a negative vertex index.
+    #[error("face {face} refers to vertex {index}; indices cannot be negative")]
+    NegativeIndex {
+        /// The face.
+        face: u64,
+        /// The index.
+        index: i64,
+    },
     /// A triangle refers to a vertex that does not exist.
     #[error("triangle {triangle} refers to vertex {index}, but there are only {count} vertices")]
     IndexOutOfRange {
@@ -75,9 +108,88 @@ pub enum MeshErrorKind {
     /// No (non-degenerate) triangles.
     #[error("the mesh has no triangles{0}")]
     NoTriangles(&'static str),
-    /// Too many vertices for 32-bit indices.
-    #[error("the mesh has more than 2^32 vertices")]
-    TooLarge,
+    /// More vertices or triangles than the limits allow.
+    #[error("the mesh has {count} {what}, more than the limit of {limit} (MeshLimits)")]
+    TooLarge {
+        /// "vertices" or "triangles".
+        what: &'static str,
+        /// How many the file holds or declares.
+        count: u64,
+        /// The limit.
+        limit: u64,
+    },
+}
+
+/// How large a mesh may be: checked against what a file declares before it is read,
+/// so that a small file that claims a huge mesh is refused rather than allocated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshLimits {
+    /// Most vertices (after glTF instancing); at most 2^32 (32-bit indices).
+    pub max_vertices: u64,
+    /// Most triangles.
+    pub max_triangles: u64,
+}
+
+impl MeshLimits {
+    /// 2^25 vertices and 2^26 triangles: about 2.4 GiB while loading, and far more than
+    /// a precomputation can take in a day on a workstation.
+    pub const DEFAULT: Self = Self {
+        max_vertices: 1 << 25,
+        max_triangles: 1 << 26,
+    };
+
+    pub(crate) fn check_vertices(&self, count: u64) -> Result<(), MeshErrorKind> {
+        let limit = self.max_vertices.min(u32::MAX as u64);
+        if count > limit {
+            return Err(MeshErrorKind::TooLarge {
+                what: "vertices",
+                count,
+                limit,
+            });
+        }
+        Ok(())
+    }
+
+    pub(crate) fn check_triangles(&self, count: u64) -> Result<(), MeshErrorKind> {
+        if count > self.max_triangles {
+            return Err(MeshErrorKind::TooLarge {
+                what: "triangles",
+                count,
+                limit: self.max_triangles,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for MeshLimits {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The mesh formats viscut reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ.
+    Obj,
+    /// Stanford PLY (ASCII or binary).
+    Ply,
+    /// glTF 2.0, JSON (`.gltf`) or binary (`.glb`).
+    Gltf,
+}
+
+impl MeshFormat {
+    /// The format a file's extension names.
+    pub fn of_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Some(match ext.as_str() {
+            "obj" => MeshFormat::Obj,
+            "ply" => MeshFormat::Ply,
+            "gltf" | "glb" => MeshFormat::Gltf,
+            _ => return None,
+        })
+    }
 }
 
 /// A mesh error with the file it happened in.
@@ -107,6 +219,12 @@ pub struct LoadOptions {
     pub weld: Weld,
     /// How normals are made.
     pub normals: NormalMode,
+    /// Scale uniformly so that the largest extent is this size, base on y = 0, centred
+    /// in x and z ([`Mesh::fit`]), in double precision before any check, so that meshes
+    /// far larger or smaller than single precision traces are brought into range.
+    pub fit: Option<f64>,
+    /// Size limits.
+    pub limits: MeshLimits,
 }
 
 /// A loaded mesh and what was fixed on the way.
@@ -124,19 +242,39 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, MeshError> {
         path: path.to_path_buf(),
         kind,
     };
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .unwrap_or_default();
-    let raw = match ext.as_str() {
-        "obj" => obj::read(path),
-        "ply" => ply_io::read(path),
-        "gltf" | "glb" => gltf_io::read(path),
-        _ => Err(MeshErrorKind::UnknownFormat),
+    let format = MeshFormat::of_path(path).ok_or_else(|| err(MeshErrorKind::UnknownFormat))?;
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return Err(err(MeshErrorKind::Io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ))));
     }
-    .map_err(err)?;
-    build(raw, options).map_err(err)
+    let bytes = std::fs::read(path).map_err(|e| err(MeshErrorKind::Io(e)))?;
+    let base = path.parent().map(|p| {
+        if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        }
+    });
+    decode(&bytes, format, base, options).map_err(err)
+}
+
+/// Reads a mesh from bytes in memory and prepares it: what [`load`] does once it has
+/// read the file. `base` is the folder a glTF's external buffers are looked up in
+/// (without one they are refused).
+pub fn decode(
+    bytes: &[u8],
+    format: MeshFormat,
+    base: Option<&Path>,
+    options: &LoadOptions,
+) -> Result<Loaded, MeshErrorKind> {
+    let raw = match format {
+        MeshFormat::Obj => obj::read(bytes, &options.limits),
+        MeshFormat::Ply => ply_io::read(bytes, &options.limits),
+        MeshFormat::Gltf => gltf_io::read(bytes, base, &options.limits),
+    }?;
+    build(raw, options)
 }
 
 impl Mesh {
@@ -155,6 +293,7 @@ impl Mesh {
                 .iter()
                 .map(|t| [t[0] as u64, t[1] as u64, t[2] as u64])
                 .collect(),
+            warnings: Vec::new(),
         };
         Ok(build(raw, &LoadOptions::default())?.mesh)
     }

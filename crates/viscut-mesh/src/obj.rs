@@ -1,29 +1,26 @@
-//! Wavefront OBJ through tobj: every model of the file, triangulated.
+//! Wavefront OBJ through tobj: every model of the file, triangulated. Material
+//! libraries are not read (viscut's materials come from the scene).
 
-use std::path::Path;
+use crate::{MeshErrorKind, MeshLimits, Raw};
 
-use crate::{MeshErrorKind, Raw};
-
-pub(crate) fn read(path: &Path) -> Result<Raw, MeshErrorKind> {
+pub(crate) fn read(bytes: &[u8], limits: &MeshLimits) -> Result<Raw, MeshErrorKind> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, _) = tobj::load_obj(path, &opts).map_err(|e| match e {
-        tobj::LoadError::OpenFileFailed => MeshErrorKind::Io(std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            "cannot open the file",
-        )),
-        other => MeshErrorKind::Parse(other.to_string()),
-    })?;
+    let mut reader = std::io::BufReader::new(bytes);
+    let (models, _) =
+        tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
+            .map_err(|e| MeshErrorKind::Parse(e.to_string()))?;
     let mut raw = Raw::default();
     let mut normals = Vec::new();
     let mut all_normals = true;
     for m in models {
         let mesh = m.mesh;
         let base = raw.positions.len() as u64;
+        limits.check_vertices(base + mesh.positions.len() as u64 / 3)?;
         for p in mesh.positions.chunks_exact(3) {
             raw.positions.push([p[0] as f64, p[1] as f64, p[2] as f64]);
         }

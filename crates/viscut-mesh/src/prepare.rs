@@ -1,12 +1,24 @@
 //! From what a reader produced to a [`Mesh`]: the checks that refuse a bad mesh
 //! (too many vertices, non-finite coordinates, indices out of range, no triangles),
-//! then, in this order, welding ([`Weld`]), dropping degenerate triangles, dropping
-//! unused vertices, and vertex normals ([`NormalMode`]). Everything skipped or repaired
-//! is reported as a warning.
+//! the fit (in double precision), the range check (coordinates within
+//! ±[`MAX_COORDINATE`], an extent of at least [`MIN_EXTENT`]), then, in this order,
+//! welding ([`Weld`]), dropping degenerate triangles, dropping unused vertices, and
+//! vertex normals ([`NormalMode`]). Everything skipped or repaired is reported as a
+//! warning.
+//!
+//! The range is what single precision traces and shades without overflow: squared
+//! lengths of edge cross products reach (2·10⁸)⁴ ≈ 1.6·10³³ < 3.4·10³⁸, and a mesh
+//! 10⁻⁶ across still has triangle areas far above f32's smallest normal number. A mesh
+//! outside it is refused with the advice to fit it, which rescales in f64 first.
 
 use glam::Vec3;
 
 use crate::{LoadOptions, Loaded, Mesh, MeshErrorKind, NormalMode, Weld, normals, weld};
+
+/// The largest coordinate magnitude accepted (after the fit, if any).
+pub const MAX_COORDINATE: f64 = 1e8;
+/// The smallest largest-extent of a mesh accepted (after the fit, if any).
+pub const MIN_EXTENT: f64 = 1e-6;
 
 /// Raw geometry as a reader produces it, before checking.
 #[derive(Clone, Debug, Default)]
@@ -17,6 +29,8 @@ pub(crate) struct Raw {
     pub normals: Option<Vec<[f32; 3]>>,
     /// Triangles, as the file's indices.
     pub triangles: Vec<[u64; 3]>,
+    /// What the reader skipped or repaired.
+    pub warnings: Vec<String>,
 }
 
 /// Geometry being prepared, with the warnings so far.
@@ -30,8 +44,13 @@ struct Prepared {
 
 /// Checks raw geometry, drops degenerate triangles and unused vertices, welds and
 /// computes normals.
-pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshErrorKind> {
+pub(crate) fn build(mut raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshErrorKind> {
     check(&raw)?;
+    let used = used_vertices(&raw);
+    if let Some(size) = options.fit {
+        fit(&mut raw, &used, size);
+    }
+    check_range(&raw, &used)?;
     let mut g = Prepared::new(raw, options.normals);
     if let Weld::Tolerance(tol) = options.weld {
         g.weld(tol);
@@ -44,13 +63,15 @@ pub(crate) fn build(raw: Raw, options: &LoadOptions) -> Result<Loaded, MeshError
 /// Refuses what cannot be made into a mesh.
 fn check(raw: &Raw) -> Result<(), MeshErrorKind> {
     let count = raw.positions.len();
-    if count > u32::MAX as usize {
-        return Err(MeshErrorKind::TooLarge);
+    crate::MeshLimits {
+        max_vertices: u32::MAX as u64,
+        max_triangles: u64::MAX,
     }
+    .check_vertices(count as u64)?;
     if let Some(i) = raw
         .positions
         .iter()
-        .position(|p| p.iter().any(|c| !c.is_finite() || c.abs() > 1e30))
+        .position(|p| p.iter().any(|c| !c.is_finite()))
     {
         return Err(MeshErrorKind::NonFinite(i));
     }
@@ -65,6 +86,63 @@ fn check(raw: &Raw) -> Result<(), MeshErrorKind> {
     }
     if raw.triangles.is_empty() {
         return Err(MeshErrorKind::NoTriangles(""));
+    }
+    Ok(())
+}
+
+/// Which vertices a triangle uses (indices are checked).
+fn used_vertices(raw: &Raw) -> Vec<bool> {
+    let mut used = vec![false; raw.positions.len()];
+    for t in &raw.triangles {
+        for &i in t {
+            used[i as usize] = true;
+        }
+    }
+    used
+}
+
+/// Bounds (min, max) of the used vertices, halved so that their difference cannot
+/// overflow.
+fn half_bounds(raw: &Raw, used: &[bool]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for (p, _) in raw.positions.iter().zip(used).filter(|(_, u)| **u) {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k] * 0.5);
+            hi[k] = hi[k].max(p[k] * 0.5);
+        }
+    }
+    (lo, hi)
+}
+
+/// [`Mesh::fit`] in double precision, before anything is rounded to f32: largest
+/// extent `size`, lowest point on y = 0, centred in x and z.
+fn fit(raw: &mut Raw, used: &[bool], size: f64) {
+    let (lo, hi) = half_bounds(raw, used);
+    let half_ext = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    // Halves throughout: (p/2 − shift/2) · (size / ext · 2) cannot overflow.
+    let s = if half_ext > 0.0 { size / half_ext } else { 2.0 };
+    let shift = [(lo[0] + hi[0]) * 0.5, lo[1], (lo[2] + hi[2]) * 0.5];
+    for p in &mut raw.positions {
+        for k in 0..3 {
+            p[k] = (p[k] * 0.5 - shift[k]) * s;
+        }
+    }
+}
+
+/// Refuses coordinates single precision cannot trace, and meshes too small for it.
+fn check_range(raw: &Raw, used: &[bool]) -> Result<(), MeshErrorKind> {
+    for (i, p) in raw.positions.iter().enumerate() {
+        if used[i]
+            && let Some(&value) = p.iter().find(|c| c.abs() > MAX_COORDINATE)
+        {
+            return Err(MeshErrorKind::CoordinateRange { vertex: i, value });
+        }
+    }
+    let (lo, hi) = half_bounds(raw, used);
+    let extent = 2.0 * (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    if extent > 0.0 && extent < MIN_EXTENT {
+        return Err(MeshErrorKind::TooSmall { extent });
     }
     Ok(())
 }
@@ -90,7 +168,7 @@ impl Prepared {
             positions,
             triangles,
             file_normals,
-            warnings: Vec::new(),
+            warnings: raw.warnings,
         }
     }
 
@@ -239,6 +317,7 @@ mod tests {
             ],
             normals: None,
             triangles: vec![[0, 2, 1], [0, 3, 4], [0, 1, 1]],
+            warnings: Vec::new(),
         }
     }
 

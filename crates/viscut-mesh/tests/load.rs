@@ -31,6 +31,7 @@ fn reads_the_shared_models() {
         &LoadOptions {
             weld: Weld::Tolerance(1e-6),
             normals: NormalMode::Angle,
+            ..LoadOptions::default()
         },
     )
     .unwrap();

@@ -56,6 +56,9 @@ pub enum PrecomputeError {
         #[source]
         source: std::io::Error,
     },
+    /// The output cannot be written there (checked before any work).
+    #[error("cannot write the output: {0}")]
+    Output(#[source] std::io::Error),
     /// The core refused something (parameters, the data file).
     #[error(transparent)]
     Core(#[from] viscut_core::CoreError),

@@ -132,6 +132,7 @@ impl<'a> Precomputer<'a> {
     pub fn run(&self, out: &Path) -> Result<PrecomputeReport, PrecomputeError> {
         let t0 = Instant::now();
         self.check()?;
+        viscut_core::atomic::check_writable(out).map_err(PrecomputeError::Output)?;
         let dp = self.data_params()?;
         let field = dp.field.as_ref().expect("meshes have fields").geometry()?;
         let owned_tree;
@@ -355,15 +356,9 @@ impl<'a> Precomputer<'a> {
     }
 }
 
-/// Writes the data file (making its folder) and reads it back once: what we hand over
-/// must open.
+/// Writes the data file (into a folder that exists: [`Precomputer::run`] checked) and
+/// reads it back once: what we hand over must open.
 fn write_output(out: &Path, dp: &DataParams, sections: &Sections) -> Result<(), PrecomputeError> {
-    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| PrecomputeError::Io {
-            path: parent.to_path_buf(),
-            source: e,
-        })?;
-    }
     write_data_file(
         out,
         dp,

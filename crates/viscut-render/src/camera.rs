@@ -44,6 +44,28 @@ impl Camera {
         (fwd + right * px + up * py).normalize()
     }
 
+    /// The camera with an up that is not along the line of sight (where it is, the
+    /// world axis most across the line of sight replaces it), and a message saying so;
+    /// `None` when nothing needed correcting. A camera whose eye is its target is
+    /// refused before it gets here (the scene check).
+    pub fn upright(self) -> (Self, Option<String>) {
+        let fwd = (self.target - self.position).normalize_or_zero();
+        let up = self.up.normalize_or_zero();
+        if fwd == Vec3::ZERO || fwd.cross(up).length() > 1e-4 {
+            return (self, None);
+        }
+        let axis = [Vec3::Y, Vec3::NEG_Z, Vec3::X]
+            .into_iter()
+            .min_by(|a, b| fwd.dot(*a).abs().total_cmp(&fwd.dot(*b).abs()))
+            .expect("three axes");
+        let message = format!(
+            "camera.up {:?} lies along the line of sight; using {:?} instead",
+            self.up.to_array(),
+            axis.to_array()
+        );
+        (Self { up: axis, ..self }, Some(message))
+    }
+
     /// A camera that frames a bounding sphere from a three-quarter view above.
     pub fn framing(centre: Vec3, radius: f32, fov_y: f32) -> Self {
         let dir = Vec3::new(0.55, 0.42, 0.72).normalize();

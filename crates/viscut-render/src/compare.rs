@@ -64,6 +64,65 @@ pub fn error_stats(a: &[Vec3], b: &[Vec3]) -> ErrorStats {
     }
 }
 
+/// Why two sets of values cannot be compared.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompareIssue {
+    /// Different numbers of values.
+    #[error("{result} values in the result, {reference} in the reference")]
+    Count {
+        /// Values in the result.
+        result: usize,
+        /// Values in the reference.
+        reference: usize,
+    },
+    /// A NaN or infinite value.
+    #[error("the {which} has a non-finite value ({value:?}) at element {index}")]
+    NonFinite {
+        /// "result" or "reference".
+        which: &'static str,
+        /// The element.
+        index: usize,
+        /// Its value.
+        value: [f32; 3],
+    },
+    /// A reference of zeros only: no relative error exists.
+    #[error(
+        "the reference is zero everywhere, so a relative error is undefined (mean absolute error {mean_abs:.4e})"
+    )]
+    ZeroReference {
+        /// The mean absolute error, which still exists.
+        mean_abs: f64,
+    },
+}
+
+/// [`error_stats`], refusing what would make its figures meaningless: unequal counts,
+/// non-finite values (which would make every sum NaN and print as 0%), and an all-zero
+/// reference.
+pub fn checked_error_stats(a: &[Vec3], b: &[Vec3]) -> Result<ErrorStats, CompareIssue> {
+    if a.len() != b.len() {
+        return Err(CompareIssue::Count {
+            result: a.len(),
+            reference: b.len(),
+        });
+    }
+    for (which, v) in [("result", a), ("reference", b)] {
+        if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+            return Err(CompareIssue::NonFinite {
+                which,
+                index,
+                value: v[index].to_array(),
+            });
+        }
+    }
+    let s = error_stats(a, b);
+    if s.reference_rms == 0.0 && !a.is_empty() {
+        return Err(CompareIssue::ZeroReference {
+            mean_abs: s.mean_abs,
+        });
+    }
+    Ok(s)
+}
+
 /// Per-element errors ‖a − b‖ / rms(b).
 pub fn relative_errors(a: &[Vec3], b: &[Vec3]) -> Vec<f32> {
     let s = error_stats(a, b);
@@ -141,15 +200,23 @@ impl VertexColors {
 
     /// Reads a `.vcol` file.
     pub fn read(path: &Path) -> Result<Self, CompareError> {
+        let b = std::fs::read(path).map_err(|e| CompareError {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::from_bytes(path, &b)
+    }
+
+    /// Reads a `.vcol` file's bytes; `path` names it in errors.
+    pub fn from_bytes(path: &Path, b: &[u8]) -> Result<Self, CompareError> {
         let err = |m: &str| CompareError {
             path: path.to_path_buf(),
             message: m.to_string(),
         };
-        let b = std::fs::read(path).map_err(|e| err(&e.to_string()))?;
         let mut at = 0usize;
         let mut take = |n: usize| -> Result<&[u8], CompareError> {
             let s = b
-                .get(at..at + n)
+                .get(at..at.saturating_add(n))
                 .ok_or_else(|| err("truncated vertex colour file"))?;
             at += n;
             Ok(s)
@@ -158,8 +225,15 @@ impl VertexColors {
             return Err(err("not a viscut vertex colour file"));
         }
         let count = u32::from_le_bytes(take(4)?.try_into().unwrap()) as usize;
-        let mut objects = Vec::new();
-        for _ in 0..count.min(1 << 16) {
+        // Each object takes at least 12 bytes (name length and vertex count).
+        if count > (b.len() - 12) / 12 {
+            return Err(err(&format!(
+                "declares {count} objects, more than its {} bytes can hold",
+                b.len()
+            )));
+        }
+        let mut objects = Vec::with_capacity(count);
+        for _ in 0..count {
             let len = u32::from_le_bytes(take(4)?.try_into().unwrap()) as usize;
             let name = String::from_utf8(take(len)?.to_vec())
                 .map_err(|_| err("object name is not UTF-8"))?;
@@ -176,6 +250,12 @@ impl VertexColors {
                 })
                 .collect();
             objects.push((name, c));
+        }
+        if at != b.len() {
+            return Err(err(&format!(
+                "{} bytes after the last object",
+                b.len() - at
+            )));
         }
         Ok(Self { objects })
     }
@@ -194,6 +274,42 @@ mod tests {
         assert!((s.rel_rms - (0.09f64 / 12.0).sqrt()).abs() < 1e-6);
         assert!((s.max_rel - 0.3 / 3f64.sqrt()).abs() < 1e-6);
         assert_eq!(error_stats(&b, &b).rel_rms, 0.0);
+    }
+
+    #[test]
+    fn meaningless_comparisons_are_refused() {
+        let b = vec![Vec3::ONE; 3];
+        let mut nan = b.clone();
+        nan[1].y = f32::NAN;
+        assert!(matches!(
+            checked_error_stats(&b, &nan),
+            Err(CompareIssue::NonFinite {
+                which: "reference",
+                index: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            checked_error_stats(&nan, &b),
+            Err(CompareIssue::NonFinite {
+                which: "result",
+                ..
+            })
+        ));
+        let zero = vec![Vec3::ZERO; 3];
+        let e = checked_error_stats(&b, &zero).unwrap_err();
+        assert!(
+            e.to_string().contains("mean absolute error 1.7321e0"),
+            "{e}"
+        );
+        assert!(matches!(
+            checked_error_stats(&b[..2], &b),
+            Err(CompareIssue::Count {
+                result: 2,
+                reference: 3
+            })
+        ));
+        assert_eq!(checked_error_stats(&b, &b).unwrap().rel_rms, 0.0);
     }
 
     #[test]

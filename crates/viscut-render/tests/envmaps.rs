@@ -81,3 +81,65 @@ fn every_shared_map_reads_and_dwab_matches_its_hdr() {
     let peak = d.map.texels().iter().map(|t| t[0]).fold(0.0f32, f32::max);
     assert!(peak > 1e4, "{peak}");
 }
+
+/// Issue 14: headers that promise more than their file holds aborted on allocation;
+/// maps of the wrong shape, NaN and negative texels.
+#[test]
+fn headers_that_lie_about_their_size_are_refused_before_allocating() {
+    use viscut_render::envmap::{EnvFormat, decode_envmap};
+    let d = tempfile::tempdir().unwrap();
+    let mut big = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n".to_vec();
+    big.extend(std::iter::repeat_n(0x80u8, 5000));
+    let p = d.path().join("big.hdr");
+    std::fs::write(&p, &big).unwrap();
+    let e = load_envmap(&p).unwrap_err().to_string();
+    assert!(
+        e.contains("big.hdr") && e.contains("100000 × 100000"),
+        "{e}"
+    );
+    let flat = |w: usize, h: usize, rgbe: [u8; 4]| {
+        let mut b = format!("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y {h} +X {w}\n").into_bytes();
+        for _ in 0..w * h {
+            b.extend_from_slice(&rgbe);
+        }
+        b
+    };
+    // 1 × 1 is not equirectangular; 2 × 1 is.
+    let e = decode_envmap(&flat(1, 1, [128, 128, 128, 129]), EnvFormat::Hdr).unwrap_err();
+    assert!(e.contains("twice as wide"), "{e}");
+    let m = decode_envmap(&flat(2, 1, [128, 128, 128, 129]), EnvFormat::Hdr).unwrap();
+    assert_eq!((m.map.width(), m.map.height()), (2, 1));
+    assert!(m.encoding.contains("Radiance"));
+    // An EXR whose data window claims 200000 × 100000 texels.
+    let mut img = viscut_render::raster::HdrImage::new(4, 2);
+    img.pixels[3] = [-0.5, 1.0, f32::NAN];
+    let exr = d.path().join("nan.exr");
+    viscut_render::image_io::write_exr(&exr, &img).unwrap();
+    let e = load_envmap(&exr).unwrap_err().to_string();
+    assert!(e.contains("nan.exr") && e.contains("not finite"), "{e}");
+    img.pixels[3] = [-0.5, 1.0, 2.0];
+    viscut_render::image_io::write_exr(&exr, &img).unwrap();
+    let m = load_envmap(&exr).unwrap();
+    assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
+    assert!(
+        m.warnings[0].contains("clamped 1 negative values"),
+        "{:?}",
+        m.warnings
+    );
+    assert!(
+        !m.encoding.contains("compression compression"),
+        "{}",
+        m.encoding
+    );
+    let mut bytes = std::fs::read(&exr).unwrap();
+    let key = b"dataWindow\0box2i\0";
+    let at = bytes.windows(key.len()).position(|x| x == key).unwrap() + key.len() + 4;
+    bytes[at + 8..at + 12].copy_from_slice(&199_999i32.to_le_bytes());
+    bytes[at + 12..at + 16].copy_from_slice(&99_999i32.to_le_bytes());
+    let e = decode_envmap(&bytes, EnvFormat::Exr).unwrap_err();
+    assert!(e.contains("200000 × 100000"), "{e}");
+    let dir = d.path().join("folder.hdr");
+    std::fs::create_dir(&dir).unwrap();
+    let e = load_envmap(&dir).unwrap_err().to_string();
+    assert!(e.contains("not a regular file"), "{e}");
+}

@@ -56,17 +56,20 @@ pub fn object_mesh(
     warnings: &mut Vec<String>,
 ) -> Result<Mesh, BuildError> {
     let o = &scene.file.objects[i];
-    let mut mesh = match (&o.mesh, &o.primitive) {
+    Ok(match (&o.mesh, &o.primitive) {
+        // A mesh file is fitted while it loads, in double precision.
         (Some(path), _) => mesh_file(&scene.resolve(path), o, warnings)?,
-        (None, Some(p)) => primitive_mesh(p),
+        (None, Some(p)) => {
+            let mut mesh = primitive_mesh(p);
+            if let Some(f) = o.fit
+                && !o.is_ground()
+            {
+                mesh.fit(f);
+            }
+            mesh
+        }
         (None, None) => unreachable!("scenes are checked"),
-    };
-    if let Some(f) = o.fit
-        && !o.is_ground()
-    {
-        mesh.fit(f);
-    }
-    Ok(mesh)
+    })
 }
 
 /// Loads a mesh file with the object's weld and normals; its warnings name the file.
@@ -74,6 +77,8 @@ fn mesh_file(path: &Path, o: &ObjectSpec, warnings: &mut Vec<String>) -> Result<
     let opts = LoadOptions {
         weld: o.weld.map_or(Weld::Off, Weld::Tolerance),
         normals: o.normals.unwrap_or_default(),
+        fit: o.fit.map(f64::from),
+        ..LoadOptions::default()
     };
     let l = load(path, &opts)?;
     warnings.extend(
@@ -284,14 +289,32 @@ fn ground_kind(mesh: &Mesh, occludes: GroundOcclusion) -> ObjectKind {
 
 /// The scene's camera (framing the objects where the file does not say).
 pub fn scene_camera(scene: &Scene, engine: &Engine) -> Camera {
+    scene_camera_checked(scene, engine).0
+}
+
+/// [`scene_camera`], with the corrections made to it, as warnings: an up along the
+/// line of sight ([`Camera::upright`]), or an eye at the objects' centre when the file
+/// gives a position but no target (the eye then steps back along the framing view).
+pub fn scene_camera_checked(scene: &Scene, engine: &Engine) -> (Camera, Vec<String>) {
     let c = &scene.file.camera;
     let (centre, radius) = engine.bounds();
     let fov = c.fov.to_radians();
     let framed = Camera::framing(centre, radius, fov);
-    Camera {
+    let mut warnings = Vec::new();
+    let mut camera = Camera {
         position: c.position.map(Vec3::from).unwrap_or(framed.position),
         target: c.target.map(Vec3::from).unwrap_or(centre),
         up: Vec3::from(c.up),
         fov_y: fov,
+    };
+    if camera.position == camera.target {
+        warnings.push(format!(
+            "camera.position {:?} is the objects' centre, which it looks at; framing them instead",
+            camera.position.to_array()
+        ));
+        camera.position = framed.position;
     }
+    let (camera, w) = camera.upright();
+    warnings.extend(w);
+    (camera, warnings)
 }

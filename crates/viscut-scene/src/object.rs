@@ -51,6 +51,28 @@ impl Primitive {
     }
 }
 
+impl Primitive {
+    /// The `resolution` values a shape takes: teapot segments per patch up to 64
+    /// (32 patches × 65² vertices), icosphere subdivisions up to 8 (655,362 vertices),
+    /// ground grid vertices per side 2..=2049 (4.2 million vertices).
+    pub fn resolution_range(self) -> (u32, u32) {
+        match self {
+            Primitive::Teapot => (1, 64),
+            Primitive::Sphere => (0, 8),
+            Primitive::Ground => (2, 2049),
+        }
+    }
+
+    /// What `resolution` counts for the shape.
+    pub fn resolution_meaning(self) -> &'static str {
+        match self {
+            Primitive::Teapot => "segments per patch",
+            Primitive::Sphere => "icosphere subdivisions",
+            Primitive::Ground => "grid vertices per side",
+        }
+    }
+}
+
 /// The teapot's fields.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TeapotSpec {
@@ -266,7 +288,7 @@ impl ObjectKeys {
             }
             (_, kind) => kind,
         };
-        self.check_numbers()?;
+        self.check_numbers(kind)?;
         if self.occludes.is_some() && kind != Some(Primitive::Ground) {
             return Err(ObjectFault {
                 key: Some("occludes"),
@@ -304,8 +326,52 @@ impl ObjectKeys {
         })
     }
 
-    /// `fit` and `size` positive, the translation finite.
-    fn check_numbers(&self) -> Result<(), ObjectFault> {
+    /// `fit` and `size` positive, the translation finite and within the traced range,
+    /// the weld tolerance a fraction, and `resolution` within its shape's limit
+    /// ([`Primitive::resolution_range`]), checked before anything is allocated.
+    fn check_numbers(&self, kind: Option<Primitive>) -> Result<(), ObjectFault> {
+        let key = |k: &'static str, message: String| ObjectFault {
+            key: Some(k),
+            message,
+        };
+        if let Some(r) = self.resolution {
+            let Some(kind) = kind else {
+                return Err(key(
+                    "resolution",
+                    "only a primitive has a resolution".into(),
+                ));
+            };
+            let (lo, hi) = kind.resolution_range();
+            if !(lo..=hi).contains(&r) {
+                return Err(key(
+                    "resolution",
+                    format!(
+                        "a {}'s resolution ({}) must be within {lo}..={hi}, got {r}",
+                        kind.name(),
+                        kind.resolution_meaning()
+                    ),
+                ));
+            }
+        }
+        if let Some(w) = self.weld
+            && !(0.0..1.0).contains(&w)
+        {
+            return Err(key(
+                "weld",
+                format!(
+                    "the weld tolerance is a fraction of the bounding-box diagonal within 0..1, got {w}"
+                ),
+            ));
+        }
+        if self.translation.iter().any(|c| c.abs() > 1e8) {
+            return Err(key(
+                "translation",
+                format!(
+                    "translation must be within ±1e8, got {:?}",
+                    self.translation
+                ),
+            ));
+        }
         if let Some(f) = self.fit
             && !(f > 0.0 && f.is_finite())
         {

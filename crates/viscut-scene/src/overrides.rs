@@ -64,7 +64,7 @@ precompute_overrides! {
     log2_n: u32 [long, value_name = "K"] => |p, k| set_log2_n(p, k),
     /// Seed of the direction generator.
     direction_seed: u64 [long] => |p, v| p.directions.seed = v,
-    /// Leaf ordering of the direction tree: median-split or hilbert.
+    /// Leaf ordering of the direction tree: median-split (default) or hilbert.
     ordering: LeafOrdering [long] => |p, v| p.ordering = v,
     /// What SVCs hold: visibility (default; cosine at shading) or visibility-cosine (the paper).
     svc_function: SvcFunction [long] => |p, v| p.svc_function = v,
@@ -72,7 +72,7 @@ precompute_overrides! {
     svc_error: f32 [long] => |p, v| p.svc.max_error = v,
     /// SVC solid-angle threshold in steradians (default 0.0125).
     svc_solid_angle: f32 [long] => |p, v| p.svc.max_solid_angle = v,
-    /// Error measure of both selections: mean-absolute or integrated.
+    /// Error measure of both selections: mean-absolute (default) or integrated.
     error_measure: ErrorMeasure [long] => |p, m| {
         p.svc.measure = m;
         p.vcf.measure = m;
@@ -99,11 +99,11 @@ precompute_overrides! {
     ground_sectors: u32 [long] => |p, v| p.ground_field.sectors = v,
     /// Radius of the evenly spaced rings in bounding radii (default 2).
     ground_near: f32 [long] => |p, v| p.ground_field.near = v,
-    /// Cut coding: height (the paper) or index (the baseline).
+    /// Cut coding: height (the paper; default) or index (the baseline).
     coding: CutCoding [long] => |p, v| p.coding = v,
-    /// SVC value coding: u8 or f32.
+    /// SVC value coding: bit (default: binary visibility), u8 or f32.
     svc_values: ValueCoding [long] => |p, v| p.svc_values = v,
-    /// VCF value coding: bit, u8 or f32.
+    /// VCF value coding: bit (default), u8 or f32.
     vcf_values: ValueCoding [long] => |p, v| p.vcf_values = v,
     /// Ray origin offset in bounding radii (default 1e-4).
     ray_offset: f32 [long] => |p, v| p.ray_offset = v,

@@ -105,6 +105,20 @@ fn object_lines(text: &str) -> Vec<usize> {
         .collect()
 }
 
+/// The largest exposure accepted, in stops either way: 2^±64 keeps every radiance
+/// viscut can hold finite and nonzero.
+pub const MAX_EXPOSURE: f32 = 64.0;
+
+/// Refuses an exposure that is not finite or beyond ±[`MAX_EXPOSURE`] stops.
+pub fn check_exposure(e: f32) -> Result<(), String> {
+    if !(e.abs() <= MAX_EXPOSURE) {
+        return Err(format!(
+            "exposure must be within ±{MAX_EXPOSURE} stops, got {e}"
+        ));
+    }
+    Ok(())
+}
+
 /// A path from a scene file, resolved against the scene's folder.
 fn resolve(base: &Path, p: &Path) -> PathBuf {
     if p.is_absolute() {
@@ -189,21 +203,25 @@ impl Scene {
             return Err(err("object", "the scene has no objects".into()));
         }
         let im = &self.file.image;
-        if !(1..=16384).contains(&im.width)
-            || !(1..=16384).contains(&im.height)
-            || !(1..=8).contains(&im.samples)
-        {
+        im.size().check().map_err(|m| err("image", m))?;
+        check_exposure(im.exposure).map_err(|m| err("image.exposure", m))?;
+        let env = &self.file.environment;
+        if !(env.intensity >= 0.0 && env.intensity <= 1e9) {
             return Err(err(
-                "image",
-                "image sizes must be within 1..=16384 and samples within 1..=8".into(),
+                "environment.intensity",
+                format!("intensity must be within 0..=1e9, got {}", env.intensity),
             ));
         }
-        let env = &self.file.environment;
-        if !(env.intensity >= 0.0 && env.intensity.is_finite() && env.rotation.is_finite()) {
+        if !env.rotation.is_finite() {
             return Err(err(
-                "environment",
-                "intensity must be ≥ 0 and rotation finite".into(),
+                "environment.rotation",
+                format!("rotation must be finite, got {}", env.rotation),
             ));
+        }
+        if env.map.is_none() {
+            env.sky
+                .validate()
+                .map_err(|e| err("environment.sky", e.to_string()))?;
         }
         if let Some(m) = &env.map {
             let p = self.resolve(m);
@@ -221,6 +239,7 @@ impl Scene {
                 format!("field of view must be within (1°, 179°), got {}", c.fov),
             ));
         }
+        c.check().map_err(|(key, m)| err(key, m))?;
         self.precompute_params()
             .validate()
             .map_err(|e| err("precompute", e.to_string()))

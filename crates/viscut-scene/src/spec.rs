@@ -28,6 +28,38 @@ pub struct CameraSpec {
     pub fov: f32,
 }
 
+impl CameraSpec {
+    /// Refuses a camera that cannot look anywhere: a non-finite position, target or up,
+    /// a target at the eye, or an up of length zero. The error names the key. (An up
+    /// along the line of sight is corrected, with a warning, when the camera is made.)
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        let finite = |v: &[f32; 3]| v.iter().all(|c| c.is_finite() && c.abs() <= 1e8);
+        for (key, v) in [
+            ("camera.position", self.position),
+            ("camera.target", self.target),
+            ("camera.up", Some(self.up)),
+        ] {
+            if let Some(v) = v
+                && !finite(&v)
+            {
+                return Err((key, format!("must be finite and within ±1e8, got {v:?}")));
+            }
+        }
+        if let (Some(p), Some(t)) = (self.position, self.target)
+            && p == t
+        {
+            return Err((
+                "camera.target",
+                format!("the target {t:?} is the camera's position"),
+            ));
+        }
+        if self.up.iter().all(|c| *c == 0.0) {
+            return Err(("camera.up", "up must not be [0, 0, 0]".into()));
+        }
+        Ok(())
+    }
+}
+
 impl Default for CameraSpec {
     fn default() -> Self {
         Self {

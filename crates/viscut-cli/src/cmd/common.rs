@@ -9,7 +9,7 @@ use glam::Vec3;
 use viscut_render::camera::Camera;
 use viscut_render::compare::heat;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
-use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera};
+use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera_checked};
 use viscut_scene::overrides::PrecomputeOverrides;
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
@@ -109,7 +109,10 @@ impl SceneArgs {
             engine.move_object(i, t);
             scene.file.objects[i].translation = t.into();
         }
-        let camera = scene_camera(&scene, &engine);
+        let (camera, warnings) = scene_camera_checked(&scene, &engine);
+        for w in &warnings {
+            eprintln!("warning: {}: {w}", scene.path.display());
+        }
         engine.update(camera.position);
         Ok(Built {
             scene,

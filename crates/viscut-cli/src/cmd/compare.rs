@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use viscut_render::compare::{
-    ErrorStats, VertexColors, error_stats, image_heatmap, relative_errors,
+    ErrorStats, VertexColors, checked_error_stats, image_heatmap, relative_errors,
 };
 use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::{read_image, write_image};
@@ -61,6 +61,34 @@ fn vertex_heatmap(a: &Args, h: &Path, r: &VertexColors, b: &VertexColors) -> Res
         ..Default::default()
     };
     let built = args.build()?;
+    let objects = &built.scene.file.objects;
+    let matches = objects.len() == r.objects.len()
+        && (0..objects.len()).all(|i| {
+            built.scene.object_name(i) == r.objects[i].0
+                && built.engine.objects()[i].mesh.positions.len() == r.objects[i].1.len()
+        });
+    if !matches {
+        let names = |n: Vec<(String, usize)>| {
+            n.iter()
+                .map(|(a, c)| format!("{a} ({c})"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        bail!(
+            "{} holds the objects {}, but the scene {} has {}",
+            a.result.display(),
+            names(r.objects.iter().map(|o| (o.0.clone(), o.1.len())).collect()),
+            scene.display(),
+            names(
+                (0..objects.len())
+                    .map(|i| (
+                        built.scene.object_name(i),
+                        built.engine.objects()[i].mesh.positions.len()
+                    ))
+                    .collect()
+            )
+        );
+    }
     let e = relative_errors(&r.flat(), &b.flat());
     let colors = heat_colors_per_object(&e, r.objects.iter().map(|o| o.1.len()), a.scale);
     let im = &built.scene.file.image;
@@ -79,26 +107,39 @@ fn compare_vertices(a: &Args) -> Result<Report> {
         || r.objects
             .iter()
             .zip(&b.objects)
-            .any(|(x, y)| x.1.len() != y.1.len())
+            .any(|(x, y)| x.1.len() != y.1.len() || x.0 != y.0)
     {
         bail!(
-            "{} and {} do not hold the same objects and vertices",
+            "{} and {} do not hold the same objects (names and vertex counts)",
             a.result.display(),
             a.reference.display()
         );
     }
+    let total = stats(a, &r.flat(), &b.flat())?;
     if let Some(h) = &a.heatmap {
         vertex_heatmap(a, h, &r, &b)?;
     }
     Ok(Report {
         kind: "vertices",
-        total: error_stats(&r.flat(), &b.flat()),
+        total,
         objects: r
             .objects
             .iter()
             .zip(&b.objects)
-            .map(|(x, y)| (x.0.clone(), error_stats(&x.1, &y.1)))
+            // An object of zeros (a black one) has no relative error of its own.
+            .map(|(x, y)| (x.0.clone(), viscut_render::compare::error_stats(&x.1, &y.1)))
             .collect(),
+    })
+}
+
+/// The figures of the whole comparison; an error names both files when they have none.
+fn stats(a: &Args, r: &[glam::Vec3], b: &[glam::Vec3]) -> Result<ErrorStats> {
+    checked_error_stats(r, b).map_err(|e| {
+        anyhow::anyhow!(
+            "cannot compare {} with {}: {e}",
+            a.result.display(),
+            a.reference.display()
+        )
     })
 }
 
@@ -116,15 +157,16 @@ fn compare_images(a: &Args) -> Result<Report> {
             b.height
         );
     }
-    if let Some(h) = &a.heatmap {
-        write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
-    }
     let v = |i: &viscut_render::raster::HdrImage| -> Vec<glam::Vec3> {
         i.pixels.iter().map(|p| glam::Vec3::from(*p)).collect()
     };
+    let total = stats(a, &v(&r), &v(&b))?;
+    if let Some(h) = &a.heatmap {
+        write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
+    }
     Ok(Report {
         kind: "pixels",
-        total: error_stats(&v(&r), &v(&b)),
+        total,
         objects: vec![],
     })
 }

@@ -21,10 +21,10 @@ pub struct Edits {
     #[arg(long = "set", value_name = "NAME.PARAM=VALUE")]
     pub sets: Vec<String>,
     /// Rotate the environment about the vertical axis, degrees (replaces the scene's).
-    #[arg(long, value_name = "DEGREES")]
+    #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
     pub rotate: Option<f32>,
     /// Scale the environment's radiance (replaces the scene's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub intensity: Option<f32>,
     /// Image width (replaces the scene's).
     #[arg(long)]
@@ -33,7 +33,7 @@ pub struct Edits {
     #[arg(long)]
     pub height: Option<u32>,
     /// Exposure in EV stops (replaces the scene's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub exposure: Option<f32>,
 }
 
@@ -42,7 +42,9 @@ fn floats(s: &str) -> Result<Vec<f32>> {
         .map(|x| {
             x.trim()
                 .parse::<f32>()
-                .with_context(|| format!("{x:?} is not a number"))
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| anyhow!("{x:?} is not a finite number"))
         })
         .collect()
 }
@@ -114,11 +116,14 @@ impl Edits {
         }
         let env = &mut scene.file.environment;
         if let Some(r) = self.rotate {
+            if !r.is_finite() {
+                bail!("--rotate must be a finite angle in degrees, got {r}");
+            }
             env.rotation = r;
         }
         if let Some(k) = self.intensity {
-            if !(k >= 0.0 && k.is_finite()) {
-                bail!("--intensity must be ≥ 0");
+            if !(0.0..=1e9).contains(&k) {
+                bail!("--intensity must be within 0..=1e9, got {k}");
             }
             env.intensity = k;
         }
@@ -130,11 +135,12 @@ impl Edits {
             im.height = h;
         }
         if let Some(e) = self.exposure {
+            viscut_scene::scene::check_exposure(e).map_err(|m| anyhow!("--exposure: {m}"))?;
             im.exposure = e;
         }
-        if !(1..=16384).contains(&im.width) || !(1..=16384).contains(&im.height) {
-            bail!("image sizes must be within 1..=16384");
-        }
+        im.size()
+            .check()
+            .map_err(|m| anyhow!("--width/--height: {m}"))?;
         Ok(())
     }
 }

@@ -15,9 +15,12 @@ use viscut_scene::overrides::PrecomputeOverrides;
 pub struct Args {
     /// The mesh (.obj, .ply, .gltf, .glb).
     pub input: PathBuf,
-    /// The data file to write.
+    /// The data file to write (its folder must exist, unless --parents).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Create the output's missing parent folders.
+    #[arg(long)]
+    pub parents: bool,
     /// Weld vertices closer than this fraction of the bounding-box diagonal.
     #[arg(long, value_name = "TOLERANCE")]
     pub weld: Option<f32>,
@@ -52,24 +55,39 @@ pub struct Args {
 
 /// Runs `viscut precompute`.
 pub fn run(a: Args) -> Result<()> {
+    if a.input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    {
+        bail!(
+            "{} is a scene; `viscut precompute` takes one mesh. `viscut render {}` precomputes what the scene's objects lack, then renders",
+            a.input.display(),
+            a.input.display()
+        );
+    }
+    if let Some(s) = a.fit
+        && !(s > 0.0 && s.is_finite())
+    {
+        bail!("--fit needs a positive size, got {s}");
+    }
     let opts = LoadOptions {
         weld: a.weld.map_or(Weld::Off, Weld::Tolerance),
         normals: a.normals.unwrap_or_default(),
+        fit: a.fit.map(f64::from),
+        ..LoadOptions::default()
     };
     let loaded = load(&a.input, &opts)?;
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.input.display());
     }
-    let mut mesh = loaded.mesh;
-    if let Some(s) = a.fit {
-        if !(s > 0.0 && s.is_finite()) {
-            bail!("--fit needs a positive size, got {s}");
-        }
-        mesh.fit(s);
-    }
+    let mesh = loaded.mesh;
     let mut params = PrecomputeParams::default();
     a.params.apply(&mut params);
     params.ground_height = a.ground_height;
+    if a.parents {
+        viscut_core::atomic::create_parents(&a.output)
+            .with_context(|| format!("creating the folder of {}", a.output.display()))?;
+    }
     let mut job = Precomputer::new(&mesh, &params);
     if let Some(b) = a.backend {
         job.backend = b;

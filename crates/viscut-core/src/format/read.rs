@@ -23,27 +23,62 @@ const MAX_HEADER_BYTES: usize = 1 << 20;
 #[derive(Debug)]
 pub struct DataFile {
     path: PathBuf,
-    map: memmap2::Mmap,
+    map: Bytes,
     params: DataParams,
     svc: CutSet,
     vcf: Option<CutSet>,
     ground: Option<CutSet>,
 }
 
+/// A data file's bytes: mapped from a file, or held in memory.
+#[derive(Debug)]
+enum Bytes {
+    Mapped(memmap2::Mmap),
+    Owned(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            Bytes::Mapped(m) => m,
+            Bytes::Owned(v) => v,
+        }
+    }
+}
+
 impl DataFile {
     /// Opens and checks a data file; with `expect_hash`, refuses data made from
     /// another mesh or other parameters.
     pub fn open(path: &Path, expect_hash: Option<&[u8; 32]>) -> Result<Self, CoreError> {
-        let file = std::fs::File::open(path).map_err(|e| CoreError::Io {
+        let io = |source: std::io::Error| CoreError::Io {
             path: path.to_path_buf(),
-            source: e,
-        })?;
+            source,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        if !file.metadata().map_err(io)?.is_file() {
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a regular file (a data file is a .vcut file)",
+            )));
+        }
         // SAFETY: the mapping is read-only and viscut never writes a data file in place
         // (it writes a new file and renames it), so the bytes stay as mapped.
-        let map = unsafe { memmap2::Mmap::map(&file) }.map_err(|e| CoreError::Io {
-            path: path.to_path_buf(),
-            source: e,
-        })?;
+        let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
+        Self::checked(path, Bytes::Mapped(map), expect_hash)
+    }
+
+    /// Checks a data file held in memory, as [`DataFile::open`] checks a file; `path`
+    /// names it in errors.
+    pub fn from_bytes(
+        path: &Path,
+        bytes: Vec<u8>,
+        expect_hash: Option<&[u8; 32]>,
+    ) -> Result<Self, CoreError> {
+        Self::checked(path, Bytes::Owned(bytes), expect_hash)
+    }
+
+    fn checked(path: &Path, map: Bytes, expect_hash: Option<&[u8; 32]>) -> Result<Self, CoreError> {
         let fail = |kind: FormatError| CoreError::Format {
             path: path.to_path_buf(),
             kind,

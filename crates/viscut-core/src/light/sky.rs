@@ -82,20 +82,53 @@ impl SkyParams {
         spherical_direction(theta, self.sun_azimuth.to_radians())
     }
 
+    /// Refuses parameters that make no sky: the error names the parameter, its value
+    /// and the range.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        let bad = |m: String| Err(CoreError::InvalidEnvironment(m));
+        if !(self.width >= 8 && self.width <= 16384 && self.width.is_multiple_of(2)) {
+            return bad(format!(
+                "sky width must be even and within 8..=16384, got {}",
+                self.width
+            ));
+        }
+        if !(self.sun_elevation >= -90.0 && self.sun_elevation <= 90.0) {
+            return bad(format!(
+                "sun_elevation must be within -90°..=90°, got {}",
+                self.sun_elevation
+            ));
+        }
+        if !self.sun_azimuth.is_finite() {
+            return bad(format!(
+                "sun_azimuth must be finite, got {}",
+                self.sun_azimuth
+            ));
+        }
+        if !(self.sun_radius > 0.0 && self.sun_radius < 45.0) {
+            return bad(format!(
+                "sun_radius must be within (0°, 45°), got {}",
+                self.sun_radius
+            ));
+        }
+        let radiances = [
+            ("sun_radiance", vec![self.sun_radiance]),
+            ("sun_color", self.sun_color.to_vec()),
+            ("zenith", self.zenith.to_vec()),
+            ("horizon", self.horizon.to_vec()),
+            ("ground", self.ground.to_vec()),
+        ];
+        for (name, v) in radiances {
+            if v.iter().any(|c| !(c.is_finite() && *c >= 0.0 && *c <= 1e9)) {
+                return bad(format!("{name} must be within 0..=1e9, got {v:?}"));
+            }
+        }
+        Ok(())
+    }
+
     /// Renders the sky into a map. Texels on the sun's rim are supersampled 8 × 8, so
     /// the disc's energy is right to a fraction of a percent.
     pub fn render(&self) -> Result<EnvMap, CoreError> {
-        if !(self.width >= 8 && self.width <= 16384 && self.width.is_multiple_of(2)) {
-            return Err(CoreError::InvalidEnvironment(format!(
-                "sky width must be even and within 8..=16384, got {}",
-                self.width
-            )));
-        }
-        if !(self.sun_radius > 0.0 && self.sun_radius < 45.0 && self.sun_radiance.is_finite()) {
-            return Err(CoreError::InvalidEnvironment(
-                "sun radius must be within (0°, 45°) and its radiance finite".into(),
-            ));
-        }
+        self.validate()?;
         let (w, h) = (self.width, self.width / 2);
         let sun = self.sun_direction();
         let cos_r = self.sun_radius.to_radians().cos();

@@ -37,7 +37,7 @@ impl HdrImage {
         Self {
             width,
             height,
-            pixels: vec![[0.0; 3]; (width * height) as usize],
+            pixels: vec![[0.0; 3]; width as usize * height as usize],
         }
     }
 }
@@ -51,6 +51,48 @@ pub struct ImageSize {
     pub height: u32,
     /// Supersamples per side of a pixel (0 counts as 1).
     pub samples: u32,
+}
+
+impl ImageSize {
+    /// The largest side accepted, in pixels.
+    pub const MAX_SIDE: u32 = 16384;
+    /// The most supersamples per side of a pixel.
+    pub const MAX_SAMPLES: u32 = 8;
+    /// The most supersamples in all (width · samples × height · samples): 2^27, 1.5 GiB
+    /// of colour while drawing.
+    pub const MAX_SUBSAMPLES: u64 = 1 << 27;
+
+    /// Refuses sizes out of range or too large to draw, naming the limit.
+    pub fn check(&self) -> Result<(), String> {
+        if !(1..=Self::MAX_SIDE).contains(&self.width)
+            || !(1..=Self::MAX_SIDE).contains(&self.height)
+        {
+            return Err(format!(
+                "image sizes must be within 1..={}, got {} × {}",
+                Self::MAX_SIDE,
+                self.width,
+                self.height
+            ));
+        }
+        if !(1..=Self::MAX_SAMPLES).contains(&self.samples) {
+            return Err(format!(
+                "samples must be within 1..={}, got {}",
+                Self::MAX_SAMPLES,
+                self.samples
+            ));
+        }
+        let s = self.samples as u64;
+        let total = self.width as u64 * s * self.height as u64 * s;
+        if total > Self::MAX_SUBSAMPLES {
+            return Err(format!(
+                "{} × {} pixels at {s} × {s} samples is {total} samples, more than the limit of {}; lower the size or the samples",
+                self.width,
+                self.height,
+                Self::MAX_SUBSAMPLES
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Triangles with world positions and one colour per vertex.
@@ -95,7 +137,7 @@ pub fn rasterise(
         w,
         h,
     };
-    let mut color = vec![[0.0f32; 3]; (w * h) as usize];
+    let mut color = vec![[0.0f32; 3]; w as usize * h as usize];
     color
         .par_chunks_mut((STRIP * w) as usize)
         .zip(bins.par_iter())
