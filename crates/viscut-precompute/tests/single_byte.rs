@@ -33,6 +33,10 @@ fn every_single_byte_change_is_refused_or_harmless() {
     let mesh = icosphere(0.5, 1);
     let mut params = PrecomputeParams::small(6, 2, 2);
     params.ground_height = Some(-0.5);
+    // A small ground field: every section present, few bytes to flip.
+    params.ground_field.near_rings = 2;
+    params.ground_field.far_rings = 2;
+    params.ground_field.sectors = 8;
     let mut job = Precomputer::new(&mesh, &params);
     job.progress = false;
     job.run(&out).unwrap();

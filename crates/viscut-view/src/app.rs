@@ -16,6 +16,7 @@ use crate::lighting::{ImageLook, Lighting};
 use crate::measure::Measuring;
 use crate::message::{Message, Messages, Severity};
 use crate::orbit::{Orbit, initial_camera};
+use crate::quit::Quit;
 use crate::screenshot::Screenshots;
 use crate::status::FrameStats;
 use crate::view3d::Selection;
@@ -62,6 +63,7 @@ pub struct ViewerApp {
     pub(crate) outcome: Outcome,
     pub(crate) view_rect: egui::Rect,
     pub(crate) measure: Option<Measuring>,
+    pub(crate) quit: Quit,
     /// Results received so far (for tests).
     pub results: u64,
 }
@@ -120,6 +122,7 @@ impl ViewerApp {
             outcome,
             view_rect: egui::Rect::NOTHING,
             measure: opts.measure.map(Measuring::new),
+            quit: Quit::default(),
             results: 0,
         }
     }
@@ -201,6 +204,7 @@ impl ViewerApp {
                     self.selection.selected = info.objects.iter().position(|o| !o.is_ground);
                     self.engine.info = Some(*info);
                     self.engine.geometry_version += 1;
+                    self.mark_saved();
                 }
                 Event::Shaded(s) => {
                     self.engine.colors = s.colors.iter().map(|c| Arc::new(c.clone())).collect();
@@ -242,5 +246,6 @@ impl eframe::App for ViewerApp {
         self.measure_step(&ctx);
         // Screenshot mode: once a result has been on screen, capture and close.
         self.screenshot_mode_step(&ctx);
+        self.quit_step(&ctx);
     }
 }

@@ -31,6 +31,7 @@ pub mod message;
 mod orbit;
 mod panel;
 pub mod pick;
+mod quit;
 mod save;
 mod screenshot;
 mod status;

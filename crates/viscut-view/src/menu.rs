@@ -23,7 +23,10 @@ impl ViewerApp {
             if ui.button("Save scene").clicked() {
                 let p = PathBuf::from(self.save_scene_path.trim());
                 let m = match self.save_scene(&p) {
-                    Ok(()) => Message::info(format!("scene saved to {}", p.display())),
+                    Ok(()) => {
+                        self.mark_saved();
+                        Message::info(format!("scene saved to {}", p.display()))
+                    }
                     Err(e) => Message::error(format!("cannot save the scene: {e}")),
                 };
                 self.messages.say(m);

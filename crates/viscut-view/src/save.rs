@@ -33,6 +33,12 @@ impl ViewerApp {
         s
     }
 
+    /// Sets the path the edited scene is saved to (as typing it beside "Save scene"
+    /// does).
+    pub fn set_save_path(&mut self, p: &str) {
+        self.save_scene_path = p.to_string();
+    }
+
     /// Writes the edited scene (TOML) atomically, map and mesh paths made absolute.
     pub fn save_scene(&self, path: &std::path::Path) -> Result<(), String> {
         let mut s = self.edited_scene();

@@ -241,3 +241,42 @@ fn a_bad_map_is_a_message_not_a_crash() {
     });
     assert!(h.state().ready(), "the viewer still has its last result");
 }
+
+/// Asks the window to close, as the window manager's close button does.
+fn ask_to_close(h: &mut Harness<'_, ViewerApp>) {
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.step();
+    h.step();
+}
+
+#[test]
+fn quitting_with_unsaved_changes_offers_to_save() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let mut h = start_viewer(d.path());
+    let saved = d.path().join("kept.toml");
+    h.state_mut().set_save_path(&saved.display().to_string());
+    assert!(!h.state().has_unsaved_changes(), "nothing edited yet");
+    ask_to_close(&mut h);
+    assert!(!h.state().quit_prompt_open(), "no prompt without edits");
+    rotate_the_lighting(&mut h);
+    assert!(h.state().has_unsaved_changes());
+    ask_to_close(&mut h);
+    assert!(h.state().quit_prompt_open(), "the close is held back");
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().quit_prompt_open());
+    ask_to_close(&mut h);
+    h.get_by_label("Save and quit").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&saved).expect("the scene was saved");
+    assert!(text.contains("rotation"), "{text}");
+    assert!(!h.state().has_unsaved_changes());
+}
