@@ -145,8 +145,8 @@ fn ply(root: &Path) {
     put(root, "seeds", "ply", "two-index-face.ply", two.as_bytes());
 }
 
-/// A glTF document of the tetrahedron with its buffer as a data URI, or as a GLB.
-fn gltf_json(nodes: &str, scenes: &str, uri: Option<&str>, accessor: usize) -> String {
+/// The tetrahedron's glTF buffer: positions (f32 VEC3), then indices (u16).
+fn tetra_buffer() -> Vec<u8> {
     let mut buf = Vec::new();
     for p in TETRA {
         for c in p {
@@ -158,6 +158,12 @@ fn gltf_json(nodes: &str, scenes: &str, uri: Option<&str>, accessor: usize) -> S
             buf.extend_from_slice(&(i as u16).to_le_bytes());
         }
     }
+    buf
+}
+
+/// A glTF document of the tetrahedron with its buffer as a data URI, or as a GLB.
+fn gltf_json(nodes: &str, scenes: &str, uri: Option<&str>, accessor: usize) -> String {
+    let buf = tetra_buffer();
     let uri = match uri {
         Some(u) => u.to_string(),
         None => format!(
@@ -220,17 +226,7 @@ fn gltf(root: &Path) {
     let data = gltf_json(one, scene, None, 0);
     let uri_start = data.find(",\"uri\"").unwrap();
     let json_glb = format!("{}}}]}}", &data[..uri_start]);
-    let mut bin = Vec::new();
-    for p in TETRA {
-        for c in p {
-            bin.extend_from_slice(&c.to_le_bytes());
-        }
-    }
-    for f in TETRA_FACES {
-        for i in f {
-            bin.extend_from_slice(&(i as u16).to_le_bytes());
-        }
-    }
+    let bin = tetra_buffer();
     put(root, "seeds", "gltf", "tetra.glb", &glb(&json_glb, &bin));
     gltf_hostile(root);
 }
