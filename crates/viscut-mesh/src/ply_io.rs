@@ -107,12 +107,15 @@ fn property(rest: &[&str], line: &str) -> Result<Property, String> {
 
 /// Parses the header; returns the elements, the encoding and where the body starts.
 fn header(bytes: &[u8]) -> Result<(Vec<Element>, Encoding, usize), MeshErrorKind> {
-    const END: &[u8] = b"end_header";
+    // The header ends at the first line that is "end_header" (a comment may hold the
+    // words).
+    const END: &[u8] = b"\nend_header";
     let end = bytes
-        .windows(END.len())
-        .position(|w| w == END)
-        .ok_or_else(|| parse_err("not a PLY file: no end_header".into()))?;
-    let mut body = end + END.len();
+        .windows(END.len() + 1)
+        .position(|w| &w[..END.len()] == END && matches!(w[END.len()], b'\r' | b'\n'))
+        .map(|at| at + 1)
+        .ok_or_else(|| parse_err("not a PLY file: no end_header line".into()))?;
+    let mut body = end + END.len() - 1;
     // The header ends with a line break: "\n", or "\r\n" from some writers.
     if bytes.get(body) == Some(&b'\r') {
         body += 1;

@@ -110,6 +110,19 @@ fn ply_headers_and_indices_that_used_to_panic_or_mislead() {
         &o,
         &["face 0", "vertex -1", "negative"],
     );
+    let crlf = head
+        .replace("ply\n", "ply\ncomment end_header is a word here\n")
+        .replace('\n', "\r\n");
+    let (r, _) = load_bytes(
+        "crlf.ply",
+        format!("{crlf}3 0 1 2\r\n3 0 2 1\r\n").as_bytes(),
+        &o,
+    );
+    assert_eq!(
+        r.unwrap().mesh.triangles.len(),
+        2,
+        "CRLF lines, a comment naming end_header"
+    );
     let (r, _) = load_bytes(
         "short.ply",
         format!("{head}2 0 1\n3 0 1 2\n").as_bytes(),

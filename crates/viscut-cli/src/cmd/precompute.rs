@@ -88,6 +88,14 @@ pub fn run(a: Args) -> Result<()> {
         viscut_core::atomic::create_parents(&a.output)
             .with_context(|| format!("creating the folder of {}", a.output.display()))?;
     }
+    if let Some(dir) = a.output.parent().filter(|d| !d.as_os_str().is_empty())
+        && !dir.exists()
+    {
+        bail!(
+            "the output folder {} does not exist; create it, or pass --parents",
+            dir.display()
+        );
+    }
     let mut job = Precomputer::new(&mesh, &params);
     if let Some(b) = a.backend {
         job.backend = b;
