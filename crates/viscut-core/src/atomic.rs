@@ -46,7 +46,7 @@ pub fn check_output(path: &Path) -> std::io::Result<()> {
         Err(e) if e.kind() == ErrorKind::NotFound => Err(Error::new(
             ErrorKind::NotFound,
             format!(
-                "the output folder {} does not exist (viscut creates folders only when asked to)",
+                "the output folder {} does not exist; create it first",
                 dir.display()
             ),
         )),
