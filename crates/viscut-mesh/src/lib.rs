@@ -109,7 +109,7 @@ pub enum MeshErrorKind {
     #[error("the mesh has no triangles{0}")]
     NoTriangles(&'static str),
     /// More vertices or triangles than the limits allow.
-    #[error("the mesh has {count} {what}, more than the limit of {limit} (MeshLimits)")]
+    #[error("the mesh has {count} {what}, more than viscut's limit of {limit}")]
     TooLarge {
         /// "vertices" or "triangles".
         what: &'static str,

@@ -156,7 +156,9 @@ fn compression_name(c: exr::compression::Compression) -> String {
     format!("EXR {name} compression")
 }
 
-fn read_exr(bytes: &[u8]) -> Result<(usize, usize, Vec<Rgb>, String), String> {
+/// Decodes the first RGB layer of an EXR file's bytes, its size checked first: width,
+/// height, texels and the compression's name.
+pub(crate) fn read_exr(bytes: &[u8]) -> Result<(usize, usize, Vec<Rgb>, String), String> {
     use exr::prelude::*;
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
         .map_err(|e| format!("not a readable OpenEXR file: {e}"))?;

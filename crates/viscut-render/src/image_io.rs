@@ -155,19 +155,13 @@ pub fn read_image(path: &Path) -> Result<HdrImage, ImageError> {
         .as_deref()
     {
         Some("exr") => {
-            let image = exr::prelude::read_first_rgba_layer_from_file(
-                path,
-                |res, _| (res.width(), vec![[0.0f32; 3]; res.width() * res.height()]),
-                |img: &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-                    img.1[pos.y() * img.0 + pos.x()] = [r, g, b];
-                },
-            )
-            .map_err(|e| err(path, e))?;
-            let size = image.layer_data.size;
+            // The maps' reader: sizes checked against the file before decoding.
+            let bytes = std::fs::read(path).map_err(|e| err(path, e))?;
+            let (w, h, pixels, _) = crate::envmap::read_exr(&bytes).map_err(|e| err(path, e))?;
             Ok(HdrImage {
-                width: size.width() as u32,
-                height: size.height() as u32,
-                pixels: image.layer_data.channel_data.pixels.1,
+                width: w as u32,
+                height: h as u32,
+                pixels,
             })
         }
         Some("png") => {
