@@ -167,3 +167,52 @@ fn bad_input_fails_cleanly_without_output() {
         "{err}"
     );
 }
+
+/// Issue 14, 5.: two precomputes writing one output at once. Each either finishes or
+/// fails with a message; the file left is whole and byte-identical to a single run's.
+#[test]
+fn two_runs_to_one_output_at_once_leave_a_whole_file() {
+    let d = tempfile::tempdir().unwrap();
+    let mesh = write_mesh(d.path());
+    let single = d.path().join("single.vcut");
+    let ok = viscut()
+        .arg("precompute")
+        .arg(&mesh)
+        .arg("-o")
+        .arg(&single)
+        .args(ARGS)
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let out = d.path().join("both.vcut");
+    let spawn = || {
+        viscut()
+            .arg("precompute")
+            .arg(&mesh)
+            .arg("-o")
+            .arg(&out)
+            .args(ARGS)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    let results = [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()];
+    for r in &results {
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        if !r.status.success() {
+            assert!(err.contains("error:"), "a failure says why: {err}");
+        }
+    }
+    assert!(
+        results.iter().any(|r| r.status.success()),
+        "one run finishes"
+    );
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(&single).unwrap(),
+        "the file left is a whole one"
+    );
+}
