@@ -41,6 +41,13 @@ const ARGS: &[&str] = &[
     "--quiet",
 ];
 
+/// `viscut precompute MESH -o OUT` with the small parameters.
+fn precompute(mesh: &Path, out: &Path) -> Command {
+    let mut c = viscut();
+    c.arg("precompute").arg(mesh).arg("-o").arg(out).args(ARGS);
+    c
+}
+
 fn chunks(out: &Path) -> usize {
     let mut partial = out.as_os_str().to_owned();
     partial.push(".partial");
@@ -58,14 +65,7 @@ fn killed_runs_resume_to_the_same_bytes() {
     let d = tempfile::tempdir().unwrap();
     let mesh = write_mesh(d.path());
     let clean = d.path().join("clean.vcut");
-    let st = viscut()
-        .arg("precompute")
-        .arg(&mesh)
-        .arg("-o")
-        .arg(&clean)
-        .args(ARGS)
-        .status()
-        .unwrap();
+    let st = precompute(&mesh, &clean).status().unwrap();
     assert!(st.success());
     let want = std::fs::read(&clean).unwrap();
 
@@ -175,23 +175,11 @@ fn two_runs_to_one_output_at_once_leave_a_whole_file() {
     let d = tempfile::tempdir().unwrap();
     let mesh = write_mesh(d.path());
     let single = d.path().join("single.vcut");
-    let ok = viscut()
-        .arg("precompute")
-        .arg(&mesh)
-        .arg("-o")
-        .arg(&single)
-        .args(ARGS)
-        .status()
-        .unwrap();
+    let ok = precompute(&mesh, &single).status().unwrap();
     assert!(ok.success());
     let out = d.path().join("both.vcut");
     let spawn = || {
-        viscut()
-            .arg("precompute")
-            .arg(&mesh)
-            .arg("-o")
-            .arg(&out)
-            .args(ARGS)
+        precompute(&mesh, &out)
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
