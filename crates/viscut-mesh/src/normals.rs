@@ -21,9 +21,18 @@ viscut_choice::choices! {
     File => "file",
 }
 
-/// Smooth normals; a vertex whose faces cancel gets the normal of its largest face.
-pub(crate) fn smooth(p: &[Vec3], tris: &[[u32; 3]], mode: NormalMode) -> Vec<Vec3> {
+/// Smooth normals. A vertex whose weighted face normals cancel — their sum is below
+/// 10⁻⁶ of the weights, as where two faces of opposite orientation meet — has no
+/// defined normal: it gets the normal of its largest face, and one warning names how
+/// many vertices did and the first of them.
+pub(crate) fn smooth(
+    p: &[Vec3],
+    tris: &[[u32; 3]],
+    mode: NormalMode,
+    warnings: &mut Vec<String>,
+) -> Vec<Vec3> {
     let mut acc = vec![Vec3::ZERO; p.len()];
+    let mut weights = vec![0.0f32; p.len()];
     let mut largest = vec![(0.0f32, Vec3::Y); p.len()];
     for t in tris {
         let v = [p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]];
@@ -46,13 +55,27 @@ pub(crate) fn smooth(p: &[Vec3], tris: &[[u32; 3]], mode: NormalMode) -> Vec<Vec
             };
             let i = t[k] as usize;
             acc[i] += n * w;
+            weights[i] += w;
             if area > largest[i].0 {
                 largest[i] = (area, n);
             }
         }
     }
-    acc.iter()
-        .zip(&largest)
-        .map(|(a, l)| a.try_normalize().unwrap_or(l.1))
-        .collect()
+    let mut cancelled = Vec::new();
+    let normals = (0..p.len())
+        .map(|i| match acc[i].try_normalize() {
+            Some(n) if acc[i].length() > 1e-6 * weights[i] => n,
+            _ => {
+                cancelled.push(i);
+                largest[i].1
+            }
+        })
+        .collect();
+    if let Some(first) = cancelled.first() {
+        warnings.push(format!(
+            "{} vertices have face normals that cancel (faces of opposite orientation meet there), vertex {first} the first; each takes the normal of its largest face",
+            cancelled.len()
+        ));
+    }
+    normals
 }

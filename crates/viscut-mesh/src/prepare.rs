@@ -267,7 +267,7 @@ impl Prepared {
                 if n.iter().any(|v| *v == Vec3::ZERO || !v.is_finite()) {
                     self.warnings
                         .push("file normals are degenerate; using angle-weighted normals".into());
-                    normals::smooth(positions, triangles, NormalMode::Angle)
+                    normals::smooth(positions, triangles, NormalMode::Angle, &mut self.warnings)
                 } else {
                     n
                 }
@@ -276,9 +276,9 @@ impl Prepared {
                 self.warnings.push(
                     "file has no normals for every vertex; using angle-weighted normals".into(),
                 );
-                normals::smooth(positions, triangles, NormalMode::Angle)
+                normals::smooth(positions, triangles, NormalMode::Angle, &mut self.warnings)
             }
-            (mode, _) => normals::smooth(positions, triangles, mode),
+            (mode, _) => normals::smooth(positions, triangles, mode, &mut self.warnings),
         };
         Loaded {
             mesh: Mesh {
@@ -373,6 +373,32 @@ mod tests {
         );
         let e = build(Raw::default(), &LoadOptions::default()).unwrap_err();
         assert_eq!(e.to_string(), "the mesh has no triangles");
+    }
+
+    #[test]
+    fn cancelling_face_normals_are_named_and_replaced() {
+        // Vertex 2 lies only on a face and its reverse: its normals cancel.
+        let r = Raw {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [0.0, 1.0, 0.0],
+            ],
+            normals: None,
+            triangles: vec![[0, 2, 1], [0, 1, 2], [0, 1, 3]],
+            warnings: Vec::new(),
+        };
+        let l = build(r, &LoadOptions::default()).unwrap();
+        assert_eq!(l.warnings.len(), 1, "{:?}", l.warnings);
+        assert!(
+            l.warnings[0].starts_with("1 vertices have face normals that cancel")
+                && l.warnings[0].contains("vertex 2 the first"),
+            "{:?}",
+            l.warnings
+        );
+        assert!(l.mesh.normals[2].is_normalized());
+        assert!(l.mesh.normals[2].y.abs() > 0.99, "a face's normal");
     }
 
     #[test]
