@@ -244,23 +244,33 @@ struct Instance {
     list: Vec<i64>,
 }
 
-/// Reads one instance of `e`; `want_list` names the list to keep.
+impl Instance {
+    fn new() -> Self {
+        Self {
+            scalars: Vec::new(),
+            list: Vec::new(),
+        }
+    }
+}
+
+/// Reads one instance of `e` into `out` (reused from instance to instance, so that a
+/// million vertices cost no million allocations); `want_list` names the list to keep.
 fn instance(
     body: &mut Body<'_>,
     e: &Element,
     want_list: Option<usize>,
     index: u64,
-) -> Result<Instance, MeshErrorKind> {
+    out: &mut Instance,
+) -> Result<(), MeshErrorKind> {
     let short = || {
         parse_err(format!(
             "{} {index}: the file ends or a value is not a number",
             e.name
         ))
     };
-    let mut out = Instance {
-        scalars: vec![None; e.properties.len()],
-        list: Vec::new(),
-    };
+    out.scalars.clear();
+    out.scalars.resize(e.properties.len(), None);
+    out.list.clear();
     for (k, p) in e.properties.iter().enumerate() {
         match p.list_count {
             None => out.scalars[k] = Some(body.value(p.kind).ok_or_else(short)?),
@@ -290,7 +300,7 @@ fn instance(
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// A scalar property's position by name.
@@ -319,8 +329,9 @@ pub(crate) fn read(bytes: &[u8], limits: &MeshLimits) -> Result<Raw, MeshErrorKi
             "vertex" => vertices(&mut body, e, limits, &mut raw, &mut normals)?,
             "face" => faces(&mut body, e, limits, &mut raw, &mut short_faces)?,
             _ => {
+                let mut skipped = Instance::new();
                 for i in 0..e.count {
-                    instance(&mut body, e, None, i)?;
+                    instance(&mut body, e, None, i, &mut skipped)?;
                 }
             }
         }
@@ -354,8 +365,9 @@ fn vertices(
         [Some(a), Some(b), Some(c)] => Some([a, b, c]),
         _ => None,
     };
+    let mut v = Instance::new();
     for i in 0..e.count {
-        let v = instance(body, e, None, i)?;
+        instance(body, e, None, i, &mut v)?;
         let s = |k: usize| v.scalars[k].unwrap_or(0.0);
         raw.positions.push([s(x), s(y), s(z)]);
         if let Some([a, b, c]) = n {
@@ -384,8 +396,9 @@ fn faces(
             "the face element's vertex_indices are not integers".into(),
         ));
     }
+    let mut f = Instance::new();
     for fi in 0..e.count {
-        let f = instance(body, e, Some(list), fi)?;
+        instance(body, e, Some(list), fi, &mut f)?;
         if let Some(&neg) = f.list.iter().find(|i| **i < 0) {
             return Err(MeshErrorKind::NegativeIndex {
                 face: fi,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use viscut_mesh::{LoadOptions, Weld, load};
-use viscut_precompute::{PrecomputeParams, Precomputer};
+use viscut_precompute::{PrecomputeError, PrecomputeParams, Precomputer};
 use viscut_trace::Backend;
 
 use viscut_mesh::NormalMode;
@@ -88,14 +88,6 @@ pub fn run(a: Args) -> Result<()> {
         viscut_core::atomic::create_parents(&a.output)
             .with_context(|| format!("creating the folder of {}", a.output.display()))?;
     }
-    if let Some(dir) = a.output.parent().filter(|d| !d.as_os_str().is_empty())
-        && !dir.exists()
-    {
-        bail!(
-            "the output folder {} does not exist; create it, or pass --parents",
-            dir.display()
-        );
-    }
     let mut job = Precomputer::new(&mesh, &params);
     if let Some(b) = a.backend {
         job.backend = b;
@@ -105,6 +97,13 @@ pub fn run(a: Args) -> Result<()> {
     job.progress = !a.quiet;
     let report = job
         .run(&a.output)
+        .map_err(|e| match e {
+            // The run checks the output before any work; the flag that helps is ours.
+            PrecomputeError::Output(io) if io.kind() == std::io::ErrorKind::NotFound => {
+                anyhow::anyhow!("cannot write the output: {io}, or pass --parents")
+            }
+            e => e.into(),
+        })
         .with_context(|| format!("precomputing {}", a.input.display()))?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
