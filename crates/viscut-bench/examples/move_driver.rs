@@ -71,6 +71,9 @@ fn main() {
         quick: false,
         out: a[2].clone().into(),
         scenes_dir: "scenes".into(),
+        // The repository's scenes read ../shared/data.
+        folders: viscut_scene::folders::Folders::allowing_with_env(["../shared/data"])
+            .expect("../shared/data"),
         backend: Backend::best(),
         figures: false,
         sweep: false,
@@ -90,6 +93,7 @@ fn main() {
         progress: false,
         method,
         force: false,
+        check_resources: true,
     };
     let (mut e, _) = build_engine(&scene, &build).expect("engine");
     let eye = camera_of(&scene, &e).position;

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use viscut_render::engine::MergeMethod;
 use viscut_scene::build::BuildOptions;
+use viscut_scene::folders::Folders;
 use viscut_trace::Backend;
 
 /// Options of a bench run.
@@ -20,6 +21,8 @@ pub struct BenchOptions {
     pub out: PathBuf,
     /// Folder of the scene files.
     pub scenes_dir: PathBuf,
+    /// Folders the scenes' paths may lead into besides their own.
+    pub folders: Folders,
     /// Ray tracing back end.
     pub backend: Backend,
     /// Render Figs. 8 and 9 and their references.
@@ -39,6 +42,7 @@ impl BenchOptions {
             progress: self.progress,
             method: MergeMethod::Counter,
             force: false,
+            check_resources: true,
         }
     }
 }

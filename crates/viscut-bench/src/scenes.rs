@@ -142,7 +142,7 @@ pub struct PaperRow {
 /// Loads a bench scene, made small for `quick`, with its cache under `out`.
 pub fn load_scene(which: BenchScene, opts: &BenchOptions) -> Result<Scene, BenchError> {
     let path = opts.scenes_dir.join(format!("{}.toml", which.name()));
-    let mut s = Scene::load(&path).map_err(viscut_scene::BuildError::from)?;
+    let mut s = Scene::load(&path, &opts.folders).map_err(viscut_scene::BuildError::from)?;
     let cache = opts.out.join(format!(
         "cache-{}{}",
         which.name(),

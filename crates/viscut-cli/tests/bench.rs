@@ -55,6 +55,9 @@ fn run_small_bench(scenes: &Path, out: &Path, json: &Path) -> Output {
         ])
         .args(["--backend", "bvh", "--scenes-dir"])
         .arg(scenes)
+        // The copied scenes read the shared data by its absolute path.
+        .arg("--allow")
+        .arg(viscut_testkit::data_dir::shared_data().unwrap())
         .arg("--out")
         .arg(out)
         .arg("--json")

@@ -212,3 +212,50 @@ fn a_closed_pipe_ends_the_program_quietly() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Issue 14, item 6: a scene file's mesh outside its folder is refused, naming the
+/// key, the path and the flag; `--allow` (or VISCUT_ALLOW) lets it be read.
+#[test]
+fn a_scene_reads_outside_its_folder_only_when_allowed() {
+    let d = tempfile::tempdir().unwrap();
+    let (scenes, models) = (d.path().join("scenes"), d.path().join("models"));
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::create_dir_all(&models).unwrap();
+    std::fs::write(
+        models.join("tri.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n",
+    )
+    .unwrap();
+    let scene = scenes.join("s.toml");
+    std::fs::write(
+        &scene,
+        "[precompute]\nlog2_n = 6\nspheres = 2\ngrid = 2\n[image]\nwidth = 8\nheight = 8\n[[object]]\nmesh = \"../models/tri.obj\"\n",
+    )
+    .unwrap();
+    let s = scene.display().to_string();
+    let out = d.path().join("o.png").display().to_string();
+    fails(
+        &["render", &s, "-o", &out, "--quiet"],
+        &[
+            "s.toml",
+            "object[0].mesh",
+            "../models/tri.obj",
+            "leads outside",
+            "--allow",
+        ],
+    );
+    assert!(!Path::new(&out).exists());
+    let m = models.display().to_string();
+    let o = viscut(&["render", &s, "-o", &out, "--quiet", "--allow", &m]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(env!("CARGO_BIN_EXE_viscut"))
+        .args(["render", &s, "-o", &out, "--quiet"])
+        .env("VISCUT_ALLOW", &m)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    fails(
+        &["render", &s, "-o", &out, "--allow", "/nonexistent-folder"],
+        &["cannot allow", "/nonexistent-folder"],
+    );
+}

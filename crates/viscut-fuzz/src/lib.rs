@@ -118,11 +118,12 @@ pub fn scene(data: &[u8]) -> bool {
     };
     let path = Path::new("fuzz.toml");
     let base = Path::new("/nonexistent-viscut-fuzz");
-    let Ok(s) = viscut_scene::scene::Scene::parse(text, path, base) else {
+    let folders = viscut_scene::folders::Folders::none();
+    let Ok(s) = viscut_scene::scene::Scene::parse(text, path, base, &folders) else {
         return false;
     };
     let saved = s.to_toml();
-    let again = viscut_scene::scene::Scene::parse(&saved, path, base)
+    let again = viscut_scene::scene::Scene::parse(&saved, path, base, &folders)
         .unwrap_or_else(|e| panic!("a saved scene does not read back: {e}\n{saved}"));
     assert!(
         again.file == s.file || format!("{:?}", again.file) == format!("{:?}", s.file),

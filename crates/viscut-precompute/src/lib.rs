@@ -24,10 +24,12 @@
 //! | `stage`, `tracers` | a stage: its chunks, its tracer, its section; the chunk loop |
 //! | [`chunks`], [`partial`] | chunk files and the partial folder (resumption) |
 //! | [`identity`] | source and VCF hashes, staleness, VCF donors |
+//! | [`estimate`] | the memory and disk a run needs, checked before it starts |
 //! | [`run`] | the job: the stages in order, then the data file |
 //! | [`report`] | what a run did |
 
 pub mod chunks;
+pub mod estimate;
 pub mod identity;
 pub mod params;
 pub mod partial;
@@ -68,4 +70,23 @@ pub enum PrecomputeError {
     /// Parameters are out of range.
     #[error("invalid precomputation parameters: {0}")]
     Params(String),
+    /// The machine lacks the memory or disk space the run was estimated to need
+    /// ([`estimate`]); checked before the long work.
+    #[error(
+        "this precomputation needs about {} of {resource} (a data file of about {}), but {} {} available; lower the direction count (log2_n, --log2-n) or the field's size (spheres, grid, ground_rings, ground_sectors; --spheres …), or pass --no-resource-check to run anyway",
+        estimate::gib(*needed),
+        estimate::gib(*data),
+        estimate::gib(*available),
+        if *resource == estimate::Resource::Memory { "are" } else { "are free" }
+    )]
+    Resources {
+        /// What is lacking.
+        resource: estimate::Resource,
+        /// Bytes the run needs.
+        needed: u64,
+        /// Bytes there are.
+        available: u64,
+        /// The data file's estimated bytes.
+        data: u64,
+    },
 }

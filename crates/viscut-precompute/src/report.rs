@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use crate::chunks::ChunkKind;
+use crate::estimate::ResourceEstimate;
 use crate::stage::StageTally;
 
 /// What a run did.
@@ -38,6 +39,10 @@ pub struct PrecomputeReport {
     pub chunks_computed: usize,
     /// The file whose VCF cuts were taken over, if any.
     pub vcf_from: Option<PathBuf>,
+    /// What the run was estimated to need before it started.
+    pub estimate: ResourceEstimate,
+    /// Bytes of the data file written.
+    pub data_bytes: u64,
 }
 
 impl PrecomputeReport {

@@ -20,6 +20,7 @@ use viscut_mesh::Mesh;
 use viscut_trace::{Backend, RayOffset};
 
 use crate::chunks::ChunkKind;
+use crate::estimate::{self, ResourceCheck, ResourceEstimate};
 use crate::identity::{source_hash, vcf_hash};
 use crate::partial::partial_dir;
 use crate::partial::prepare_partial;
@@ -46,6 +47,9 @@ pub struct Precomputer<'a> {
     /// A data file with the same VCF hash whose VCF cuts are taken over instead of
     /// traced again (see [`crate::find_vcf_donor`]).
     pub vcf_donor: Option<&'a DataFile>,
+    /// Whether to refuse a run whose estimated memory or disk exceeds what there is
+    /// ([`crate::estimate`]); by default, what the machine has.
+    pub resources: ResourceCheck,
 }
 
 /// What the stages of one run are made from.
@@ -84,6 +88,7 @@ impl<'a> Precomputer<'a> {
             progress: false,
             tree: None,
             vcf_donor: None,
+            resources: ResourceCheck::Machine,
         }
     }
 
@@ -143,8 +148,6 @@ impl<'a> Precomputer<'a> {
                 &owned_tree
             }
         };
-        let partial = partial_dir(out);
-        prepare_partial(&partial, &dp.source_hash, &self.manifest_layout())?;
         let ground = dp.ground.as_ref().map(|g| g.geometry(&field)).transpose()?;
         let mut report = PrecomputeReport {
             backend: self.backend.name().into(),
@@ -153,6 +156,10 @@ impl<'a> Precomputer<'a> {
             ground_points: ground.as_ref().map_or(0, |g| g.point_count()),
             ..Default::default()
         };
+        let fixed =
+            estimate::fixed_memory(self.mesh, tree.leaf_count(), rayon::current_num_threads());
+        // The occluder alone must fit before it is built.
+        self.check_estimate(out, &estimate::estimate(fixed, &[]))?;
         let bar = self.progress_bar(&report);
         let occluder =
             viscut_trace::build(self.backend, &self.mesh.positions, &self.mesh.triangles)?;
@@ -162,6 +169,11 @@ impl<'a> Precomputer<'a> {
         };
         let inputs = self.inputs(scene, &dp, &field, ground.as_ref());
         report.vcf_from = inputs.donor.map(|d| d.path().to_path_buf());
+        bar.set_message("estimating");
+        report.estimate = self.estimate(&inputs, fixed);
+        self.check_estimate(out, &report.estimate)?;
+        let partial = partial_dir(out);
+        prepare_partial(&partial, &dp.source_hash, &self.manifest_layout())?;
         let store = ChunkStore {
             partial: &partial,
             hash: &dp.source_hash,
@@ -170,7 +182,7 @@ impl<'a> Precomputer<'a> {
             coding: self.params.coding,
         };
         let sections = self.run_stages(&inputs, &store, &mut report)?;
-        write_output(out, &dp, &sections)?;
+        report.data_bytes = write_output(out, &dp, &sections)?;
         std::fs::remove_dir_all(&partial).map_err(|e| PrecomputeError::Io {
             path: partial.clone(),
             source: e,
@@ -203,6 +215,27 @@ impl<'a> Precomputer<'a> {
                 .vcf_donor
                 .filter(|d| d.params().vcf_hash == dp.vcf_hash && d.vcf_streams().is_some()),
         }
+    }
+
+    /// The run's needs, from a sample of each stage's cuts ([`crate::estimate`]).
+    fn estimate(&self, inputs: &RunInputs<'_>, fixed: u64) -> ResourceEstimate {
+        let (h, c) = (inputs.scene.tree.height(), self.params.coding);
+        let stages = [
+            estimate::stage_bytes(&self.svc_stage(inputs), h, c),
+            estimate::stage_bytes(&self.vcf_stage(inputs), h, c),
+            estimate::stage_bytes(&self.ground_stage(inputs), h, c),
+        ];
+        estimate::estimate(fixed, &stages)
+    }
+
+    /// Refuses `e` when there is less than it needs (unless the check is off).
+    fn check_estimate(&self, out: &Path, e: &ResourceEstimate) -> Result<(), PrecomputeError> {
+        let (memory, disk) = match self.resources {
+            ResourceCheck::Off => return Ok(()),
+            ResourceCheck::Machine => estimate::available(out),
+            ResourceCheck::Limits { memory, disk } => (Some(memory), Some(disk)),
+        };
+        estimate::check(e, memory, disk)
     }
 
     /// Runs the three stages in order, then reads their sections back.
@@ -357,8 +390,8 @@ impl<'a> Precomputer<'a> {
 }
 
 /// Writes the data file (into a folder that exists: [`Precomputer::run`] checked) and
-/// reads it back once: what we hand over must open.
-fn write_output(out: &Path, dp: &DataParams, sections: &Sections) -> Result<(), PrecomputeError> {
+/// reads it back once: what we hand over must open. Returns its bytes.
+fn write_output(out: &Path, dp: &DataParams, sections: &Sections) -> Result<u64, PrecomputeError> {
     write_data_file(
         out,
         dp,
@@ -366,8 +399,8 @@ fn write_output(out: &Path, dp: &DataParams, sections: &Sections) -> Result<(), 
         Some(&sections.vcf),
         sections.ground.as_ref(),
     )?;
-    DataFile::open(out, Some(&dp.source_hash))?;
-    Ok(())
+    let file = DataFile::open(out, Some(&dp.source_hash))?;
+    Ok(file.file_bytes() as u64)
 }
 
 /// The field geometry the data file of `mesh` will record.

@@ -14,7 +14,11 @@ fn main() {
     let flags: Vec<String> = args.collect();
     let skip_inside = flags.iter().any(|a| a == "skip-inside");
 
-    let scene = Scene::load(std::path::Path::new(&path)).expect("a scene");
+    // The repository's scenes read the shared data folder.
+    let folders =
+        viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
+            .expect("the data folder");
+    let scene = Scene::load(std::path::Path::new(&path), &folders).expect("a scene");
     let (mut e, _) = build_engine(&scene, &BuildOptions::default()).expect("an engine");
     e.set_skip_inside(skip_inside);
     let cam = scene_camera(&scene, &e);

@@ -11,7 +11,11 @@ use viscut_scene::scene::Scene;
 
 fn main() {
     let path = std::env::args().nth(1).expect("usage: profile_move SCENE");
-    let scene = Scene::load(std::path::Path::new(&path)).expect("a scene");
+    // The repository's scenes read the shared data folder.
+    let folders =
+        viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
+            .expect("the data folder");
+    let scene = Scene::load(std::path::Path::new(&path), &folders).expect("a scene");
     let (e, _) = build_engine(&scene, &BuildOptions::default()).expect("an engine");
     let tree = e.tree().clone();
     let objs = e.objects();

@@ -44,6 +44,9 @@ pub struct BuildOptions {
     pub method: MergeMethod,
     /// Recompute data even when a current file exists.
     pub force: bool,
+    /// Refuse a precomputation whose estimated memory or disk exceeds the machine's
+    /// ([`viscut_precompute::estimate`]).
+    pub check_resources: bool,
 }
 
 impl Default for BuildOptions {
@@ -53,6 +56,7 @@ impl Default for BuildOptions {
             progress: false,
             method: MergeMethod::Counter,
             force: false,
+            check_resources: true,
         }
     }
 }
@@ -153,6 +157,9 @@ impl<'a> DataFiles<'a> {
         job.progress = opts.progress;
         job.tree = Some(self.tree);
         job.vcf_donor = donor.as_ref();
+        if !opts.check_resources {
+            job.resources = viscut_precompute::estimate::ResourceCheck::Off;
+        }
         if let (Some(d), true) = (&donor, opts.progress) {
             eprintln!("  taking the VCF cuts over from {}", d.path().display());
         }

@@ -1,9 +1,10 @@
 //! # viscut-scene
 //!
 //! Scene files and what makes them run: parse a scene ([`scene`], its tables in
-//! [`spec`] and [`object`], its precomputation overrides in [`overrides`]), find or
-//! precompute its data files ([`data_files`]), build an engine ([`build`]) and trace the
-//! brute-force reference ([`reference`](mod@reference)).
+//! [`spec`] and [`object`], its precomputation overrides in [`overrides`], the
+//! folders its paths may lead into in [`folders`]), find or precompute its data files
+//! ([`data_files`]), build an engine ([`build`]) and trace the brute-force reference
+//! ([`reference`](mod@reference)).
 //!
 //! This crate is where the precomputation part of `../shared/design/METHOD.md` (SVCs,
 //! VCFs, cut selection: `viscut-precompute`, rays: `viscut-trace`) meets the run-time
@@ -13,6 +14,7 @@
 
 pub mod build;
 pub mod data_files;
+pub mod folders;
 pub mod object;
 pub mod overrides;
 pub mod reference;

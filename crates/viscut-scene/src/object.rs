@@ -273,8 +273,12 @@ fn normal_mode_word(mode: NormalMode) -> &'static str {
 
 impl ObjectKeys {
     /// Checks the keys and makes the object; `resolve` makes a scene path of a
-    /// written one (to check that a mesh file exists).
-    pub fn check(self, resolve: impl Fn(&Path) -> PathBuf) -> Result<ObjectSpec, ObjectFault> {
+    /// written one, or says why it may not be read (to check that a mesh file exists
+    /// and may be read).
+    pub fn check(
+        self,
+        resolve: impl Fn(&Path) -> Result<PathBuf, String>,
+    ) -> Result<ObjectSpec, ObjectFault> {
         let kind = match (&self.mesh, self.primitive) {
             (Some(_), Some(_)) => {
                 return Err(ObjectFault::of_object(
@@ -306,7 +310,10 @@ impl ObjectKeys {
             message: e.to_string(),
         })?;
         if let Some(m) = &self.mesh {
-            let p = resolve(m);
+            let p = resolve(m).map_err(|message| ObjectFault {
+                key: Some("mesh"),
+                message,
+            })?;
             if !p.exists() {
                 return Err(ObjectFault {
                     key: Some("mesh"),
@@ -429,7 +436,7 @@ mod tests {
             normals: Some("area".into()),
             ..ObjectKeys::default()
         };
-        let o = keys.clone().check(Path::to_path_buf).unwrap();
+        let o = keys.clone().check(|p| Ok(p.to_path_buf())).unwrap();
         assert_eq!(
             o.primitive,
             Some(PrimitiveSpec::Sphere(SphereSpec {
@@ -448,7 +455,7 @@ mod tests {
             occludes: Some(GroundOcclusion::Plane),
             ..ObjectKeys::default()
         };
-        let o = keys.clone().check(Path::to_path_buf).unwrap();
+        let o = keys.clone().check(|p| Ok(p.to_path_buf())).unwrap();
         assert!(matches!(
             o.primitive,
             Some(PrimitiveSpec::Ground(GroundSpec {
@@ -461,7 +468,7 @@ mod tests {
             primitive: Some(Primitive::Sphere),
             ..keys
         };
-        let e = sphere.check(Path::to_path_buf).unwrap_err();
+        let e = sphere.check(|p| Ok(p.to_path_buf())).unwrap_err();
         assert_eq!(e.key, Some("occludes"));
         let parsed: ObjectKeys =
             toml::from_str("primitive = \"ground\"\noccludes = \"plane\"").unwrap();

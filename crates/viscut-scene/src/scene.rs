@@ -1,6 +1,7 @@
 //! Scene files (TOML): objects, environment, camera, image and precomputation
-//! parameters. Paths are relative to the scene file. Errors name the file, the line and
-//! the key.
+//! parameters. Paths are relative to the scene file and must lead into its folder, or
+//! into a folder the user allows ([`crate::folders`]). Errors name the file, the line
+//! and the key.
 //!
 //! ```toml
 //! [camera]
@@ -49,6 +50,7 @@ use std::path::{Path, PathBuf};
 
 use viscut_precompute::PrecomputeParams;
 
+use crate::folders::Folders;
 use crate::object::{ObjectKeys, ObjectSpec};
 use crate::spec::{SceneFile, SceneKeys};
 
@@ -119,7 +121,8 @@ pub fn check_exposure(e: f32) -> Result<(), String> {
     Ok(())
 }
 
-/// A path from a scene file, resolved against the scene's folder.
+/// A path from a scene file, resolved against the scene's folder (checked at reading
+/// by [`Folders::resolve`]).
 fn resolve(base: &Path, p: &Path) -> PathBuf {
     if p.is_absolute() {
         p.to_path_buf()
@@ -143,6 +146,7 @@ fn check_objects(
     text: &str,
     path: &Path,
     base: &Path,
+    folders: &Folders,
 ) -> Result<Vec<ObjectSpec>, SceneError> {
     let lines = object_lines(text);
     let mut objects = Vec::with_capacity(keys.len());
@@ -154,7 +158,7 @@ fn check_objects(
                 .map(|n| format!(" \"{n}\""))
                 .unwrap_or_default()
         );
-        let object = o.check(|p| resolve(base, p)).map_err(|f| {
+        let object = o.check(|p| folders.resolve(base, p)).map_err(|f| {
             let key = match f.key {
                 Some(below) => format!("{key}.{below}"),
                 None => key,
@@ -167,18 +171,25 @@ fn check_objects(
 }
 
 impl Scene {
-    /// Reads and checks a scene file.
-    pub fn load(path: &Path) -> Result<Self, SceneError> {
+    /// Reads and checks a scene file; its paths must lead into its folder or one of
+    /// `folders`.
+    pub fn load(path: &Path, folders: &Folders) -> Result<Self, SceneError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| SceneError::new(path, None, None, format!("cannot read: {e}")))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self::parse(&text, path, &base)
+        Self::parse(&text, path, &base, folders)
     }
 
-    /// Parses scene text; `path` names it in errors, `base` resolves its paths.
-    pub fn parse(text: &str, path: &Path, base: &Path) -> Result<Self, SceneError> {
+    /// Parses scene text; `path` names it in errors, `base` resolves its paths, which
+    /// must lead into `base` or one of `folders`.
+    pub fn parse(
+        text: &str,
+        path: &Path,
+        base: &Path,
+        folders: &Folders,
+    ) -> Result<Self, SceneError> {
         let keys = read_keys(text, path)?;
-        let objects = check_objects(keys.objects, text, path, base)?;
+        let objects = check_objects(keys.objects, text, path, base, folders)?;
         let scene = Self {
             path: path.to_path_buf(),
             base: base.to_path_buf(),
@@ -190,12 +201,12 @@ impl Scene {
                 objects,
             },
         };
-        scene.check_tables()?;
+        scene.check_tables(folders)?;
         Ok(scene)
     }
 
     /// Checks the tables other than the objects' (each error names its table).
-    fn check_tables(&self) -> Result<(), SceneError> {
+    fn check_tables(&self, folders: &Folders) -> Result<(), SceneError> {
         let err = |key: &str, message: String| {
             SceneError::new(&self.path, None, Some(key.into()), message)
         };
@@ -224,7 +235,9 @@ impl Scene {
                 .map_err(|e| err("environment.sky", e.to_string()))?;
         }
         if let Some(m) = &env.map {
-            let p = self.resolve(m);
+            let p = folders
+                .resolve(&self.base, m)
+                .map_err(|m| err("environment.map", m))?;
             if !p.exists() {
                 return Err(err(
                     "environment.map",
@@ -240,6 +253,11 @@ impl Scene {
             ));
         }
         c.check().map_err(|(key, m)| err(key, m))?;
+        if let Some(c) = &self.file.precompute.data_dir {
+            folders
+                .resolve(&self.base, c)
+                .map_err(|m| err("precompute.cache", m))?;
+        }
         self.precompute_params()
             .validate()
             .map_err(|e| err("precompute", e.to_string()))

@@ -7,6 +7,7 @@ use glam::Vec3;
 use viscut_core::brdf::{BlinnPhong, Brdf, Lambert};
 use viscut_render::engine::{Engine, Fidelity, MergeMethod};
 use viscut_scene::build::{BuildOptions, build_engine};
+use viscut_scene::folders::Folders;
 use viscut_scene::object::{GroundOcclusion, GroundSpec, PrimitiveSpec};
 use viscut_scene::scene::Scene;
 
@@ -44,7 +45,15 @@ material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 "#,
         cache.display()
     );
-    Scene::parse(&text, Path::new("engine-test.toml"), Path::new(".")).unwrap()
+    // The cache is a temporary folder outside the scene's.
+    let folders = Folders::allowing([cache]).unwrap();
+    Scene::parse(
+        &text,
+        Path::new("engine-test.toml"),
+        Path::new("."),
+        &folders,
+    )
+    .unwrap()
 }
 
 fn engine(s: &Scene, method: MergeMethod) -> Engine {
@@ -319,7 +328,14 @@ material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 "#,
         cache.display()
     );
-    Scene::parse(&text, Path::new("crowd-test.toml"), Path::new(".")).unwrap()
+    let folders = Folders::allowing([cache]).unwrap();
+    Scene::parse(
+        &text,
+        Path::new("crowd-test.toml"),
+        Path::new("."),
+        &folders,
+    )
+    .unwrap()
 }
 
 #[test]

@@ -4,10 +4,17 @@
 
 use std::path::Path;
 
+use viscut_scene::folders::Folders;
 use viscut_scene::scene::Scene;
 
 fn parse(text: &str) -> Result<Scene, String> {
-    Scene::parse(text, Path::new("hostile.toml"), Path::new(".")).map_err(|e| e.to_string())
+    Scene::parse(
+        text,
+        Path::new("hostile.toml"),
+        Path::new("."),
+        &Folders::none(),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Asserts that `text` is refused with a message holding the file and every word.
@@ -155,4 +162,61 @@ fn sky_and_environment_values_out_of_range() {
         ))
         .is_ok()
     );
+}
+
+/// Issue 14, item 6: a scene's paths lead only into its folder, or into one the user
+/// allows; the refusal names the key and the path.
+#[test]
+fn scene_paths_stay_inside_the_scene_folder_unless_allowed() {
+    let root = tempfile::tempdir().unwrap();
+    let scene_dir = root.path().join("scene");
+    let other = root.path().join("other");
+    std::fs::create_dir_all(scene_dir.join("models")).unwrap();
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(scene_dir.join("models/a.obj"), "v 0 0 0\n").unwrap();
+    std::fs::write(other.join("b.obj"), "v 0 0 0\n").unwrap();
+    std::fs::write(other.join("sky.hdr"), "").unwrap();
+    let file = scene_dir.join("s.toml");
+    let load = |text: &str, folders: &Folders| {
+        std::fs::write(&file, text).unwrap();
+        Scene::load(&file, folders).map_err(|e| e.to_string())
+    };
+    let mesh = |m: &str| format!("[[object]]\nmesh = \"{m}\"\n");
+    load(&mesh("models/a.obj"), &Folders::none()).unwrap();
+    let outside = [
+        (mesh("../other/b.obj"), "object[0].mesh", "../other/b.obj"),
+        (mesh("/etc/passwd"), "object[0].mesh", "/etc/passwd"),
+        (
+            format!("[environment]\nmap = \"../other/sky.hdr\"\n{SPHERE}"),
+            "environment.map",
+            "../other/sky.hdr",
+        ),
+        (
+            format!("[precompute]\ncache = \"../other/cache\"\n{SPHERE}"),
+            "precompute.cache",
+            "../other/cache",
+        ),
+        (
+            format!("[precompute]\ncache = \"/tmp/../etc\"\n{SPHERE}"),
+            "precompute.cache",
+            "/tmp/../etc",
+        ),
+    ];
+    for (text, key, path) in &outside {
+        let e = load(text, &Folders::none()).expect_err(text);
+        for w in ["s.toml", key, path, "leads outside", "--allow"] {
+            assert!(e.contains(w), "{w:?} missing from: {e}");
+        }
+    }
+    // Allowing the other folder lets its files be read, and nothing else.
+    let allowed = Folders::allowing([&other]).unwrap();
+    for (text, _, path) in &outside[..4] {
+        let r = load(text, &allowed);
+        assert!(
+            *path == "/etc/passwd" || r.is_ok(),
+            "{path}: {}",
+            r.unwrap_err()
+        );
+    }
+    assert!(load(&outside[1].0, &allowed).is_err());
 }

@@ -2,10 +2,16 @@
 
 use std::path::Path;
 
+use viscut_scene::folders::Folders;
 use viscut_scene::scene::{Scene, SceneError};
 
 fn parse(text: &str) -> Result<Scene, SceneError> {
-    Scene::parse(text, Path::new("test.toml"), Path::new("."))
+    Scene::parse(
+        text,
+        Path::new("test.toml"),
+        Path::new("."),
+        &Folders::none(),
+    )
 }
 
 const OK: &str = r#"

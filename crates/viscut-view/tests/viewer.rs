@@ -52,7 +52,15 @@ material = {{ model = "lambert", albedo = [0.6, 0.6, 0.6] }}
 "#,
         cache.display()
     );
-    Scene::parse(&text, Path::new("viewer-test.toml"), Path::new(".")).unwrap()
+    // The cache is a temporary folder outside the scene's.
+    let folders = viscut_scene::folders::Folders::allowing([cache]).unwrap();
+    Scene::parse(
+        &text,
+        Path::new("viewer-test.toml"),
+        Path::new("."),
+        &folders,
+    )
+    .unwrap()
 }
 
 /// Whether wgpu finds an adapter here (a GPU or lavapipe).

@@ -10,6 +10,8 @@ use viscut_bench::{
 use viscut_core::atomic::write_atomic;
 use viscut_trace::Backend;
 
+use super::common::AllowArgs;
+
 /// Arguments of `viscut bench`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -25,9 +27,12 @@ pub struct Args {
     /// Output folder: data cache, figures, plots, report.
     #[arg(short, long, default_value = "bench-out")]
     pub out: PathBuf,
-    /// Folder of the scene files (default: the repository's scenes/).
+    /// Folder of the scene files (default: the repository's scenes/, which may read
+    /// from ../shared/data).
     #[arg(long)]
     pub scenes_dir: Option<PathBuf>,
+    #[command(flatten)]
+    pub allow: AllowArgs,
     /// Write the JSON report here (default <out>/report.json).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -83,15 +88,24 @@ pub fn run(a: Args) -> Result<()> {
     if a.runs == 0 {
         bail!("--runs must be at least 1");
     }
+    let mut allow = a.allow.dirs.clone();
     let scenes_dir = a.scenes_dir.clone().unwrap_or_else(|| {
         let here = PathBuf::from("scenes");
-        if here.join("teapot.toml").exists() {
+        let scenes = if here.join("teapot.toml").exists() {
             here
         } else {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+        };
+        // The repository's own scenes read the shared data beside the repository.
+        let data = scenes.join("../../shared/data");
+        if data.is_dir() {
+            allow.push(data);
         }
+        scenes
     });
+    let folders = AllowArgs { dirs: allow }.folders()?;
     let opts = BenchOptions {
+        folders,
         scenes,
         runs: a.runs,
         quick: a.quick,

@@ -10,17 +10,37 @@ use viscut_render::camera::Camera;
 use viscut_render::compare::heat;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
 use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera_checked};
+use viscut_scene::folders::Folders;
 use viscut_scene::overrides::PrecomputeOverrides;
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
 use super::edits::Edits;
 
+/// The folders a scene file may lead into besides its own.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct AllowArgs {
+    /// Let the scene's paths (meshes, map, cache) lead into DIR too; repeatable, and
+    /// VISCUT_ALLOW adds a path list. Without it a scene reads and writes only inside
+    /// its own folder.
+    #[arg(long = "allow", value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+}
+
+impl AllowArgs {
+    /// The folders of `--allow` and `VISCUT_ALLOW`.
+    pub fn folders(&self) -> Result<Folders> {
+        Ok(Folders::allowing_with_env(&self.dirs)?)
+    }
+}
+
 /// Options of every command that builds a scene.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct SceneArgs {
     /// The scene file (TOML).
     pub scene: PathBuf,
+    #[command(flatten)]
+    pub allow: AllowArgs,
     #[command(flatten)]
     pub edits: Edits,
     #[command(flatten)]
@@ -41,6 +61,9 @@ pub struct SceneArgs {
     /// Recompute data files even when current ones exist.
     #[arg(long)]
     pub force: bool,
+    /// Precompute even when the estimated memory or disk exceeds what the machine has.
+    #[arg(long)]
+    pub no_resource_check: bool,
     /// No progress output.
     #[arg(short, long)]
     pub quiet: bool,
@@ -64,7 +87,7 @@ impl SceneArgs {
     /// Loads the scene and applies the edits (moves excepted: [`SceneArgs::build_scene`]
     /// applies them to the engine) and overrides.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = Scene::load(&self.scene)?;
+        let mut scene = Scene::load(&self.scene, &self.allow.folders()?)?;
         self.edits.apply(&mut scene)?;
         let mut over = self.params.clone();
         if let Some(c) = &over.data_dir {
@@ -93,6 +116,7 @@ impl SceneArgs {
             progress: !self.quiet,
             method: self.method.unwrap_or_default(),
             force: self.force,
+            check_resources: !self.no_resource_check,
         };
         let (mut engine, report) = build_engine(&scene, &opts)
             .with_context(|| format!("building {}", scene.path.display()))?;

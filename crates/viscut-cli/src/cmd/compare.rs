@@ -10,7 +10,7 @@ use viscut_render::compare::{
 use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::{read_image, write_image};
 
-use super::common::{SceneArgs, heat_colors_per_object};
+use super::common::{AllowArgs, SceneArgs, heat_colors_per_object};
 use viscut_render::raster::draw_colors;
 
 /// Arguments of `viscut compare`.
@@ -32,6 +32,8 @@ pub struct Args {
     /// For vertex colour files: the scene, to draw the heat map on its objects.
     #[arg(long, value_name = "SCENE")]
     pub scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub allow: AllowArgs,
 }
 
 /// The comparison: in total and per object (vertex colours only).
@@ -57,6 +59,7 @@ fn vertex_heatmap(a: &Args, h: &Path, r: &VertexColors, b: &VertexColors) -> Res
     };
     let args = SceneArgs {
         scene: scene.clone(),
+        allow: a.allow.clone(),
         quiet: true,
         ..Default::default()
     };

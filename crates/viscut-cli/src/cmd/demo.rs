@@ -87,7 +87,12 @@ pub struct Args {
 
 /// The embedded scene with its cache in `out`.
 pub fn demo_scene(out: &std::path::Path) -> Result<Scene> {
-    let mut s = Scene::parse(DEMO_SCENE, std::path::Path::new("<demo>"), out)?;
+    let mut s = Scene::parse(
+        DEMO_SCENE,
+        std::path::Path::new("<demo>"),
+        out,
+        &viscut_scene::folders::Folders::none(),
+    )?;
     s.file.precompute.data_dir = Some(std::path::absolute(out.join("cache"))?);
     Ok(s)
 }

@@ -45,6 +45,10 @@ pub struct Args {
     /// Field points per VCF chunk (default: one sphere).
     #[arg(long)]
     pub chunk_points: Option<usize>,
+    /// Run even when the estimated memory or disk (traced from a sample of the cuts
+    /// before the run) exceeds what the machine has.
+    #[arg(long)]
+    pub no_resource_check: bool,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -95,6 +99,9 @@ pub fn run(a: Args) -> Result<()> {
     job.chunk_vertices = a.chunk_vertices;
     job.chunk_points = a.chunk_points;
     job.progress = !a.quiet;
+    if a.no_resource_check {
+        job.resources = viscut_precompute::estimate::ResourceCheck::Off;
+    }
     let report = job
         .run(&a.output)
         .map_err(|e| match e {
@@ -110,12 +117,16 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         let mrays = |r: u64, s: f64| if s > 0.0 { r as f64 / s / 1e6 } else { 0.0 };
         println!(
-            "{}: {} vertices, {} field points, {} ground-field points, back end {}\n  SVC {:.1} s ({:.1} Mrays/s), VCF {:.1} s ({:.1} Mrays/s, {:.1}% of rays culled), ground field {:.1} s ({:.1} Mrays/s), total {:.1} s; {} chunks resumed, {} computed",
+            "{}: {} vertices, {} field points, {} ground-field points, back end {}\n  {:.1} MB of data (estimated {:.1} MB from {} sampled cuts; peak memory estimated {:.1} MB)\n  SVC {:.1} s ({:.1} Mrays/s), VCF {:.1} s ({:.1} Mrays/s, {:.1}% of rays culled), ground field {:.1} s ({:.1} Mrays/s), total {:.1} s; {} chunks resumed, {} computed",
             a.output.display(),
             report.vertices,
             report.points,
             report.ground_points,
             report.backend,
+            report.data_bytes as f64 / 1e6,
+            report.estimate.data_bytes as f64 / 1e6,
+            report.estimate.sampled,
+            report.estimate.memory_bytes as f64 / 1e6,
             report.svc_seconds,
             mrays(report.svc_rays, report.svc_seconds),
             report.vcf_seconds,

@@ -7,6 +7,7 @@ use viscut_scene::build::BuildOptions;
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
+use super::common::AllowArgs;
 use super::demo::demo_scene;
 
 /// Arguments of `viscut view`.
@@ -14,6 +15,8 @@ use super::demo::demo_scene;
 pub struct Args {
     /// The scene (default: the embedded demo scene).
     pub scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub allow: AllowArgs,
     /// Render one frame of the viewer, save it as PNG and exit.
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
@@ -38,7 +41,7 @@ pub struct Args {
 /// Runs `viscut view`.
 pub fn run(a: Args) -> Result<()> {
     let mut scene = match &a.scene {
-        Some(p) => Scene::load(p)?,
+        Some(p) => Scene::load(p, &a.allow.folders()?)?,
         None => {
             std::fs::create_dir_all(&a.demo_dir)?;
             demo_scene(&a.demo_dir)?
