@@ -121,6 +121,7 @@ fn fig9(c: &Studio, out: &mut Vec<FigureImage>) -> Result<(), BenchError> {
             diffuse: base,
             specular: [0.25; 3],
             exponent,
+            ..Default::default()
         })
     };
     let looks = [

@@ -180,6 +180,7 @@ fn blinn_phong_meshes(s: &mut Scene) {
                 diffuse: o.material.diffuse().map(|c| c * 0.85),
                 specular: [0.25; 3],
                 exponent: 15.0,
+                ..Default::default()
             });
         }
     }

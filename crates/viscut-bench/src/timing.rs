@@ -186,6 +186,7 @@ mod tests {
             diffuse: [0.5; 3],
             specular: [0.25; 3],
             exponent: 15.0,
+            ..Default::default()
         });
         for (run, want) in [(0, 70.0), (1, 15.0)] {
             match exponent_edit(&bp, run).unwrap() {

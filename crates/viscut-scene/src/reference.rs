@@ -8,7 +8,13 @@
 //! plane, besides its drawn triangles.
 //!
 //! Rays leave a vertex as in precomputation: from x + εn with t_near = ε, ε the ray
-//! offset times the bounding radius of the vertex's object.
+//! offset times the bounding radius of the vertex's object — except where another
+//! surface lies nearer than ε along n (a vertex just above a ground, facing it), where
+//! that origin would start behind the surface and see through it. There (the segment
+//! x → x + 2εn is not clear) the segment x → x + εn is halved until it is clear (one any-hit ray per halving, only for such
+//! vertices): clear at length ℓ, the surface lies in (ℓ, 2ℓ], so the origin goes to
+//! x + (ℓ/2) n with t_near = ℓ/4, in front of it. Surfaces nearer than ε/100 along n
+//! are taken for the vertex's own (its adjacent faces meet it at t = 0).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -19,7 +25,7 @@ use viscut_core::occluder::PlanarOccluder;
 use viscut_core::shade::ShadeContext;
 use viscut_core::tree::DirectionTree;
 use viscut_render::engine::{Engine, Object, ObjectKind};
-use viscut_trace::{Backend, Occluder};
+use viscut_trace::{Backend, Occluder, Ray};
 
 use crate::BuildError;
 
@@ -169,6 +175,39 @@ impl Tracing<'_> {
             .collect()
     }
 
+    /// The origin's offset along `n` and the t_near of the rays from `x` (see the
+    /// module docs): (ε, ε) where the segment x → x + 2εn is clear of triangles, else
+    /// half and a quarter of the longest clear segment found by halving. Grounds that
+    /// occlude as planes test their plane from `x` itself and need no offset.
+    fn offset_at(&self, x: Vec3, n: Vec3, eps: f32) -> (f32, f32) {
+        let own = 0.01 * eps;
+        let clear = |len: f32| {
+            let mut hit = [false];
+            let ray = Ray {
+                origin: x,
+                dir: n,
+                tnear: own,
+                tfar: len,
+            };
+            self.occ.occluded(&[ray], &mut hit);
+            self.rays.fetch_add(1, Ordering::Relaxed);
+            !hit[0]
+        };
+        // Clear for twice the offset: the origin then keeps at least ε from what lies
+        // beyond, so that no hit falls inside t_near.
+        if clear(2.0 * eps) {
+            return (eps, eps);
+        }
+        let mut len = eps;
+        while len > 2.0 * own {
+            len *= 0.5;
+            if clear(len) {
+                return (0.5 * len, 0.25 * len);
+            }
+        }
+        (0.5 * own, 0.25 * own)
+    }
+
     /// Traces all leaf directions above vertex `v` and shades the leaves.
     #[inline]
     fn vertex_color(&self, at: &TracedObject, scratch: &mut Scratch, v: usize) -> Vec3 {
@@ -191,7 +230,8 @@ impl Tracing<'_> {
             }
         }
         hits.resize(dirs.len(), false);
-        self.occ.occluded_from(x + n * eps, dirs, eps, hits);
+        let (offset, tnear) = self.offset_at(x, n, eps);
+        self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
         self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
         for ((&s, &h), d) in slots.iter().zip(hits.iter()).zip(dirs.iter()) {
             if h || self.planes.iter().any(|p| p.blocks(x, *d)) {

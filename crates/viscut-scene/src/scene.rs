@@ -19,7 +19,8 @@
 //! [environment]
 //! map = "sunrise.hdr"          # .hdr or .exr, equirectangular; or the built-in sky:
 //! # sky = { sun_elevation = 35, sun_azimuth = 60 }
-//! rotation = 0.0               # degrees about +Y
+//! rotation = 0.0               # degrees about +Y, right-handed (counter-clockwise seen
+//!                              # from above), as Mitsuba 3's rotate([0, 1, 0], angle)
 //! intensity = 1.0
 //! background = true
 //!

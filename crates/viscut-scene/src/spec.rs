@@ -119,7 +119,8 @@ pub struct EnvSpec {
     pub map: Option<PathBuf>,
     /// The built-in sky, used when there is no map.
     pub sky: SkyParams,
-    /// Rotation about +Y, degrees.
+    /// Rotation about +Y, degrees, right-handed (counter-clockwise seen from above), as
+    /// Mitsuba 3's `rotate([0, 1, 0], angle)`.
     pub rotation: f32,
     /// Radiance scale.
     pub intensity: f32,

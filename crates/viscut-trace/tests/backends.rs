@@ -112,11 +112,77 @@ fn negative_zero_directions_hit() {
     }
 }
 
+/// Issue 13: a ray that starts just above a flat ground and points at it hits it, at
+/// every height down to 10⁻⁶, and only within its [t_near, t_far].
+#[test]
+fn rays_from_just_above_a_surface_hit_it() {
+    let g = primitives::ground(4.0, 9);
+    let down = Vec3::new(0.1, -1.0, 0.2).normalize();
+    for occ in backends(&g.positions, &g.triangles) {
+        for y in [1e-1f32, 1e-3, 1e-4, 3e-5, 1e-5, 1e-6] {
+            let o = Vec3::new(0.01, y, 0.013);
+            let mut hit = [false];
+            occ.occluded_from(o, &[down], 0.0, &mut hit);
+            assert!(
+                hit[0],
+                "{}: a ray from {y} above the ground missed it",
+                occ.name()
+            );
+            // The hit lies at t = y / cos: a segment that ends before it misses.
+            let t = y / -down.y;
+            let mut seg = [false; 2];
+            occ.occluded(
+                &[
+                    Ray {
+                        origin: o,
+                        dir: down,
+                        tnear: 0.0,
+                        tfar: 0.5 * t,
+                    },
+                    Ray {
+                        origin: o,
+                        dir: down,
+                        tnear: 0.0,
+                        tfar: 2.0 * t,
+                    },
+                ],
+                &mut seg,
+            );
+            assert_eq!(seg, [false, true], "{} at {y}", occ.name());
+        }
+    }
+}
+
 #[test]
 fn refuses_bad_geometry() {
     assert!(build(Backend::Bvh, &[Vec3::ZERO], &[]).is_err());
     assert!(build(Backend::Bvh, &[Vec3::ZERO], &[[0, 1, 2]]).is_err());
     if !cfg!(feature = "embree") {
         assert!(build(Backend::Embree, &[Vec3::ZERO; 3], &[[0, 1, 2]]).is_err());
+    }
+}
+
+/// Issue 13: from just above a vertex of a ground grid (where rays meet shared edges and
+/// flat boxes meet) and above a triangle's inside, every downward ray hits the ground.
+#[test]
+fn no_ray_slips_through_a_ground_grid() {
+    let g = primitives::ground(4.0, 9);
+    let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
+    let down: Vec<Vec3> = dirs.iter().copied().filter(|d| d.y < 0.0).collect();
+    for occ in backends(&g.positions, &g.triangles) {
+        for (x, z) in [(0.0f32, 0.0f32), (0.5, -1.0), (0.123, 0.0738)] {
+            for y in [1e-3f32, 1e-5, 3.75e-6, 1e-6] {
+                let mut hit = vec![false; down.len()];
+                occ.occluded_from(Vec3::new(x, y, z), &down, 0.25 * y, &mut hit);
+                let missed = hit.iter().filter(|h| !**h).count();
+                assert_eq!(
+                    missed,
+                    0,
+                    "{}: {missed} of {} rays from ({x}, {y}, {z})",
+                    occ.name(),
+                    down.len()
+                );
+            }
+        }
     }
 }

@@ -20,7 +20,8 @@ pub struct Edits {
     /// NAME.model=blinn-phong switches the model).
     #[arg(long = "set", value_name = "NAME.PARAM=VALUE")]
     pub sets: Vec<String>,
-    /// Rotate the environment about the vertical axis, degrees (replaces the scene's).
+    /// Rotate the environment about the vertical axis, degrees, right-handed about +Y
+    /// (counter-clockwise seen from above, as Mitsuba 3); replaces the scene's.
     #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
     pub rotate: Option<f32>,
     /// Scale the environment's radiance (replaces the scene's).

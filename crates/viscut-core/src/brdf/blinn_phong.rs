@@ -5,14 +5,17 @@
 //! | `diffuse` | colour | (0.5, 0.5, 0.5) | ρ_d |
 //! | `specular` | colour | (0.4, 0.4, 0.4) | ρ_s |
 //! | `exponent` | 1..=10,000 | 15 | α (the paper edits α: 15 and 70 in its Fig. 9) |
+//! | `normalisation` | `exact` or `common` | `exact` | c(α), below |
 //!
-//! # Normalisation
+//! # Normalisation (choice)
 //!
-//! c(α) = (α + 2)(α + 4) / (8π (2^(−α/2) + α)), the exact factor (F. Giesen, "Derivation
-//! of Phong and Blinn-Phong BRDF normalization factors", 2009) that makes the lobe's
-//! directional albedo ∫ c (n·h)^α cos θ_i dω_i exactly 1 at normal incidence, where it is
-//! largest; so ρ_d + ρ_s ≤ 1 conserves energy. The common (α + 8)/(8π) approximates it
-//! and overshoots by about 8/α at normal incidence.
+//! `exact` (the default): c(α) = (α + 2)(α + 4) / (8π (2^(−α/2) + α)), the factor (F.
+//! Giesen, "Derivation of Phong and Blinn-Phong BRDF normalization factors", 2009) that
+//! makes the lobe's directional albedo ∫ c (n·h)^α cos θ_i dω_i exactly 1 at normal
+//! incidence, where it is largest; so ρ_d + ρ_s ≤ 1 conserves energy. `common`: the
+//! widespread approximation (α + 8)/(8π) (Akenine-Möller et al., *Real-Time
+//! Rendering*), which overshoots the exact factor by about 8/α at normal incidence (2.71
+//! against 2.63 at α = 60) and matches renderers that use it.
 //!
 //! The lobe is reciprocal (h is symmetric in ω_i and ω_o).
 
@@ -33,6 +36,24 @@ pub struct BlinnPhong {
     pub specular: [f32; 3],
     /// Exponent α.
     pub exponent: f32,
+    /// The lobe's normalisation c(α).
+    #[serde(skip_serializing_if = "is_exact")]
+    pub normalisation: Normalisation,
+}
+
+/// The normalisation c(α) of the specular lobe (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Normalisation {
+    /// (α + 2)(α + 4) / (8π (2^(−α/2) + α)): directional albedo 1 at normal incidence.
+    #[default]
+    Exact,
+    /// (α + 8)/(8π), the common approximation.
+    Common,
+}
+
+fn is_exact(n: &Normalisation) -> bool {
+    *n == Normalisation::Exact
 }
 
 impl Default for BlinnPhong {
@@ -41,6 +62,7 @@ impl Default for BlinnPhong {
             diffuse: [0.5; 3],
             specular: [0.4; 3],
             exponent: 15.0,
+            normalisation: Normalisation::Exact,
         }
     }
 }
@@ -49,6 +71,21 @@ impl Default for BlinnPhong {
 pub fn normalisation(alpha: f32) -> f32 {
     let a = alpha as f64;
     ((a + 2.0) * (a + 4.0) / (8.0 * std::f64::consts::PI * ((-a / 2.0).exp2() + a))) as f32
+}
+
+/// (α + 8)/(8π), the common approximation of [`normalisation`].
+pub fn common_normalisation(alpha: f32) -> f32 {
+    ((alpha as f64 + 8.0) / (8.0 * std::f64::consts::PI)) as f32
+}
+
+impl Normalisation {
+    /// c(α) of this form.
+    pub fn factor(self, alpha: f32) -> f32 {
+        match self {
+            Normalisation::Exact => normalisation(alpha),
+            Normalisation::Common => common_normalisation(alpha),
+        }
+    }
 }
 
 /// Blinn-Phong at one vertex.
@@ -94,7 +131,7 @@ impl BrdfModel for BlinnPhong {
     fn prepare(&self, n: Vec3, wo: Vec3) -> PreparedBlinnPhong {
         PreparedBlinnPhong {
             diffuse: Vec3::from(self.diffuse) * std::f32::consts::FRAC_1_PI,
-            specular: Vec3::from(self.specular) * normalisation(self.exponent),
+            specular: Vec3::from(self.specular) * self.normalisation.factor(self.exponent),
             alpha: self.exponent,
             n,
             wo,

@@ -27,7 +27,10 @@ mod lambert;
 mod phong;
 mod ward;
 
-pub use blinn_phong::{BlinnPhong, normalisation as blinn_phong_normalisation};
+pub use blinn_phong::{
+    BlinnPhong, Normalisation as BlinnPhongNormalisation,
+    normalisation as blinn_phong_normalisation,
+};
 pub use ggx::{Ggx, ggx_d};
 pub use lambert::Lambert;
 pub use phong::Phong;

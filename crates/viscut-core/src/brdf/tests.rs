@@ -100,6 +100,7 @@ fn blinn_phong_is_exactly_normalised_at_normal_incidence() {
             diffuse: [0.0; 3],
             specular: [1.0; 3],
             exponent: alpha,
+            ..Default::default()
         });
         let a0 = albedo(&b, Vec3::Y, Vec3::Y);
         assert!((a0 - 1.0).abs() < 5e-3, "α = {alpha}: {a0}");
@@ -108,6 +109,47 @@ fn blinn_phong_is_exactly_normalised_at_normal_incidence() {
             assert!(a <= 1.0 + 5e-3, "α = {alpha}, θ = {t}: {a}");
         }
     }
+}
+
+#[test]
+fn the_common_blinn_phong_normalisation_is_the_closed_form_and_overshoots() {
+    use super::BlinnPhongNormalisation as N;
+    // (α + 8)/(8π) against the exact factor: 2.71 and 2.63 at α = 60.
+    assert!((N::Common.factor(60.0) - 68.0 / (8.0 * std::f32::consts::PI)).abs() < 1e-6);
+    assert!((N::Common.factor(60.0) - 2.706).abs() < 1e-3);
+    assert!((N::Exact.factor(60.0) - 2.631).abs() < 1e-3);
+    for alpha in [15.0f32, 70.0, 1000.0] {
+        let b = |n| {
+            Brdf::BlinnPhong(BlinnPhong {
+                diffuse: [0.0; 3],
+                specular: [1.0; 3],
+                exponent: alpha,
+                normalisation: n,
+            })
+        };
+        // The albedo at normal incidence scales with the factor: 1 for the exact one.
+        let (exact, common) = (
+            albedo(&b(N::Exact), Vec3::Y, Vec3::Y),
+            albedo(&b(N::Common), Vec3::Y, Vec3::Y),
+        );
+        let ratio = f64::from(N::Common.factor(alpha) / N::Exact.factor(alpha));
+        assert!(
+            (common / exact - ratio).abs() < 1e-3,
+            "α = {alpha}: {common} / {exact} vs {ratio}"
+        );
+        assert!(
+            ratio > 1.0 && (ratio - 1.0) < 9.0 / f64::from(alpha),
+            "α = {alpha}: {ratio}"
+        );
+    }
+    // The scene key reads and writes as words; the default is not written.
+    let m: BlinnPhong = serde_json::from_str(r#"{"normalisation": "common"}"#).unwrap();
+    assert_eq!(m.normalisation, N::Common);
+    assert!(
+        !serde_json::to_string(&BlinnPhong::default())
+            .unwrap()
+            .contains("normalisation")
+    );
 }
 
 #[test]

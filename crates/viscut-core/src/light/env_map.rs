@@ -111,11 +111,13 @@ impl EnvMap {
     }
 
     /// Radiance arriving from world direction `d` with the environment rotated by
-    /// `rotation` radians about the vertical axis (bilinear, for backgrounds).
+    /// `rotation` radians about the vertical axis, right-handed about +Y (the module
+    /// docs of [`crate::light`]; bilinear, for backgrounds).
     pub fn radiance(&self, d: Vec3, rotation: f32) -> Rgb {
         let d = d.normalize_or(Vec3::Y);
         let theta = d.y.clamp(-1.0, 1.0).acos();
-        let phi = d.x.atan2(-d.z) - rotation;
+        // The content now at world azimuth φ came from the map's azimuth φ + ψ.
+        let phi = d.x.atan2(-d.z) + rotation;
         let u = (phi / std::f32::consts::TAU).rem_euclid(1.0) * self.width as f32 - 0.5;
         let v = (theta / std::f32::consts::PI) * self.height as f32 - 0.5;
         let (c0, tu) = (u.floor(), u - u.floor());

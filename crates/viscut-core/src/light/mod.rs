@@ -6,8 +6,13 @@
 //! As Mitsuba 3 reads such a map (Y up, `../shared/data/README.md`): texel (row r,
 //! column c) of a W × H map is the direction with φ = 2π(c + ½)/W, θ = π(r + ½)/H,
 //! d = (sin φ sin θ, cos θ, −cos φ sin θ). Row 0 is straight up; the image centre looks
-//! along +Z. Rotating the environment by ψ about the vertical axis moves the map's
-//! content at azimuth φ to the world azimuth φ + ψ.
+//! along +Z. Rotating the environment by ψ about the vertical axis turns it by the
+//! right-hand rule about +Y — counter-clockwise seen from above, +X towards −Z for
+//! ψ = 90° — as Mitsuba 3's `to_world = rotate([0, 1, 0], ψ)` turns an envmap emitter
+//! (and as Blender turns a Y-up export's world, measured in issue 13): the map's
+//! content at azimuth φ moves to the world azimuth φ − ψ. (Until issue 13 viscut
+//! turned the other way; scenes written before it need the sign of `rotation`
+//! flipped.)
 //!
 //! # Projection (energy-preserving)
 //!

@@ -103,8 +103,8 @@ impl EnvProjector {
         std::f32::consts::TAU / (self.width * self.sub) as f32
     }
 
-    /// Projects `map` (of this projector's size) rotated by `rotation` radians: the
-    /// light tree.
+    /// Projects `map` (of this projector's size) rotated by `rotation` radians about
+    /// +Y, right-handed (the module docs of [`crate::light`]): the light tree.
     pub fn project(&self, map: &EnvMap, rotation: f32) -> Result<LightTree, CoreError> {
         if map.width() != self.width || map.height() != self.height {
             return Err(CoreError::InvalidEnvironment(format!(
@@ -117,7 +117,9 @@ impl EnvProjector {
         }
         let n = 1usize << self.big_h;
         let sw = (self.width * self.sub) as i64;
-        let shift = ((rotation / self.rotation_step()).round() as i64).rem_euclid(sw);
+        // A right-handed turn by ψ moves content from azimuth φ to φ − ψ: the rows
+        // shift by −ψ in the direction of growing φ.
+        let shift = ((-rotation / self.rotation_step()).round() as i64).rem_euclid(sw);
         let (w, sub) = (self.width, self.sub);
         // Per texel row, the prefix sums over one full turn of sub-columns and a half
         // more, so that any shifted run is one difference.

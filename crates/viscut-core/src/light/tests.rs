@@ -69,10 +69,17 @@ fn rotation_moves_the_sun() {
             .unwrap();
         t.leaf_dirs()[i]
     };
-    let psi = 1.0f32;
-    let moved = brightest(psi);
-    let want = spherical_direction(60f32.to_radians(), psi);
-    assert!(moved.dot(want) > 0.99, "{moved} vs {want}");
-    // The background agrees: the sun is seen where the projection puts it.
-    assert!(map.radiance(want, psi)[0] > 50.0);
+    for psi in [1.0f32, 90f32.to_radians(), -2.5] {
+        let moved = brightest(psi);
+        // Mitsuba 3's `rotate([0, 1, 0], ψ)`: right-handed about +Y (glam's too).
+        let want = glam::Mat3::from_rotation_y(psi) * spherical_direction(60f32.to_radians(), 0.0);
+        assert!(moved.dot(want) > 0.99, "ψ = {psi}: {moved} vs {want}");
+        // The azimuth φ − ψ, and the background agrees: the sun is seen where the
+        // projection puts it.
+        assert!(want.dot(spherical_direction(60f32.to_radians(), -psi)) > 0.9999);
+        assert!(map.radiance(want, psi)[0] > 50.0, "ψ = {psi}");
+    }
+    // A quarter turn takes +X to −Z, as the right-hand rule says.
+    let q = glam::Mat3::from_rotation_y(90f32.to_radians()) * glam::Vec3::X;
+    assert!(q.distance(-glam::Vec3::Z) < 1e-6);
 }
