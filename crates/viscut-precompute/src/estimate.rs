@@ -13,9 +13,10 @@
 //! - **disk**: until the final rename, the partial folder's chunks (`D`) and the
 //!   output's temporary file (`D`) exist together: `2 D` on the output's file system;
 //! - **memory**: `4 D` for the data — the sections assembled from the chunks in
-//!   growing vectors (up to twice their length while they grow), their copies as the
-//!   file's section bodies while it is written, and the file mapped to be read back
-//!   (the allocator may keep what the copies freed) — plus the largest chunk in flight,
+//!   growing vectors (a vector may hold up to twice its length, and while it grows its
+//!   old and new buffers exist together: up to `3 D`), then the file mapped to be read
+//!   back (`D`; the file is written from the sections without a copy) — plus the
+//!   largest chunk in flight,
 //!   its cuts decoded (a byte of height and four of value per node, and two vectors
 //!   per cut), the occluder ([`OCCLUDER_BYTES_PER_TRIANGLE`]), the mesh, the direction
 //!   tree and one worker per thread (each `O(N)`), and the program itself
@@ -39,9 +40,11 @@ use crate::stage::{Source, Stage, Tracer};
 /// Items traced per stage for the estimate.
 pub const SAMPLE: usize = 48;
 
-/// Bytes of the occluder per triangle: the BVH with its copy of the triangles, with a
-/// margin over what both back ends were measured to take (docs/BENCHMARKS.md §17).
-pub const OCCLUDER_BYTES_PER_TRIANGLE: u64 = 256;
+/// Bytes of the occluder per triangle: the BVH with its copy of the triangles, and
+/// what building it and reading the mesh leave behind. Measured for the `bvh` back
+/// end: about 230 per triangle on the 75,000-triangle bunny (docs/BENCHMARKS.md §17);
+/// with a margin.
+pub const OCCLUDER_BYTES_PER_TRIANGLE: u64 = 384;
 
 /// The program's own resident memory (code, libraries, thread stacks): 11 MB measured
 /// for a run of a tiny mesh, with a margin.

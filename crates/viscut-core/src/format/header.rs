@@ -16,7 +16,7 @@ pub(super) const PREFIX_BYTES: usize = 16;
 pub(super) const MIN_HEADER_BYTES: usize = 20;
 
 /// The header of a file holding `params` and `bodies` (in that order).
-pub(super) fn encode(params: &DataParams, bodies: &[SectionBody]) -> Vec<u8> {
+pub(super) fn encode(params: &DataParams, bodies: &[SectionBody<'_>]) -> Vec<u8> {
     let mut head = Put(Vec::new());
     head.0.extend_from_slice(&MAGIC);
     head.u32(VERSION);

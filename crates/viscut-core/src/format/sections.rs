@@ -54,12 +54,13 @@ impl Section {
 /// Bytes of one section-table entry.
 pub(super) const ENTRY_BYTES: usize = 32;
 
-/// A section to write: its kind and its bytes.
-pub(super) type SectionBody = (Section, Vec<u8>);
+/// A section to write: its kind and its bytes (borrowed from the streams where they are
+/// already the file's bytes, so that writing does not copy a file's worth of data).
+pub(super) type SectionBody<'a> = (Section, std::borrow::Cow<'a, [u8]>);
 
 /// The table entries of `bodies`, the first section at byte `first_at` and each next
 /// one at the following multiple of [`SECTION_ALIGN`].
-pub(super) fn table_entries(first_at: usize, bodies: &[SectionBody]) -> Vec<u8> {
+pub(super) fn table_entries(first_at: usize, bodies: &[SectionBody<'_>]) -> Vec<u8> {
     let mut at = first_at;
     let mut entries = Put(Vec::new());
     for (kind, body) in bodies {

@@ -100,33 +100,35 @@ fn check_ground(params: &DataParams, ground: Option<&CutStreams>) -> Result<(), 
 
 /// The sections of the sets present, in file order: offsets, positions and values of
 /// the SVCs, then of the VCF cuts, then of the ground-field cuts.
-fn section_bodies(
-    svc: &CutStreams,
-    vcf: Option<&CutStreams>,
-    ground: Option<&CutStreams>,
-) -> Vec<SectionBody> {
-    let offsets_bytes = |o: &[u64]| -> Vec<u8> { o.iter().flat_map(|x| x.to_le_bytes()).collect() };
-    let mut bodies: Vec<SectionBody> = vec![
+fn section_bodies<'a>(
+    svc: &'a CutStreams,
+    vcf: Option<&'a CutStreams>,
+    ground: Option<&'a CutStreams>,
+) -> Vec<SectionBody<'a>> {
+    use std::borrow::Cow;
+    let offsets_bytes =
+        |o: &[u64]| -> Cow<'a, [u8]> { o.iter().flat_map(|x| x.to_le_bytes()).collect() };
+    let mut bodies: Vec<SectionBody<'a>> = vec![
         (Section::SvcOffsets, offsets_bytes(&svc.offsets)),
-        (Section::SvcPositions, svc.positions.clone()),
-        (Section::SvcValues, svc.values.clone()),
+        (Section::SvcPositions, Cow::Borrowed(&svc.positions)),
+        (Section::SvcValues, Cow::Borrowed(&svc.values)),
     ];
     if let Some(v) = vcf {
         bodies.push((Section::VcfOffsets, offsets_bytes(&v.offsets)));
-        bodies.push((Section::VcfPositions, v.positions.clone()));
-        bodies.push((Section::VcfValues, v.values.clone()));
+        bodies.push((Section::VcfPositions, Cow::Borrowed(&v.positions)));
+        bodies.push((Section::VcfValues, Cow::Borrowed(&v.values)));
     }
     if let Some(g) = ground {
         bodies.push((Section::GroundOffsets, offsets_bytes(&g.offsets)));
-        bodies.push((Section::GroundPositions, g.positions.clone()));
-        bodies.push((Section::GroundValues, g.values.clone()));
+        bodies.push((Section::GroundPositions, Cow::Borrowed(&g.positions)));
+        bodies.push((Section::GroundValues, Cow::Borrowed(&g.values)));
     }
     bodies
 }
 
 /// Writes `head` and the padded `bodies` to a temporary file beside `path`, syncs it
 /// and renames it over `path`.
-fn write_sections(path: &Path, head: &[u8], bodies: &[SectionBody]) -> Result<(), CoreError> {
+fn write_sections(path: &Path, head: &[u8], bodies: &[SectionBody<'_>]) -> Result<(), CoreError> {
     let io = |e: std::io::Error| CoreError::Io {
         path: path.to_path_buf(),
         source: e,
