@@ -93,7 +93,7 @@ fn main() {
         progress: false,
         method,
         force: false,
-        check_resources: true,
+        ..BuildOptions::default()
     };
     let (mut e, _) = build_engine(&scene, &build).expect("engine");
     let eye = camera_of(&scene, &e).position;

@@ -42,7 +42,7 @@ impl BenchOptions {
             progress: self.progress,
             method: MergeMethod::Counter,
             force: false,
-            check_resources: true,
+            ..BuildOptions::default()
         }
     }
 }

@@ -12,6 +12,7 @@ use std::sync::Arc;
 use viscut_core::format::DataFile;
 use viscut_core::tree::DirectionTree;
 use viscut_mesh::Mesh;
+use viscut_precompute::estimate::ResourceCheck;
 use viscut_precompute::{
     PrecomputeParams, PrecomputeReport, Precomputer, find_vcf_donor, source_hash, vcf_hash,
 };
@@ -44,9 +45,9 @@ pub struct BuildOptions {
     pub method: MergeMethod,
     /// Recompute data even when a current file exists.
     pub force: bool,
-    /// Refuse a precomputation whose estimated memory or disk exceeds the machine's
+    /// What a precomputation's estimated memory and disk are checked against
     /// ([`viscut_precompute::estimate`]).
-    pub check_resources: bool,
+    pub resources: ResourceCheck,
 }
 
 impl Default for BuildOptions {
@@ -56,7 +57,7 @@ impl Default for BuildOptions {
             progress: false,
             method: MergeMethod::Counter,
             force: false,
-            check_resources: true,
+            resources: ResourceCheck::Machine,
         }
     }
 }
@@ -157,9 +158,7 @@ impl<'a> DataFiles<'a> {
         job.progress = opts.progress;
         job.tree = Some(self.tree);
         job.vcf_donor = donor.as_ref();
-        if !opts.check_resources {
-            job.resources = viscut_precompute::estimate::ResourceCheck::Off;
-        }
+        job.resources = opts.resources;
         if let (Some(d), true) = (&donor, opts.progress) {
             eprintln!("  taking the VCF cuts over from {}", d.path().display());
         }

@@ -9,9 +9,9 @@
 //!
 //! Rays leave a vertex as in precomputation: from x + εn with t_near = ε, ε the ray
 //! offset times the bounding radius of the vertex's object — except where another
-//! surface lies nearer than ε along n (a vertex just above a ground, facing it), where
-//! that origin would start behind the surface and see through it. There (the segment
-//! x → x + 2εn is not clear) the segment x → x + εn is halved until it is clear (one any-hit ray per halving, only for such
+//! surface lies within 2ε along n (a vertex just above a ground, facing it), where that
+//! origin could start behind the surface and see through it. There the segment
+//! x → x + εn is halved until it is clear (one any-hit ray per halving, only for such
 //! vertices): clear at length ℓ, the surface lies in (ℓ, 2ℓ], so the origin goes to
 //! x + (ℓ/2) n with t_near = ℓ/4, in front of it. Surfaces nearer than ε/100 along n
 //! are taken for the vertex's own (its adjacent faces meet it at t = 0).

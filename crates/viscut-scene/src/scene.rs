@@ -122,16 +122,6 @@ pub fn check_exposure(e: f32) -> Result<(), String> {
     Ok(())
 }
 
-/// A path from a scene file, resolved against the scene's folder (checked at reading
-/// by [`Folders::resolve`]).
-fn resolve(base: &Path, p: &Path) -> PathBuf {
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        base.join(p)
-    }
-}
-
 /// Reads the file's keys; a TOML error names its line.
 fn read_keys(text: &str, path: &Path) -> Result<SceneKeys, SceneError> {
     toml::from_str(text).map_err(|e| {
@@ -264,9 +254,10 @@ impl Scene {
             .map_err(|e| err("precompute", e.to_string()))
     }
 
-    /// A path from the scene file, resolved against its folder.
+    /// A path from the scene file, resolved against its folder (an absolute one as it
+    /// is; checked at reading by [`Folders::resolve`]).
     pub fn resolve(&self, p: &Path) -> PathBuf {
-        resolve(&self.base, p)
+        self.base.join(p)
     }
 
     /// The precomputation parameters: defaults with the scene's overrides.

@@ -112,8 +112,10 @@ const BARY_TOLERANCE: f32 = 1e-6;
 /// arithmetic), with the triangle closed and widened by [`BARY_TOLERANCE`]: obvhs's test
 /// is not watertight (as its own comment says), and a ray meeting a mesh at a shared
 /// vertex or edge could slip between the triangles — from 10⁻⁵ above a vertex of a
-/// ground grid, 2.5% of the downward rays did (issue 13). Widened, neighbours overlap
-/// along every shared edge; a ray grazing a silhouette edge counts as a hit up to 10⁻⁶
+/// ground grid, 2.5% of the downward rays did (issue 13). The padded boxes
+/// ([`padded_boxes`]) and this closed test are both needed: with either alone, the test
+/// `no_ray_slips_through_a_ground_grid` still finds rays through. Widened, neighbours
+/// overlap along every shared edge; a ray grazing a silhouette edge counts as a hit up to 10⁻⁶
 /// of the triangle's size beyond it, far below the ray offset. The distance of a hit,
 /// or infinity.
 #[inline(always)]

@@ -10,6 +10,8 @@ use viscut_bench::{
 use viscut_core::atomic::write_atomic;
 use viscut_trace::Backend;
 
+use viscut_scene::folders::Folders;
+
 use super::common::AllowArgs;
 
 /// Arguments of `viscut bench`.
@@ -103,7 +105,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         scenes
     });
-    let folders = AllowArgs { dirs: allow }.folders()?;
+    let folders = Folders::allowing_with_env(&allow)?;
     let opts = BenchOptions {
         folders,
         scenes,

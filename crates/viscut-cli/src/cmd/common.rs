@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use glam::Vec3;
+use viscut_precompute::estimate::ResourceCheck;
 use viscut_render::camera::Camera;
 use viscut_render::compare::heat;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
@@ -116,7 +117,11 @@ impl SceneArgs {
             progress: !self.quiet,
             method: self.method.unwrap_or_default(),
             force: self.force,
-            check_resources: !self.no_resource_check,
+            resources: if self.no_resource_check {
+                ResourceCheck::Off
+            } else {
+                ResourceCheck::Machine
+            },
         };
         let (mut engine, report) = build_engine(&scene, &opts)
             .with_context(|| format!("building {}", scene.path.display()))?;
