@@ -25,6 +25,8 @@ for t in "${targets[@]}"; do
   mkdir -p "corpus/$t" "artifacts/$t" logs
   cp -n seeds/"$t"/* regressions/"$t"/* "corpus/$t/" 2>/dev/null || true
 done
+# The glTF test scenes written by real exporters (tests/data/gltf).
+[ -d corpus/gltf ] && cp -n ../tests/data/gltf/*.glb corpus/gltf/ 2>/dev/null || true
 [ -d corpus/ply ] && shared_seed ply "$data/models/bunny_npm_1839v.ply" 16384
 [ -d corpus/obj ] && shared_seed obj "$data/models/teapot_npm_792v.obj" 16384
 [ -d corpus/hdr ] && shared_seed hdr "$data/envmaps/studio.hdr" 16384

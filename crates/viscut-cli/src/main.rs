@@ -28,6 +28,9 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Render a scene (precomputing what is missing or stale).
     Render(cmd::render::Args),
+    /// Write a glTF scene (.gltf, .glb) as an editable scene file (TOML) that reads its
+    /// geometry from the glTF file.
+    Import(cmd::import::Args),
     /// Render a scene by brute force: every direction traced from every vertex.
     Reference(cmd::reference::Args),
     /// Error figures of a result against a reference, and a heat map.
@@ -63,6 +66,7 @@ fn main() {
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::Convert(a) => cmd::convert::run(a),
         Command::Render(a) => cmd::render::run(a),
+        Command::Import(a) => cmd::import::run(a),
         Command::Reference(a) => cmd::reference::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Demo(a) => cmd::demo::run(a),

@@ -8,7 +8,7 @@
 //!
 //! | target | code path |
 //! |---|---|
-//! | `obj`, `ply`, `gltf` | [`viscut_mesh::decode`] (reader, checks, repairs, normals) |
+//! | `obj`, `ply`, `gltf` | [`viscut_mesh::decode`] (reader, checks, repairs, normals; for glTF also the per-vertex albedo and its textures), and for glTF [`viscut_mesh::gltf_scene::decode_scene`] |
 //! | `hdr`, `exr` | [`viscut_render::envmap::decode_envmap`] |
 //! | `scene` | [`viscut_scene::scene::Scene::parse`], then saving and re-reading it |
 //! | `vcut` | [`viscut_core::format::DataFile::from_bytes`], then every cut decoded |
@@ -102,7 +102,12 @@ pub fn mesh(data: &[u8], format: MeshFormat) -> bool {
         limits: FUZZ_MESH_LIMITS,
         ..LoadOptions::default()
     };
-    viscut_mesh::decode(data, format, None, &options).is_ok()
+    let mesh = viscut_mesh::decode(data, format, None, &options).is_ok();
+    // A glTF file is also read as a scene: its nodes, materials, camera, and each
+    // node's geometry, vertex colours and textures.
+    let scene =
+        format == MeshFormat::Gltf && viscut_mesh::gltf_scene::decode_scene(data, None).is_ok();
+    mesh || scene
 }
 
 /// An environment map, decoded and checked.

@@ -29,34 +29,81 @@ fn parse_err(m: String) -> MeshErrorKind {
     MeshErrorKind::Parse(m)
 }
 
-/// Reads a glTF or GLB file's bytes; `base` is its folder (external buffers are
-/// refused without one).
-pub(crate) fn read(
-    bytes: &[u8],
-    base: Option<&Path>,
-    limits: &MeshLimits,
-) -> Result<Raw, MeshErrorKind> {
+/// A parsed glTF whose references, node forest and buffers are checked.
+pub(crate) struct Checked {
+    /// The document.
+    pub document: gltf::Document,
+    /// Every buffer's bytes.
+    pub buffers: Vec<Vec<u8>>,
+}
+
+/// Parses and checks a glTF or GLB file's bytes; `base` is its folder (external
+/// buffers are refused without one).
+pub(crate) fn open(bytes: &[u8], base: Option<&Path>) -> Result<Checked, MeshErrorKind> {
     let gltf::Gltf { document, blob } =
         gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| parse_err(e.to_string()))?;
     let root = document.into_json();
     check_references(&root)?;
     let document = gltf::Document::from_json(root).map_err(|e| parse_err(e.to_string()))?;
     let buffers = buffer_data(&document, blob, base)?;
-    let instances = instances(&document)?;
+    Ok(Checked { document, buffers })
+}
+
+/// Reads a glTF or GLB file's bytes: every mesh instance with its world transform, or
+/// only node `node`'s mesh with the rotation and scale of its world transform (its
+/// translation is the object's). `base` is its folder (external buffers and images
+/// are refused without one).
+pub(crate) fn read(
+    bytes: &[u8],
+    base: Option<&Path>,
+    limits: &MeshLimits,
+    node: Option<usize>,
+) -> Result<Raw, MeshErrorKind> {
+    read_checked(&open(bytes, base)?, base, limits, node)
+}
+
+/// [`read`] of a checked file.
+pub(crate) fn read_checked(
+    c: &Checked,
+    base: Option<&Path>,
+    limits: &MeshLimits,
+    node: Option<usize>,
+) -> Result<Raw, MeshErrorKind> {
+    let (document, buffers) = (&c.document, &c.buffers);
+    let mut instances = instances(document)?;
+    if let Some(n) = node {
+        instances.retain(|i| i.node == Some(n));
+        let Some(first) = instances.first_mut() else {
+            return Err(parse_err(format!(
+                "node {n} is not a node with a mesh in the scene"
+            )));
+        };
+        first.world.w_axis = glam::Vec4::W;
+    }
+    let prims: Vec<_> = instances
+        .iter()
+        .flat_map(|i| i.mesh.primitives())
+        .filter(|p| p.mode() == gltf::mesh::Mode::Triangles)
+        .collect();
+    let fold = !prims
+        .iter()
+        .all(|p| p.material().index() == prims.first().and_then(|q| q.material().index()));
     let mut out = Gathered {
         raw: Raw::default(),
         normals: Vec::new(),
         all_normals: true,
+        albedo: crate::gltf_albedo::Albedo::new(base, fold),
     };
     let mut skipped = 0usize;
-    for (mesh, m) in instances {
+    for inst in &instances {
+        let m = inst.world;
         let nm = Mat3::from_mat4(m).inverse().transpose();
-        for prim in mesh.primitives() {
+        for prim in inst.mesh.primitives() {
             if prim.mode() != gltf::mesh::Mode::Triangles {
                 skipped += 1;
                 continue;
             }
-            primitive(&prim, &buffers, limits, (m, nm), &mut out)?;
+            primitive(&prim, buffers, limits, (m, nm), &mut out)?;
         }
     }
     let mut raw = out.raw;
@@ -68,6 +115,7 @@ pub(crate) fn read(
     if out.all_normals && out.normals.len() == raw.positions.len() {
         raw.normals = Some(out.normals);
     }
+    raw.albedo = out.albedo.finish(raw.positions.len());
     Ok(raw)
 }
 
@@ -77,6 +125,7 @@ struct Gathered {
     raw: Raw,
     normals: Vec<[f32; 3]>,
     all_normals: bool,
+    albedo: crate::gltf_albedo::Albedo,
 }
 
 /// Refuses a primitive naming an accessor that does not exist, before the gltf crate's
@@ -107,7 +156,7 @@ fn check_references(root: &gltf::json::Root) -> Result<(), MeshErrorKind> {
 }
 
 /// The data of every buffer, checked against its declared length.
-fn buffer_data(
+pub(crate) fn buffer_data(
     doc: &gltf::Document,
     blob: Option<Vec<u8>>,
     base: Option<&Path>,
@@ -149,7 +198,7 @@ fn short(uri: &str) -> String {
 
 /// The bytes a buffer URI names: a base64 `data:` URI, or a relative path inside
 /// `base` (read up to `length` bytes).
-fn uri_data(uri: &str, base: Option<&Path>, length: usize) -> Result<Vec<u8>, String> {
+pub(crate) fn uri_data(uri: &str, base: Option<&Path>, length: usize) -> Result<Vec<u8>, String> {
     use base64::Engine;
     if let Some(rest) = uri.strip_prefix("data:") {
         let (_, data) = rest
@@ -209,9 +258,20 @@ fn percent_decode(s: &str) -> Option<String> {
     String::from_utf8(out).ok()
 }
 
+/// One mesh instance: the node holding it (none when the file has no scene) and its
+/// world transform.
+pub(crate) struct Instance<'a> {
+    /// The node.
+    pub node: Option<usize>,
+    /// Its mesh.
+    pub mesh: gltf::Mesh<'a>,
+    /// Its world transform.
+    pub world: Mat4,
+}
+
 /// Every mesh instance of the default scene (or of the first, or every mesh when there
 /// is no scene) with its world transform, after checking that the nodes form a forest.
-fn instances(doc: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, MeshErrorKind> {
+pub(crate) fn instances(doc: &gltf::Document) -> Result<Vec<Instance<'_>>, MeshErrorKind> {
     let nodes: Vec<gltf::Node<'_>> = doc.nodes().collect();
     let mut parent = vec![None::<usize>; nodes.len()];
     for n in &nodes {
@@ -227,7 +287,14 @@ fn instances(doc: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, MeshEr
         }
     }
     let Some(scene) = doc.default_scene().or_else(|| doc.scenes().next()) else {
-        return Ok(doc.meshes().map(|m| (m, Mat4::IDENTITY)).collect());
+        return Ok(doc
+            .meshes()
+            .map(|mesh| Instance {
+                node: None,
+                mesh,
+                world: Mat4::IDENTITY,
+            })
+            .collect());
     };
     let mut out = Vec::new();
     let mut stack = Vec::new();
@@ -244,6 +311,8 @@ fn instances(doc: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, MeshEr
     // Each node has at most one parent and roots have none, so every node is pushed at
     // most once per root it descends from, and roots are distinct trees.
     let mut seen = vec![false; nodes.len()];
+    // Depth first, children in their order: instances come out in the file's order.
+    stack.reverse();
     while let Some((n, parent_m)) = stack.pop() {
         if std::mem::replace(&mut seen[n.index()], true) {
             return Err(parse_err(format!(
@@ -252,20 +321,35 @@ fn instances(doc: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, MeshEr
             )));
         }
         let m = parent_m * Mat4::from_cols_array_2d(&n.transform().matrix());
-        if let Some(mesh) = n.mesh() {
-            out.push((mesh, m));
+        if !m.is_finite() {
+            return Err(parse_err(format!(
+                "node {} has a world transform that is not finite",
+                n.index()
+            )));
         }
-        stack.extend(n.children().map(|c| (c, m)));
+        if let Some(mesh) = n.mesh() {
+            out.push(Instance {
+                node: Some(n.index()),
+                mesh,
+                world: m,
+            });
+        }
+        let children: Vec<_> = n.children().map(|c| (c, m)).collect();
+        stack.extend(children.into_iter().rev());
     }
     Ok(out)
 }
 
 /// What an accessor must be for the role it is read in.
 #[derive(Clone, Copy)]
-enum Role {
+pub(crate) enum Role {
     Position,
     Normal,
     Indices,
+    /// `COLOR_n`.
+    Color,
+    /// `TEXCOORD_n`.
+    TexCoord,
 }
 
 impl Role {
@@ -274,13 +358,15 @@ impl Role {
             Role::Position => "POSITION",
             Role::Normal => "NORMAL",
             Role::Indices => "indices",
+            Role::Color => "COLOR_0",
+            Role::TexCoord => "TEXCOORD",
         }
     }
 }
 
 /// Refuses an accessor of the wrong type for its role, or one whose data (dense or
 /// sparse) does not lie inside its views and buffers.
-fn check_accessor(
+pub(crate) fn check_accessor(
     a: &gltf::Accessor<'_>,
     role: Role,
     buffers: &[Vec<u8>],
@@ -295,10 +381,20 @@ fn check_accessor(
             matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
                 && a.dimensions() == Dimensions::Scalar
         }
+        Role::Color | Role::TexCoord => {
+            let dims = match role {
+                Role::Color => matches!(a.dimensions(), Dimensions::Vec3 | Dimensions::Vec4),
+                _ => a.dimensions() == Dimensions::Vec2,
+            };
+            let unorm = matches!(a.data_type(), DataType::U8 | DataType::U16) && a.normalized();
+            dims && (a.data_type() == DataType::F32 || unorm)
+        }
     };
     if !ok_type {
         let want = match role {
             Role::Indices => "an unsigned integer SCALAR",
+            Role::Color => "FLOAT or normalized UNSIGNED_BYTE/SHORT VEC3 or VEC4",
+            Role::TexCoord => "FLOAT or normalized UNSIGNED_BYTE/SHORT VEC2",
             _ => "FLOAT VEC3 (quantized meshes are not read)",
         };
         return Err(err(format!(
@@ -391,7 +487,7 @@ fn primitive(
     let Some(pos) = prim.get(&Semantic::Positions) else {
         return Ok(());
     };
-    let (raw, normals) = (&mut out.raw, &mut out.normals);
+    let raw = &mut out.raw;
     check_accessor(&pos, Role::Position, buffers, limits)?;
     limits.check_vertices(raw.positions.len() as u64 + pos.count() as u64)?;
     let normal = prim.get(&Semantic::Normals);
@@ -415,7 +511,8 @@ fn primitive(
     let count = raw.positions.len() as u64 - first;
     match (&normal, reader.read_normals()) {
         (Some(n), Some(ns)) if n.count() as u64 == count => {
-            normals.extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array()));
+            out.normals
+                .extend(ns.map(|n| (nm * Vec3::from(n)).normalize_or_zero().to_array()));
         }
         _ => out.all_normals = false,
     }
@@ -431,6 +528,7 @@ fn primitive(
         )));
     }
     limits.check_triangles(raw.triangles.len() as u64 + idx.len() as u64 / 3)?;
+    out.albedo.primitive(prim, &reader, buffers, limits)?;
     for t in idx.chunks_exact(3) {
         // Indices are local to the primitive: an index past its own vertices is out of
         // range even where the mesh as a whole has that many.

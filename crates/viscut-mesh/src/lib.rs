@@ -25,13 +25,18 @@
 //! normals stored in the file when it has them for every vertex.
 
 pub mod distance;
+mod gltf_albedo;
 mod gltf_io;
+pub mod gltf_scene;
+mod gltf_texture;
+pub mod gltf_write;
 mod normals;
 mod obj;
 mod ply_io;
 mod prepare;
 pub mod primitives;
 mod teapot_data;
+pub mod transfer;
 mod weld;
 
 use std::path::{Path, PathBuf};
@@ -226,6 +231,10 @@ pub struct LoadOptions {
     pub fit: Option<f64>,
     /// Size limits.
     pub limits: MeshLimits,
+    /// Of a glTF file, read only this node's mesh, with the rotation and scale of its
+    /// world transform and without its translation ([`gltf_scene`]); `None` reads every
+    /// mesh instance of the scene, placed by its world transform.
+    pub gltf_node: Option<usize>,
 }
 
 /// A loaded mesh and what was fixed on the way.
@@ -233,6 +242,10 @@ pub struct LoadOptions {
 pub struct Loaded {
     /// The mesh.
     pub mesh: Mesh,
+    /// A linear RGB albedo per vertex, when the file has one (glTF: the base-colour
+    /// texture sampled at the vertex times `COLOR_0`): it multiplies the base colour of
+    /// the object's material.
+    pub albedo: Option<Vec<Vec3>>,
     /// Things skipped or repaired (degenerate triangles, unused vertices).
     pub warnings: Vec<String>,
 }
@@ -273,7 +286,7 @@ pub fn decode(
     let raw = match format {
         MeshFormat::Obj => obj::read(bytes, &options.limits),
         MeshFormat::Ply => ply_io::read(bytes, &options.limits),
-        MeshFormat::Gltf => gltf_io::read(bytes, base, &options.limits),
+        MeshFormat::Gltf => gltf_io::read(bytes, base, &options.limits, options.gltf_node),
     }?;
     build(raw, options)
 }
@@ -290,6 +303,7 @@ impl Mesh {
                 .map(|p| [p.x as f64, p.y as f64, p.z as f64])
                 .collect(),
             normals: None,
+            albedo: None,
             triangles: triangles
                 .iter()
                 .map(|t| [t[0] as u64, t[1] as u64, t[2] as u64])

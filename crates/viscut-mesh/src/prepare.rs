@@ -27,6 +27,9 @@ pub(crate) struct Raw {
     pub positions: Vec<[f64; 3]>,
     /// The file's vertex normals, if it has them for every vertex.
     pub normals: Option<Vec<[f32; 3]>>,
+    /// A linear RGB albedo per vertex (glTF: base-colour texture times `COLOR_0`),
+    /// if the file has one for every vertex.
+    pub albedo: Option<Vec<[f32; 3]>>,
     /// Triangles, as the file's indices.
     pub triangles: Vec<[u64; 3]>,
     /// What the reader skipped or repaired.
@@ -39,6 +42,8 @@ struct Prepared {
     triangles: Vec<[u32; 3]>,
     /// The file's normals, kept only when they are to be used.
     file_normals: Option<Vec<[f32; 3]>>,
+    /// The file's per-vertex albedo.
+    albedo: Option<Vec<[f32; 3]>>,
     warnings: Vec<String>,
 }
 
@@ -164,10 +169,12 @@ impl Prepared {
         let file_normals = raw
             .normals
             .filter(|n| n.len() == count && mode == NormalMode::File);
+        let albedo = raw.albedo.filter(|a| a.len() == count);
         Self {
             positions,
             triangles,
             file_normals,
+            albedo,
             warnings: raw.warnings,
         }
     }
@@ -191,6 +198,21 @@ impl Prepared {
             .file_normals
             .take()
             .map(|n| kept.iter().map(|&k| n[k as usize]).collect());
+        // A welded vertex takes the mean albedo of the vertices it replaces (a texture
+        // seam's copies of a vertex differ only in their texture coordinates).
+        self.albedo = self.albedo.take().map(|a| {
+            let mut sum = vec![([0.0f64; 3], 0u32); kept.len()];
+            for (old, &new) in map.iter().enumerate() {
+                let s = &mut sum[new as usize];
+                for c in 0..3 {
+                    s.0[c] += f64::from(a[old][c]);
+                }
+                s.1 += 1;
+            }
+            sum.iter()
+                .map(|(s, n)| s.map(|c| (c / f64::from(*n)) as f32))
+                .collect()
+        });
         self.positions = kept.iter().map(|&k| self.positions[k as usize]).collect();
     }
 
@@ -252,6 +274,10 @@ impl Prepared {
             .file_normals
             .take()
             .map(|n| order.iter().map(|&o| n[o as usize]).collect::<Vec<_>>());
+        self.albedo = self
+            .albedo
+            .take()
+            .map(|a| order.iter().map(|&o| a[o as usize]).collect::<Vec<_>>());
     }
 
     /// The mesh with its vertex normals: the file's when asked for and usable,
@@ -286,6 +312,7 @@ impl Prepared {
                 normals,
                 triangles: self.triangles,
             },
+            albedo: self.albedo.map(|a| a.into_iter().map(Vec3::from).collect()),
             warnings: self.warnings,
         }
     }
@@ -316,6 +343,7 @@ mod tests {
                 [5.0, 5.0, 5.0],
             ],
             normals: None,
+            albedo: None,
             triangles: vec![[0, 2, 1], [0, 3, 4], [0, 1, 1]],
             warnings: Vec::new(),
         }
@@ -386,6 +414,7 @@ mod tests {
                 [0.0, 1.0, 0.0],
             ],
             normals: None,
+            albedo: None,
             triangles: vec![[0, 2, 1], [0, 1, 2], [0, 1, 3]],
             warnings: Vec::new(),
         };

@@ -55,10 +55,23 @@ pub fn object_mesh(
     i: usize,
     warnings: &mut Vec<String>,
 ) -> Result<Mesh, BuildError> {
+    Ok(object_geometry(scene, i, warnings)?.0)
+}
+
+/// The geometry of object `i` of the scene and its per-vertex albedo, if its file has
+/// one and the object uses it (`file_albedo`).
+pub fn object_geometry(
+    scene: &Scene,
+    i: usize,
+    warnings: &mut Vec<String>,
+) -> Result<(Mesh, Option<Vec<Vec3>>), BuildError> {
     let o = &scene.file.objects[i];
     Ok(match (&o.mesh, &o.primitive) {
         // A mesh file is fitted while it loads, in double precision.
-        (Some(path), _) => mesh_file(&scene.resolve(path), o, warnings)?,
+        (Some(path), _) => {
+            let (mesh, albedo) = mesh_file(&scene.resolve(path), o, warnings)?;
+            (mesh, albedo.filter(|_| o.file_albedo))
+        }
         (None, Some(p)) => {
             let mut mesh = primitive_mesh(p);
             if let Some(f) = o.fit
@@ -66,18 +79,62 @@ pub fn object_mesh(
             {
                 mesh.fit(f);
             }
-            mesh
+            let albedo = match &o.albedo_from {
+                Some(a) => albedo_from(scene, o, &mesh, a, warnings)?,
+                None => None,
+            };
+            (mesh, albedo)
         }
         (None, None) => unreachable!("scenes are checked"),
     })
 }
 
-/// Loads a mesh file with the object's weld and normals; its warnings name the file.
-fn mesh_file(path: &Path, o: &ObjectSpec, warnings: &mut Vec<String>) -> Result<Mesh, BuildError> {
+/// A ground's albedo carried from another mesh seen from above
+/// ([`viscut_mesh::transfer`]).
+fn albedo_from(
+    scene: &Scene,
+    o: &ObjectSpec,
+    mesh: &Mesh,
+    a: &crate::object::AlbedoSource,
+    warnings: &mut Vec<String>,
+) -> Result<Option<Vec<Vec3>>, BuildError> {
+    let path = scene.resolve(&a.mesh);
+    let opts = LoadOptions {
+        gltf_node: a.node,
+        ..LoadOptions::default()
+    };
+    let l = load(&path, &opts)?;
+    let Some(values) = l.albedo else {
+        warnings.push(format!(
+            "{}: has no per-vertex albedo to give the ground {}",
+            path.display(),
+            o.name.as_deref().unwrap_or("ground")
+        ));
+        return Ok(None);
+    };
+    let at = Vec3::from(o.translation);
+    let points: Vec<Vec3> = mesh.positions.iter().map(|p| *p + at).collect();
+    Ok(Some(viscut_mesh::transfer::sample_from_above(
+        &l.mesh.positions,
+        &l.mesh.triangles,
+        &values,
+        Vec3::from(a.translation),
+        &points,
+    )))
+}
+
+/// Loads a mesh file with the object's weld, normals and glTF node; its warnings name
+/// the file.
+fn mesh_file(
+    path: &Path,
+    o: &ObjectSpec,
+    warnings: &mut Vec<String>,
+) -> Result<(Mesh, Option<Vec<Vec3>>), BuildError> {
     let opts = LoadOptions {
         weld: o.weld.map_or(Weld::Off, Weld::Tolerance),
         normals: o.normals.unwrap_or_default(),
         fit: o.fit.map(f64::from),
+        gltf_node: o.node,
         ..LoadOptions::default()
     };
     let l = load(path, &opts)?;
@@ -86,7 +143,7 @@ fn mesh_file(path: &Path, o: &ObjectSpec, warnings: &mut Vec<String>) -> Result<
             .into_iter()
             .map(|w| format!("{}: {w}", path.display())),
     );
-    Ok(l.mesh)
+    Ok((l.mesh, l.albedo))
 }
 
 /// The mesh of a built-in shape (a sphere stands on y = 0).
@@ -198,7 +255,7 @@ impl ObjectBuild<'_> {
     fn object(&mut self, i: usize) -> Result<Object, BuildError> {
         let spec = &self.scene.file.objects[i];
         let name = self.scene.object_name(i);
-        let mesh = object_mesh(self.scene, i, self.warnings)?;
+        let (mesh, albedo) = object_geometry(self.scene, i, self.warnings)?;
         let kind = if let Some(PrimitiveSpec::Ground(g)) = spec.primitive {
             ground_kind(&mesh, g.occludes.unwrap_or_default())
         } else {
@@ -209,6 +266,7 @@ impl ObjectBuild<'_> {
             mesh: Arc::new(mesh),
             translation: Vec3::from(spec.translation),
             brdf: spec.material.clone(),
+            albedo: albedo.map(Arc::from),
             kind,
         })
     }

@@ -12,9 +12,11 @@
 
 #![warn(missing_docs)]
 
+pub mod bake;
 pub mod build;
 pub mod data_files;
 pub mod folders;
+pub mod gltf_import;
 pub mod object;
 pub mod overrides;
 pub mod reference;

@@ -165,6 +165,22 @@ impl PrimitiveSpec {
     }
 }
 
+/// Where a ground's per-vertex albedo comes from (the `albedo_from` key of a ground): a
+/// mesh's per-vertex albedo seen from above, placed at `translation` (a glTF scene's
+/// floor-like part that became the ground, docs/DESIGN.md "glTF scenes").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AlbedoSource {
+    /// The mesh file, relative to the scene.
+    pub mesh: PathBuf,
+    /// Of a glTF file, the node.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
+    /// Where the mesh lies.
+    #[serde(default)]
+    pub translation: [f32; 3],
+}
+
 /// One object, checked: exactly one of `mesh` and `primitive` is given.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(into = "ObjectKeys")]
@@ -181,6 +197,14 @@ pub struct ObjectSpec {
     pub weld: Option<f32>,
     /// Normals of a mesh file.
     pub normals: Option<NormalMode>,
+    /// Of a glTF mesh file, the node whose mesh this object is (its rotation and scale
+    /// applied; its translation is the object's `translation`).
+    pub node: Option<usize>,
+    /// Whether the file's per-vertex albedo (glTF base-colour texture and vertex
+    /// colours) multiplies the material's base colour (default true).
+    pub file_albedo: bool,
+    /// Of a ground, where its per-vertex albedo comes from.
+    pub albedo_from: Option<AlbedoSource>,
     /// Translation.
     pub translation: [f32; 3],
     /// Material.
@@ -236,6 +260,15 @@ pub struct ObjectKeys {
     /// plane).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub occludes: Option<GroundOcclusion>,
+    /// Of a glTF mesh file, the index of the node whose mesh this object is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
+    /// Whether the file's per-vertex albedo multiplies the base colour (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file_albedo: Option<bool>,
+    /// Of a ground: where its per-vertex albedo comes from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub albedo_from: Option<AlbedoSource>,
     /// Translation.
     #[serde(default)]
     pub translation: [f32; 3],
@@ -309,6 +342,7 @@ impl ObjectKeys {
             key: Some("material"),
             message: e.to_string(),
         })?;
+        self.check_gltf_keys(kind, &resolve)?;
         if let Some(m) = &self.mesh {
             let p = resolve(m).map_err(|message| ObjectFault {
                 key: Some("mesh"),
@@ -328,9 +362,55 @@ impl ObjectKeys {
             fit: self.fit,
             weld: self.weld,
             normals,
+            node: self.node,
+            file_albedo: self.file_albedo.unwrap_or(true),
+            albedo_from: self.albedo_from,
             translation: self.translation,
             material: self.material,
         })
+    }
+
+    /// `node` only with a glTF mesh, `albedo_from` only on a ground and naming a
+    /// readable file.
+    fn check_gltf_keys(
+        &self,
+        kind: Option<Primitive>,
+        resolve: &impl Fn(&Path) -> Result<PathBuf, String>,
+    ) -> Result<(), ObjectFault> {
+        if self.node.is_some()
+            && !self
+                .mesh
+                .as_deref()
+                .and_then(viscut_mesh::MeshFormat::of_path)
+                .is_some_and(|f| f == viscut_mesh::MeshFormat::Gltf)
+        {
+            return Err(ObjectFault {
+                key: Some("node"),
+                message: "a node is a glTF file's (mesh = \"….gltf\" or \"….glb\")".into(),
+            });
+        }
+        if let Some(a) = &self.albedo_from {
+            if kind != Some(Primitive::Ground) {
+                return Err(ObjectFault {
+                    key: Some("albedo_from"),
+                    message: "only a ground takes its albedo from another mesh".into(),
+                });
+            }
+            let p = resolve(&a.mesh).map_err(|message| ObjectFault {
+                key: Some("albedo_from"),
+                message,
+            })?;
+            if !p.exists() || a.translation.iter().any(|c| !c.is_finite()) {
+                return Err(ObjectFault {
+                    key: Some("albedo_from"),
+                    message: format!(
+                        "mesh file {} does not exist, or the translation is not finite",
+                        p.display()
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// `fit` and `size` positive, the translation finite and within the traced range,
@@ -409,6 +489,9 @@ impl From<ObjectSpec> for ObjectKeys {
             size,
             resolution,
             occludes,
+            node: o.node,
+            file_albedo: (!o.file_albedo).then_some(false),
+            albedo_from: o.albedo_from,
             translation: o.translation,
             material: o.material,
         }

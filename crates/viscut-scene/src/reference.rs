@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::shade::ShadeContext;
 use viscut_core::tree::DirectionTree;
-use viscut_render::engine::{Engine, Object, ObjectKind};
+use viscut_render::engine::{Engine, Object, ObjectKind, VertexShading, off_ground_planes};
 use viscut_trace::{Backend, Occluder, Ray};
 
 use crate::BuildError;
@@ -79,6 +79,7 @@ pub fn reference_colors(
         .collect();
     let trace = Tracing {
         tree,
+        objects: engine.objects(),
         occ: &*occ,
         planes,
         ctx: &ctx,
@@ -89,8 +90,8 @@ pub fn reference_colors(
         progress,
     };
     let mut out = Vec::new();
-    for o in engine.objects() {
-        out.push(trace.object_colors(o, ray_offset));
+    for i in 0..engine.objects().len() {
+        out.push(trace.object_colors(i, ray_offset));
     }
     if progress {
         let total = trace.total;
@@ -126,6 +127,8 @@ fn scene_occluder(engine: &Engine, backend: Backend) -> Result<Box<dyn Occluder>
 /// One reference run: what every vertex is traced and shaded with, and the counts.
 struct Tracing<'a> {
     tree: &'a DirectionTree,
+    /// Every object where it is now.
+    objects: &'a [Object],
     occ: &'a dyn Occluder,
     /// Grounds that occlude as whole planes (`occludes = "plane"`), where they are now:
     /// the traced triangles hold only their drawn squares.
@@ -141,9 +144,13 @@ struct Tracing<'a> {
 /// The object whose vertices are traced, and the ray offset ε of its size.
 struct TracedObject<'a> {
     o: &'a Object,
+    /// Its index in the scene.
+    index: usize,
     eps: f32,
     /// Grounds shade with the normal +Y.
     is_ground: bool,
+    /// Its material and per-vertex albedo.
+    shading: VertexShading<'a>,
 }
 
 /// Per-thread buffers of [`Tracing::vertex_color`]: the directions traced, their leaf
@@ -151,13 +158,16 @@ struct TracedObject<'a> {
 type Scratch = (Vec<Vec3>, Vec<u32>, Vec<bool>, Vec<f32>);
 
 impl Tracing<'_> {
-    /// The reference colours of one object's vertices.
-    fn object_colors(&self, o: &Object, ray_offset: f32) -> Vec<Vec3> {
+    /// The reference colours of object `i`'s vertices.
+    fn object_colors(&self, i: usize, ray_offset: f32) -> Vec<Vec3> {
+        let o = &self.objects[i];
         let radius = o.mesh.bounding_sphere().1;
         let at = TracedObject {
             o,
+            index: i,
             eps: ray_offset * radius,
             is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
+            shading: o.vertex_shading(),
         };
         (0..o.mesh.positions.len())
             .into_par_iter()
@@ -218,7 +228,9 @@ impl Tracing<'_> {
         } else {
             o.mesh.normals[v]
         };
-        let x = o.mesh.positions[v] + o.translation;
+        // A vertex on a ground's plane is taken on its object's side of it, as the
+        // engine takes it (`off_ground_planes`).
+        let x = off_ground_planes(self.objects, at.index, o.mesh.positions[v] + o.translation);
         dirs.clear();
         slots.clear();
         for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
@@ -243,6 +255,6 @@ impl Tracing<'_> {
             eprint!("\rreference: {d}/{total} vertices", total = self.total);
         }
         let wo = (self.eye - x).normalize_or(n);
-        self.ctx.shade_leaves(f, &o.brdf, n, wo)
+        at.shading.color(v, |b| self.ctx.shade_leaves(f, b, n, wo))
     }
 }

@@ -196,6 +196,24 @@ impl Scene {
         Ok(scene)
     }
 
+    /// A scene made in memory (for example from a glTF file, [`crate::gltf_import`]):
+    /// `path` names it in errors and its data folder, `base` resolves its paths. Its
+    /// tables are checked as a file's are.
+    pub fn from_file(
+        path: &Path,
+        base: &Path,
+        file: SceneFile,
+        folders: &Folders,
+    ) -> Result<Self, SceneError> {
+        let scene = Self {
+            path: path.to_path_buf(),
+            base: base.to_path_buf(),
+            file,
+        };
+        scene.check_tables(folders)?;
+        Ok(scene)
+    }
+
     /// Checks the tables other than the objects' (each error names its table).
     fn check_tables(&self, folders: &Folders) -> Result<(), SceneError> {
         let err = |key: &str, message: String| {

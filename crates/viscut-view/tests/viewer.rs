@@ -288,3 +288,63 @@ fn quitting_with_unsaved_changes_offers_to_save() {
     assert!(text.contains("rotation"), "{text}");
     assert!(!h.state().has_unsaved_changes());
 }
+
+#[test]
+fn a_gltf_scene_opens_part_by_part_and_saves_as_gltf_parts() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let glb = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/gltf/blender_parts.glb");
+    let folders = viscut_scene::folders::Folders::allowing([d.path()]).unwrap();
+    let (mut scene, _) = viscut_scene::gltf_import::scene_from_gltf(
+        &glb,
+        viscut_scene::gltf_import::GroundChoice::Auto,
+        &folders,
+    )
+    .unwrap();
+    let p = &mut scene.file.precompute;
+    (p.log2_n, p.spheres, p.grid) = (Some(10), Some(4), Some(4));
+    (p.ground_rings, p.ground_far_rings, p.ground_sectors) = (Some(8), Some(4), Some(16));
+    p.data_dir = Some(d.path().to_path_buf());
+    let opts = ViewOptions {
+        scene,
+        scene_path: Some(glb.clone()),
+        build: BuildOptions {
+            backend: Backend::Bvh,
+            ..Default::default()
+        },
+        screenshot: None,
+        size: [900.0, 560.0],
+        measure: None,
+    };
+    let outcome = Arc::new(Mutex::new(None));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(900.0, 560.0))
+        .wgpu()
+        .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
+    wait_for(&mut h, "the first result", |a| a.ready());
+    // Every part is an object of its own, with its glTF material's factors to edit.
+    for part in ["Pedestal", "Ball", "Vase", "Knob", "Knob.001"] {
+        let _ = h.get_by_label(part);
+    }
+    h.get_by_label("Ball").click();
+    h.run_steps(3);
+    for factor in ["base_color", "metallic", "roughness"] {
+        assert!(
+            h.query_all_by_label(factor).next().is_some(),
+            "the panel shows {factor}"
+        );
+    }
+    let saved = d.path().join("parts.toml");
+    h.state_mut().set_save_path(&saved.display().to_string());
+    h.get_by_label("Save scene").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&saved).expect("the scene was saved");
+    assert!(
+        text.contains("blender_parts.glb")
+            && text.contains("node = 2")
+            && text.contains("metallic-roughness"),
+        "{text}"
+    );
+}

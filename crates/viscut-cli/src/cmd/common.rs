@@ -1,10 +1,10 @@
 //! What several commands share: loading a scene with command-line overrides and
 //! building its engine, and the per-object heat-map colours of vertex errors.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use glam::Vec3;
 use viscut_precompute::estimate::ResourceCheck;
 use viscut_render::camera::Camera;
@@ -12,6 +12,7 @@ use viscut_render::compare::heat;
 use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
 use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera_checked};
 use viscut_scene::folders::Folders;
+use viscut_scene::gltf_import::{GroundChoice, scene_from_gltf};
 use viscut_scene::overrides::PrecomputeOverrides;
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
@@ -35,13 +36,63 @@ impl AllowArgs {
     }
 }
 
+/// How a scene is read: a TOML scene file, or a glTF scene (`.gltf`, `.glb`).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct InputArgs {
+    /// Light the scene with this environment map (.hdr or .exr; replaces the scene's).
+    #[arg(long, value_name = "MAP")]
+    pub env: Option<PathBuf>,
+    /// Of a glTF scene: add no ground (by default its floor-like part becomes the
+    /// ground, or one is put under it; docs/DESIGN.md, "glTF scenes").
+    #[arg(long)]
+    pub no_ground: bool,
+}
+
+impl InputArgs {
+    /// Reads the scene at `path`, a TOML scene or a glTF file by its extension, and
+    /// applies `--env`; a glTF file's warnings are printed.
+    pub fn load(&self, path: &Path, folders: &Folders) -> Result<Scene> {
+        let gltf = viscut_mesh::MeshFormat::of_path(path) == Some(viscut_mesh::MeshFormat::Gltf);
+        let mut scene = if gltf {
+            let ground = if self.no_ground {
+                GroundChoice::None
+            } else {
+                GroundChoice::Auto
+            };
+            let (scene, warnings) = scene_from_gltf(path, ground, folders)?;
+            for w in warnings {
+                eprintln!("warning: {}: {w}", path.display());
+            }
+            scene
+        } else {
+            if self.no_ground {
+                bail!(
+                    "--no-ground is for glTF scenes; {} is a scene file",
+                    path.display()
+                );
+            }
+            Scene::load(path, folders)?
+        };
+        if let Some(m) = &self.env {
+            if !m.is_file() {
+                bail!("--env {}: no such file", m.display());
+            }
+            scene.file.environment.map =
+                Some(std::path::absolute(m).with_context(|| format!("--env {}", m.display()))?);
+        }
+        Ok(scene)
+    }
+}
+
 /// Options of every command that builds a scene.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct SceneArgs {
-    /// The scene file (TOML).
+    /// The scene: a scene file (TOML) or a glTF scene (.gltf, .glb).
     pub scene: PathBuf,
     #[command(flatten)]
     pub allow: AllowArgs,
+    #[command(flatten)]
+    pub input: InputArgs,
     #[command(flatten)]
     pub edits: Edits,
     #[command(flatten)]
@@ -88,7 +139,7 @@ impl SceneArgs {
     /// Loads the scene and applies the edits (moves excepted: [`SceneArgs::build_scene`]
     /// applies them to the engine) and overrides.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = Scene::load(&self.scene, &self.allow.folders()?)?;
+        let mut scene = self.input.load(&self.scene, &self.allow.folders()?)?;
         self.edits.apply(&mut scene)?;
         let mut over = self.params.clone();
         if let Some(c) = &over.data_dir {

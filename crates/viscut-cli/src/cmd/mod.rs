@@ -7,6 +7,7 @@ pub mod compare;
 pub mod convert;
 pub mod demo;
 pub mod edits;
+pub mod import;
 pub mod inspect;
 pub mod precompute;
 pub mod reference;

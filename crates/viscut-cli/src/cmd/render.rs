@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 use viscut_render::compare::VertexColors;
 use viscut_render::image_io::write_image;
+use viscut_scene::bake::bake_glb;
 
 use super::common::SceneArgs;
 use viscut_render::raster::draw;
@@ -21,6 +22,11 @@ pub struct Args {
     /// Also write the vertex colours (.vcol), for `viscut compare`.
     #[arg(long, value_name = "FILE")]
     pub vertex_colors: Option<PathBuf>,
+    /// Also write the scene as glTF binary (.glb): every object in world coordinates
+    /// with its vertices' lit, shadowed colours in COLOR_0 (linear, after exposure and
+    /// tone mapping, as the PNG shows them) and an unlit material.
+    #[arg(long, value_name = "FILE.glb")]
+    pub bake: Option<PathBuf>,
     /// Print timings as JSON.
     #[arg(long)]
     pub json: bool,
@@ -49,6 +55,16 @@ pub fn run(a: Args) -> Result<()> {
     write_image(&a.output, &img, im.exposure, im.tonemap)?;
     if let Some(p) = &a.vertex_colors {
         vertex_colors(&b.engine).write(p)?;
+    }
+    if let Some(p) = &a.bake {
+        if !p.extension().is_some_and(|x| x.eq_ignore_ascii_case("glb")) {
+            bail!("--bake {}: the baked scene is written as .glb", p.display());
+        }
+        let aspect = im.width as f32 / im.height as f32;
+        let bytes = bake_glb(&b.engine, &b.camera, aspect, (im.exposure, im.tonemap))
+            .map_err(|k| anyhow::anyhow!("{}: {k}", p.display()))?;
+        viscut_core::atomic::write_atomic(p, &bytes)
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     let write = t.elapsed().as_secs_f64();
     let tm = Timings {

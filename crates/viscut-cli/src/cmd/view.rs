@@ -2,21 +2,23 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Result, anyhow};
+use anyhow::{Result, anyhow, bail};
 use viscut_scene::build::BuildOptions;
-use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
-use super::common::AllowArgs;
+use super::common::{AllowArgs, InputArgs};
 use super::demo::demo_scene;
 
 /// Arguments of `viscut view`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The scene (default: the embedded demo scene).
+    /// The scene: a scene file (TOML) or a glTF scene (.gltf, .glb); default the
+    /// embedded demo scene.
     pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub allow: AllowArgs,
+    #[command(flatten)]
+    pub input: InputArgs,
     /// Render one frame of the viewer, save it as PNG and exit.
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
@@ -41,10 +43,17 @@ pub struct Args {
 /// Runs `viscut view`.
 pub fn run(a: Args) -> Result<()> {
     let mut scene = match &a.scene {
-        Some(p) => Scene::load(p, &a.allow.folders()?)?,
+        Some(p) => a.input.load(p, &a.allow.folders()?)?,
         None => {
             std::fs::create_dir_all(&a.demo_dir)?;
-            demo_scene(&a.demo_dir)?
+            let s = demo_scene(&a.demo_dir)?;
+            if a.input.env.is_some() {
+                bail!("--env is for a scene given by path; the demo scene has its own lighting");
+            }
+            if a.input.no_ground {
+                bail!("--no-ground is for glTF scenes");
+            }
+            s
         }
     };
     if a.quick {

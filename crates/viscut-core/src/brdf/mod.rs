@@ -11,6 +11,12 @@
 //! | Phong, normalised | `phong.rs` | `diffuse`, `specular`, `exponent` α |
 //! | Ward, isotropic | `ward.rs` | `diffuse`, `specular`, `roughness` α |
 //! | GGX microfacet | `ggx.rs` | `diffuse`, `f0`, `roughness` |
+//! | glTF metallic-roughness | `metallic_roughness.rs` | `base_color`, `metallic`, `roughness` |
+//! | unlit (glTF `KHR_materials_unlit`) | `unlit.rs` | `color` |
+//!
+//! Every model is affine in its base colour (the first colour in the table), so a
+//! per-vertex albedo a multiplies it exactly: f_r(c ⊙ a) = f_r(0) + (c ⊙ a) ⊙
+//! (f_r(1) − f_r(0)) per channel ([`Brdf::with_base`], used by the engine's shading).
 //!
 //! Every model exposes its editable parameters through one visitor
 //! ([`ParamVisitor`], the pattern of Mitsuba 3's `traverse`), which is how the viewer
@@ -24,7 +30,9 @@
 mod blinn_phong;
 mod ggx;
 mod lambert;
+mod metallic_roughness;
 mod phong;
+mod unlit;
 mod ward;
 
 pub use blinn_phong::{
@@ -33,7 +41,9 @@ pub use blinn_phong::{
 };
 pub use ggx::{Ggx, ggx_d};
 pub use lambert::Lambert;
+pub use metallic_roughness::{MIN_ROUGHNESS, MetallicRoughness};
 pub use phong::Phong;
+pub use unlit::Unlit;
 pub use ward::Ward;
 
 use glam::Vec3;
@@ -58,6 +68,10 @@ pub enum Brdf {
     Ward(Ward),
     /// GGX microfacet.
     Ggx(Ggx),
+    /// glTF 2.0's metallic-roughness model.
+    MetallicRoughness(MetallicRoughness),
+    /// Unlit: its colour, whatever the light.
+    Unlit(Unlit),
 }
 
 impl Default for Brdf {
@@ -260,6 +274,8 @@ macro_rules! each_model {
             Brdf::Phong($m) => $body,
             Brdf::Ward($m) => $body,
             Brdf::Ggx($m) => $body,
+            Brdf::MetallicRoughness($m) => $body,
+            Brdf::Unlit($m) => $body,
         }
     };
 }
@@ -267,7 +283,15 @@ pub(crate) use each_model;
 
 impl Brdf {
     /// Names of the models, as the scene file and command line spell them.
-    pub const MODELS: [&'static str; 5] = ["lambert", "blinn-phong", "phong", "ward", "ggx"];
+    pub const MODELS: [&'static str; 7] = [
+        "lambert",
+        "blinn-phong",
+        "phong",
+        "ward",
+        "ggx",
+        "metallic-roughness",
+        "unlit",
+    ];
 
     /// The model's name.
     pub fn name(&self) -> &'static str {
@@ -277,6 +301,8 @@ impl Brdf {
             Brdf::Phong(_) => "phong",
             Brdf::Ward(_) => "ward",
             Brdf::Ggx(_) => "ggx",
+            Brdf::MetallicRoughness(_) => "metallic-roughness",
+            Brdf::Unlit(_) => "unlit",
         }
     }
 
@@ -288,6 +314,8 @@ impl Brdf {
             "phong" => Brdf::Phong(Phong::default()),
             "ward" => Brdf::Ward(Ward::default()),
             "ggx" => Brdf::Ggx(Ggx::default()),
+            "metallic-roughness" => Brdf::MetallicRoughness(MetallicRoughness::default()),
+            "unlit" => Brdf::Unlit(Unlit::default()),
             _ => {
                 return Err(CoreError::InvalidParameter(format!(
                     "unknown BRDF model {name:?} (expected one of {})",
@@ -297,23 +325,43 @@ impl Brdf {
         })
     }
 
-    /// Switches to another model, keeping the diffuse colour where both have one.
+    /// Switches to another model, keeping the base colour.
     pub fn with_model(&self, name: &str) -> Result<Self, CoreError> {
-        let mut next = Self::by_name(name)?;
-        let diffuse = self.diffuse();
-        let _ = next.set("diffuse", ParamValue::Color(diffuse));
-        let _ = next.set("albedo", ParamValue::Color(diffuse));
-        Ok(next)
+        Ok(Self::by_name(name)?.with_base(self.diffuse()))
     }
 
-    /// The diffuse colour (the albedo for Lambert).
+    /// The base colour: the albedo for Lambert, the diffuse colour of the other
+    /// reflection models, `base_color` for metallic-roughness, `color` for unlit.
     pub fn diffuse(&self) -> [f32; 3] {
+        *self.clone().base_mut()
+    }
+
+    /// The same model with the base colour `c` (see [`Brdf::diffuse`]). Every model is
+    /// affine in it, which is how a per-vertex albedo is applied exactly.
+    pub fn with_base(&self, c: [f32; 3]) -> Self {
+        let mut b = self.clone();
+        *b.base_mut() = c;
+        b
+    }
+
+    fn base_mut(&mut self) -> &mut [f32; 3] {
         match self {
-            Brdf::Lambert(m) => m.albedo,
-            Brdf::BlinnPhong(m) => m.diffuse,
-            Brdf::Phong(m) => m.diffuse,
-            Brdf::Ward(m) => m.diffuse,
-            Brdf::Ggx(m) => m.diffuse,
+            Brdf::Lambert(m) => &mut m.albedo,
+            Brdf::BlinnPhong(m) => &mut m.diffuse,
+            Brdf::Phong(m) => &mut m.diffuse,
+            Brdf::Ward(m) => &mut m.diffuse,
+            Brdf::Ggx(m) => &mut m.diffuse,
+            Brdf::MetallicRoughness(m) => &mut m.base_color,
+            Brdf::Unlit(m) => &mut m.color,
+        }
+    }
+
+    /// The radiance the surface shows by itself: the colour of an unlit material,
+    /// zero for every reflection model.
+    pub fn emitted(&self) -> Vec3 {
+        match self {
+            Brdf::Unlit(u) => Vec3::from(u.color),
+            _ => Vec3::ZERO,
         }
     }
 

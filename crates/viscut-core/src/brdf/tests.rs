@@ -62,7 +62,121 @@ fn all_models() -> Vec<Brdf> {
             f0: [0.9; 3],
             ..Default::default()
         }),
+        Brdf::MetallicRoughness(MetallicRoughness::default()),
+        Brdf::MetallicRoughness(MetallicRoughness {
+            base_color: [0.9, 0.6, 0.2],
+            metallic: 1.0,
+            roughness: 0.25,
+        }),
+        Brdf::MetallicRoughness(MetallicRoughness {
+            base_color: [0.3, 0.5, 0.7],
+            metallic: 0.4,
+            roughness: 0.7,
+        }),
     ]
+}
+
+/// glTF 2.0 appendix B written out in f64, term by term as the specification's
+/// pseudo-code does: the reference the metallic-roughness model is checked against.
+fn gltf_appendix_b(
+    (c, metallic, roughness): ([f64; 3], f64, f64),
+    n: Vec3,
+    l: Vec3,
+    v: Vec3,
+) -> [f64; 3] {
+    let d3 = |a: Vec3| a.as_dvec3();
+    let (n, l, v) = (d3(n), d3(l), d3(v));
+    let h = (l + v).normalize();
+    let alpha = roughness * roughness;
+    let a2 = alpha * alpha;
+    let (nl, nv, nh, vh) = (n.dot(l), n.dot(v), n.dot(h), v.dot(h).abs());
+    if nl <= 0.0 {
+        return [0.0; 3];
+    }
+    let d = a2 / (std::f64::consts::PI * (nh * nh * (a2 - 1.0) + 1.0).powi(2));
+    let vis = 1.0
+        / ((nl + (a2 + (1.0 - a2) * nl * nl).sqrt()) * (nv + (a2 + (1.0 - a2) * nv * nv).sqrt()));
+    let spec = vis * d;
+    let q = (1.0 - vh).powi(5);
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let metal = spec * (c[k] + (1.0 - c[k]) * q);
+        let f = 0.04 + 0.96 * q;
+        let dielectric = (1.0 - f) * c[k] / std::f64::consts::PI + f * spec;
+        *o = (1.0 - metallic) * dielectric + metallic * metal;
+    }
+    out
+}
+
+#[test]
+fn metallic_roughness_is_gltf_appendix_b() {
+    let n = Vec3::Y;
+    for (c, m, r) in [
+        ([0.8, 0.8, 0.8], 0.0, 0.5),
+        ([0.9, 0.6, 0.2], 1.0, 0.25),
+        ([0.3, 0.5, 0.7], 0.4, 0.7),
+        ([1.0, 1.0, 1.0], 0.5, 1.0),
+    ] {
+        let b = Brdf::MetallicRoughness(MetallicRoughness {
+            base_color: c,
+            metallic: m,
+            roughness: r,
+        });
+        for (l, v) in [
+            (dir(10.0, 0.0), dir(50.0, 170.0)),
+            (dir(70.0, 30.0), dir(20.0, 200.0)),
+            (dir(30.0, 0.0), dir(30.0, 180.0)),
+            (dir(85.0, 10.0), dir(80.0, 190.0)),
+        ] {
+            let got = b.eval(n, l, v);
+            let want = gltf_appendix_b((c.map(f64::from), m as f64, r as f64), n, l, v);
+            for k in 0..3 {
+                let tol = 2e-4 * want[k].abs().max(1.0);
+                assert!(
+                    (got[k] as f64 - want[k]).abs() <= tol,
+                    "c {c:?} m {m} r {r}: {got} vs {want:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_model_is_affine_in_its_base_colour() {
+    let n = Vec3::Y;
+    let (l, v) = (dir(35.0, 20.0), dir(25.0, 190.0));
+    for b in all_models()
+        .into_iter()
+        .chain([Brdf::Unlit(Unlit::default())])
+    {
+        let a = [0.25, 0.5, 0.9];
+        let f0 = b.with_base([0.0; 3]).eval(n, l, v);
+        let f1 = b.with_base([1.0; 3]).eval(n, l, v);
+        let fa = b.with_base(a).eval(n, l, v);
+        let affine = f0 + Vec3::from(a) * (f1 - f0);
+        assert!(
+            (fa - affine).abs().max_element() <= 1e-5 * fa.abs().max_element().max(1.0),
+            "{}: {fa} vs {affine}",
+            b.name()
+        );
+        assert_eq!(b.with_base(a).diffuse(), a, "{}", b.name());
+    }
+}
+
+#[test]
+fn white_metal_never_reflects_more_than_it_receives() {
+    // A white dielectric does at grazing angles (see the model's docs).
+    for (m, r) in [(1.0, 0.15), (1.0, 0.3), (1.0, 1.0)] {
+        let b = Brdf::MetallicRoughness(MetallicRoughness {
+            base_color: [1.0; 3],
+            metallic: m,
+            roughness: r,
+        });
+        for t in [0.0, 45.0, 80.0] {
+            let a = albedo(&b, Vec3::Y, dir(t, 20.0));
+            assert!(a <= 1.0 + 5e-3, "m {m} r {r} θ {t}: {a}");
+        }
+    }
 }
 
 #[test]

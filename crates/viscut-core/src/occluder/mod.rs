@@ -145,6 +145,11 @@ impl PlanarOccluder {
         &self.corners
     }
 
+    /// The plane's unit normal (the side distances are positive on).
+    pub fn normal(&self) -> Vec3 {
+        self.normal
+    }
+
     /// Signed distance of x from the plane.
     pub fn distance(&self, x: Vec3) -> f32 {
         self.normal.dot(x) - self.offset

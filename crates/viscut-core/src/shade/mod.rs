@@ -157,8 +157,12 @@ impl<'a> ShadeContext<'a> {
 
 impl ShadeContext<'_> {
     /// Outgoing radiance towards `wo` of a vertex with normal `n` and merged cut `cut`.
+    /// An unlit material returns its colour ([`Brdf::emitted`]).
     pub fn shade(&self, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
         assert_eq!(cut.indices.len(), cut.values.len());
+        if let Brdf::Unlit(u) = brdf {
+            return Vec3::from(u.color);
+        }
         let c = CutRef {
             indices: &cut.indices,
             values: &cut.values,
@@ -195,6 +199,9 @@ impl ShadeContext<'_> {
     /// `node_dirs`, never `records`.
     pub fn shade_scalar(&self, cut: &MergedCut, brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
         let (indices, values) = (&cut.indices[..], &cut.values[..]);
+        if let Brdf::Unlit(u) = brdf {
+            return Vec3::from(u.color);
+        }
         each_model!(brdf, m => if self.cosine {
             self.scalar_cosine(&m.prepare(n, wo), n, indices, values)
         } else {
@@ -207,6 +214,9 @@ impl ShadeContext<'_> {
     pub fn shade_leaves(&self, vis_cos: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
         let count = vis_cos.len();
         let first = (count - 1) as u32;
+        if let Brdf::Unlit(u) = brdf {
+            return Vec3::from(u.color);
+        }
         each_model!(brdf, m => {
             let p = m.prepare(n, wo);
             let light = self.light.nodes();

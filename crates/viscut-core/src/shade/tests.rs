@@ -5,7 +5,7 @@ use glam::Vec3;
 use rand::{RngExt, SeedableRng};
 
 use super::*;
-use crate::brdf::{BlinnPhong, Ggx, Lambert, Phong, Ward};
+use crate::brdf::{BlinnPhong, Ggx, Lambert, MetallicRoughness, Phong, Ward};
 use crate::cut::{Cut, CutCoding, CutStreams, ValueCoding};
 use crate::merge::{MergeOp, MergedCut, counter_merge};
 use crate::select::{CutSelector, ErrorMeasure, SelectParams};
@@ -78,6 +78,12 @@ fn models() -> Vec<Brdf> {
         ggx(0.02),
         ggx(0.3),
         ggx(1.0),
+        Brdf::MetallicRoughness(MetallicRoughness {
+            base_color: [0.9, 0.6, 0.2],
+            metallic: 0.7,
+            roughness: 0.2,
+        }),
+        Brdf::MetallicRoughness(MetallicRoughness::default()),
     ]
 }
 

@@ -42,6 +42,7 @@
 //! (vertex colours) and `lighting` (the environment and its light tree). Drawing is on
 //! the raster side ([`crate::raster::draw`]).
 
+mod albedo;
 mod cache;
 mod fidelity;
 mod field_group;
@@ -63,11 +64,12 @@ use viscut_core::light::{EnvMap, LightTree};
 use viscut_core::merge::MergedCut;
 use viscut_core::tree::DirectionTree;
 
+pub use albedo::VertexShading;
 pub use fidelity::Fidelity;
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
 pub use method::MergeMethod;
-pub use object::{Object, ObjectKind};
+pub use object::{Object, ObjectKind, off_ground_planes};
 pub use shade::NodeDirections;
 
 use crate::RenderError;

@@ -46,6 +46,9 @@ pub struct Object {
     pub translation: Vec3,
     /// Material.
     pub brdf: Brdf,
+    /// A linear RGB albedo per vertex that multiplies the material's base colour
+    /// ([`super::albedo`]), or `None`.
+    pub albedo: Option<Arc<[Vec3]>>,
     /// Shadowing.
     pub kind: ObjectKind,
 }
@@ -162,8 +165,35 @@ impl<'a> Receiver<'a> {
             object: i,
             vertex: v,
             kind: &obj.kind,
-            x: obj.mesh.positions[v] + obj.translation,
+            x: off_ground_planes(objects, i, obj.mesh.positions[v] + obj.translation),
             normal,
         }
     }
+}
+
+/// Where a vertex of object `i` at `x` is seen from by the grounds: a mesh vertex lying
+/// on a ground's plane (within [`viscut_core::occluder::ON_PLANE`], as the base of an
+/// object resting on the floor does) is put 2 · `ON_PLANE` off it, on the side of its
+/// object's centre, so that the ground blocks what lies behind it as it does for the
+/// vertices beside it; on the plane itself a ground blocks nothing (which is right only
+/// for the ground's own vertices). The brute-force reference places such vertices the
+/// same way.
+pub fn off_ground_planes(objects: &[Object], i: usize, x: Vec3) -> Vec3 {
+    use viscut_core::occluder::ON_PLANE;
+    let ObjectKind::Mesh { field, .. } = &objects[i].kind else {
+        return x;
+    };
+    let centre = field.centre() + objects[i].translation;
+    let mut x = x;
+    for g in objects {
+        if let ObjectKind::Ground { occluder } = &g.kind {
+            // Distances in the ground's frame: its plane does not turn.
+            let d = occluder.distance(x - g.translation);
+            if d.abs() <= ON_PLANE {
+                let side = occluder.distance(centre - g.translation).signum();
+                x += occluder.normal() * (side * 2.0 * ON_PLANE - d);
+            }
+        }
+    }
+    x
 }

@@ -51,6 +51,7 @@ impl Engine {
             let slot = self.cache.shade_slot(i);
             let merged = slot.merged;
             let is_ground = matches!(obj.kind, ObjectKind::Ground { .. });
+            let shading = obj.vertex_shading();
             count += slot
                 .colors
                 .par_iter_mut()
@@ -67,7 +68,7 @@ impl Engine {
                     };
                     let wo = (eye - x).normalize_or(n);
                     let m = &merged[v];
-                    *c = ctx.shade(m, &obj.brdf, n, wo);
+                    *c = shading.color(v, |b| ctx.shade(m, b, n, wo));
                     1usize
                 })
                 .sum::<usize>();
