@@ -23,21 +23,7 @@ fn split(glb: &[u8]) -> (Value, Vec<u8>) {
 
 /// A GLB of `json` and `bin`.
 fn join(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let total = 12 + 8 + j.len() + 8 + bin.len();
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(j);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(bin);
-    out
+    viscut_mesh::gltf_write::glb_container(json, bin.to_vec())
 }
 
 /// The Blender scene with its JSON edited by `f`.

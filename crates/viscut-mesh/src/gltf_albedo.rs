@@ -27,8 +27,14 @@ pub(crate) struct Albedo {
     values: Vec<[f32; 3]>,
     /// Whether any primitive gave something other than white.
     any: bool,
-    textures: HashMap<usize, Texture>,
+    /// Decoded images by image index (a texture adds only its sampler's wrap modes).
+    images: HashMap<usize, Texture>,
+    /// Texels decoded so far, against [`MAX_TOTAL_TEXELS`].
+    texels: u64,
 }
+
+/// The most texels one file's textures may hold together (2^28, 768 MiB as sRGB bytes).
+pub const MAX_TOTAL_TEXELS: u64 = 1 << 28;
 
 impl Albedo {
     /// Nothing read yet; `fold` as the module docs say.
@@ -38,7 +44,8 @@ impl Albedo {
             fold,
             values: Vec::new(),
             any: false,
-            textures: HashMap::new(),
+            images: HashMap::new(),
+            texels: 0,
         }
     }
 
@@ -56,15 +63,35 @@ impl Albedo {
         let count = prim.get(&Semantic::Positions).map_or(0, |a| a.count());
         let pbr = prim.material().pbr_metallic_roughness();
         let factor = if self.fold {
+            // The file is read without validation: the factor may be anything.
             let f = pbr.base_color_factor();
-            [f[0], f[1], f[2]]
+            let unit = |x: f32| {
+                if x.is_finite() {
+                    x.clamp(0.0, 1.0)
+                } else {
+                    1.0
+                }
+            };
+            [unit(f[0]), unit(f[1]), unit(f[2])]
         } else {
             [1.0; 3]
         };
         let mut mine = vec![factor; count];
         self.any |= factor != [1.0; 3];
+        let same_count = |a: &gltf::Accessor<'_>, what: &str| {
+            if a.count() == count {
+                Ok(())
+            } else {
+                Err(MeshErrorKind::Parse(format!(
+                    "accessor {} ({what}) has {} elements for {count} vertices",
+                    a.index(),
+                    a.count()
+                )))
+            }
+        };
         if let Some(c) = prim.get(&Semantic::Colors(0)) {
             check_accessor(&c, Role::Color, buffers, limits)?;
+            same_count(&c, "COLOR_0")?;
             let colours = reader
                 .read_colors(0)
                 .ok_or_else(|| unreadable("COLOR_0"))?
@@ -88,6 +115,7 @@ impl Albedo {
                 )));
             };
             check_accessor(&uv, Role::TexCoord, buffers, limits)?;
+            same_count(&uv, "TEXCOORD")?;
             let tex = self.texture(&info.texture(), buffers)?;
             let uvs = reader
                 .read_tex_coords(set)
@@ -105,27 +133,30 @@ impl Albedo {
         Ok(())
     }
 
-    /// Texture `t`, decoded once.
+    /// Texture `t`: its image, decoded once, with its sampler's wrap modes.
     fn texture(
         &mut self,
         t: &gltf::Texture<'_>,
         buffers: &[Vec<u8>],
-    ) -> Result<&Texture, MeshErrorKind> {
-        if !self.textures.contains_key(&t.index()) {
-            let img = t.source();
-            let s = t.sampler();
+    ) -> Result<Texture, MeshErrorKind> {
+        let img = t.source();
+        let s = t.sampler();
+        let fail = |m: String| {
+            MeshErrorKind::Parse(format!(
+                "texture {} (image {}): {m}",
+                t.index(),
+                img.index()
+            ))
+        };
+        if !self.images.contains_key(&img.index()) {
+            let budget = MAX_TOTAL_TEXELS - self.texels;
             let decoded = image_bytes(&img, buffers, self.base.as_deref())
-                .and_then(|b| Texture::decode(&b, [s.wrap_s(), s.wrap_t()]))
-                .map_err(|m| {
-                    MeshErrorKind::Parse(format!(
-                        "texture {} (image {}): {m}",
-                        t.index(),
-                        img.index()
-                    ))
-                })?;
-            self.textures.insert(t.index(), decoded);
+                .and_then(|b| Texture::decode(&b, budget))
+                .map_err(fail)?;
+            self.texels += decoded.texel_count();
+            self.images.insert(img.index(), decoded);
         }
-        Ok(&self.textures[&t.index()])
+        Ok(self.images[&img.index()].with_wrap([s.wrap_s(), s.wrap_t()]))
     }
 
     /// The albedo of the `count` vertices read, or `None` when it is white throughout.

@@ -69,8 +69,7 @@ pub(crate) fn read_checked(
     limits: &MeshLimits,
     node: Option<usize>,
 ) -> Result<Raw, MeshErrorKind> {
-    let (document, buffers) = (&c.document, &c.buffers);
-    let mut instances = instances(document)?;
+    let mut instances = instances(&c.document)?;
     if let Some(n) = node {
         instances.retain(|i| i.node == Some(n));
         let Some(first) = instances.first_mut() else {
@@ -80,6 +79,17 @@ pub(crate) fn read_checked(
         };
         first.world.w_axis = glam::Vec4::W;
     }
+    read_instances(c, base, limits, &instances)
+}
+
+/// The geometry of `instances` (placed by their world transforms) of a checked file.
+pub(crate) fn read_instances(
+    c: &Checked,
+    base: Option<&Path>,
+    limits: &MeshLimits,
+    instances: &[Instance<'_>],
+) -> Result<Raw, MeshErrorKind> {
+    let buffers = &c.buffers;
     let prims: Vec<_> = instances
         .iter()
         .flat_map(|i| i.mesh.primitives())
@@ -95,7 +105,7 @@ pub(crate) fn read_checked(
         albedo: crate::gltf_albedo::Albedo::new(base, fold),
     };
     let mut skipped = 0usize;
-    for inst in &instances {
+    for inst in instances {
         let m = inst.world;
         let nm = Mat3::from_mat4(m).inverse().transpose();
         for prim in inst.mesh.primitives() {
@@ -260,6 +270,7 @@ fn percent_decode(s: &str) -> Option<String> {
 
 /// One mesh instance: the node holding it (none when the file has no scene) and its
 /// world transform.
+#[derive(Clone)]
 pub(crate) struct Instance<'a> {
     /// The node.
     pub node: Option<usize>,

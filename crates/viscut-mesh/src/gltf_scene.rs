@@ -11,7 +11,7 @@ use std::path::Path;
 
 use glam::{Mat3, Vec3};
 
-use crate::gltf_io::{Checked, instances, open, read_checked};
+use crate::gltf_io::{Checked, instances, open, read_instances};
 use crate::{MeshError, MeshErrorKind};
 
 /// A glTF file's scene.
@@ -125,21 +125,46 @@ pub fn read_scene(path: &Path) -> Result<GltfScene, MeshError> {
 /// looked up in.
 pub fn decode_scene(bytes: &[u8], base: Option<&Path>) -> Result<GltfScene, MeshErrorKind> {
     let checked = open(bytes, base)?;
-    // Every node's geometry, vertex colours and textures are read once here, so that
-    // a broken part is refused when the scene is opened, not when it is first drawn.
-    for inst in instances(&checked.document)? {
-        if let Some(n) = inst.node {
-            read_checked(&checked, base, &crate::MeshLimits::DEFAULT, Some(n))?;
-        }
-    }
-    let Checked { document, buffers } = checked;
-    let mut warnings = unsupported(&document);
+    let all = instances(&checked.document)?;
+    let mut warnings = unsupported(&checked.document);
+    // Every mesh's geometry, vertex colours and textures are read and prepared once
+    // here (with the rotation and scale of its first node), so that a broken part is
+    // refused when the scene is opened, not when it is first drawn; a mesh without a
+    // triangle is left out with a warning. Together the parts stay within one mesh's
+    // limit, as a single-mesh read of the file would.
+    let limits = crate::MeshLimits::DEFAULT;
+    let mut meshes: std::collections::HashMap<usize, Option<u64>> = Default::default();
+    let mut total = 0u64;
     let mut nodes = Vec::new();
-    let mut camera = None;
-    for inst in instances(&document)? {
+    for inst in &all {
         let Some(index) = inst.node else { continue };
-        nodes.push(node(&document, index, &inst.mesh, inst.world, &buffers)?);
+        let vertices = match meshes.get(&inst.mesh.index()) {
+            Some(v) => *v,
+            None => {
+                let v = mesh_vertices(&checked, base, &limits, inst)?;
+                meshes.insert(inst.mesh.index(), v);
+                v
+            }
+        };
+        let Some(vertices) = vertices else {
+            warnings.push(format!(
+                "node {index} ({}) has no triangles and is left out",
+                inst.mesh.name().unwrap_or("unnamed mesh")
+            ));
+            continue;
+        };
+        total += vertices;
+        limits.check_vertices(total)?;
+        nodes.push(node(
+            &checked.document,
+            index,
+            &inst.mesh,
+            inst.world,
+            &checked.buffers,
+        )?);
     }
+    let document = &checked.document;
+    let mut camera = None;
     if let Some(scene) = document
         .default_scene()
         .or_else(|| document.scenes().next())
@@ -159,6 +184,31 @@ pub fn decode_scene(bytes: &[u8], base: Option<&Path>) -> Result<GltfScene, Mesh
         camera,
         warnings,
     })
+}
+
+/// The vertex count of a mesh instance, read and prepared as an object's would be
+/// (its rotation and scale, not its translation), or `None` when it has no triangle.
+fn mesh_vertices(
+    c: &Checked,
+    base: Option<&Path>,
+    limits: &crate::MeshLimits,
+    inst: &crate::gltf_io::Instance<'_>,
+) -> Result<Option<u64>, MeshErrorKind> {
+    let mut one = inst.clone();
+    one.world.w_axis = glam::Vec4::W;
+    let raw = read_instances(c, base, limits, &[one])?;
+    if raw.triangles.is_empty() {
+        return Ok(None);
+    }
+    let options = crate::LoadOptions {
+        normals: crate::NormalMode::File,
+        ..crate::LoadOptions::default()
+    };
+    match crate::build(raw, &options) {
+        Ok(l) => Ok(Some(l.mesh.positions.len() as u64)),
+        Err(MeshErrorKind::NoTriangles(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
 }
 
 /// One mesh node's description.
@@ -232,15 +282,25 @@ fn node(
     })
 }
 
-/// Appends `#<index>` to names that repeat.
+/// Appends `#<index>` to names that repeat (and `#` again while that is taken).
 fn unique_names(nodes: &mut [GltfNode]) {
-    let mut seen = std::collections::HashMap::<String, usize>::new();
+    let mut count = std::collections::HashMap::<String, usize>::new();
     for n in nodes.iter() {
-        *seen.entry(n.name.clone()).or_default() += 1;
+        *count.entry(n.name.clone()).or_default() += 1;
     }
+    let mut taken: std::collections::HashSet<String> = nodes
+        .iter()
+        .filter(|n| count[&n.name] == 1)
+        .map(|n| n.name.clone())
+        .collect();
     for n in nodes.iter_mut() {
-        if seen[&n.name] > 1 {
-            n.name = format!("{}#{}", n.name, n.index);
+        if count[&n.name] > 1 {
+            let mut name = format!("{}#{}", n.name, n.index);
+            while taken.contains(&name) {
+                name.push('#');
+            }
+            taken.insert(name.clone());
+            n.name = name;
         }
     }
 }

@@ -1,10 +1,13 @@
 //! Base-colour textures of a glTF file, sampled at the vertices.
 //!
 //! An image is a PNG or JPEG (the two formats glTF 2.0 allows) in a buffer view, a
-//! `data:` URI or a file inside the glTF's folder; the image crate decodes it under
-//! [`image::Limits`] sized from [`MAX_TEXELS`], so that a small file that declares a
-//! huge picture is refused before anything is allocated. Texels are sRGB-encoded (the
-//! specification's rule for `baseColorTexture`) and are decoded to linear RGB once.
+//! `data:` URI or a file inside the glTF's folder. Its size is read from its header
+//! and checked against [`MAX_TEXELS`] and the file's remaining budget before it is
+//! decoded, and the image crate decodes it under [`image::Limits`] sized from them, so
+//! that a small file that declares a huge picture is refused before anything is
+//! allocated. Texels are kept as the sRGB bytes they are (the specification's encoding
+//! for `baseColorTexture`), shared between the textures that use one image, and turned
+//! linear through a table when sampled.
 //!
 //! Sampling is bilinear at the vertex's `TEXCOORD_n`, with the sampler's wrap modes
 //! (repeat, mirrored repeat, clamp to edge), as a texture unit with linear
@@ -18,13 +21,20 @@ use gltf::texture::WrappingMode;
 /// The most texels an image may have (8192²).
 pub const MAX_TEXELS: u64 = 1 << 26;
 
-/// A decoded texture in linear RGB, with its sampler's wrap modes.
+/// A decoded image (sRGB bytes), with the wrap modes of the sampler it is read with.
+#[derive(Clone)]
 pub(crate) struct Texture {
     width: u32,
     height: u32,
-    /// Linear RGB per texel, rows from the top (glTF's v = 0 is the image's top row).
-    texels: Vec<[f32; 3]>,
+    /// sRGB bytes per texel, rows from the top (glTF's v = 0 is the image's top row).
+    texels: std::sync::Arc<[[u8; 3]]>,
     wrap: [WrappingMode; 2],
+}
+
+/// The linear value of each sRGB byte.
+fn lut() -> &'static [f32; 256] {
+    static LUT: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    LUT.get_or_init(|| std::array::from_fn(|v| srgb_to_linear(v as f32 / 255.0)))
 }
 
 /// The sRGB transfer function's inverse (IEC 61966-2-1).
@@ -37,48 +47,70 @@ pub(crate) fn srgb_to_linear(c: f32) -> f32 {
 }
 
 impl Texture {
-    /// Decodes an image's bytes (PNG or JPEG).
-    pub(crate) fn decode(bytes: &[u8], wrap: [WrappingMode; 2]) -> Result<Self, String> {
-        let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-            .with_guessed_format()
-            .map_err(|e| e.to_string())?;
-        match reader.format() {
+    /// Decodes an image's bytes (PNG or JPEG) of at most `budget` texels (and
+    /// [`MAX_TEXELS`]), checking its declared size first.
+    pub(crate) fn decode(bytes: &[u8], budget: u64) -> Result<Self, String> {
+        let reader = || {
+            image::ImageReader::new(std::io::Cursor::new(bytes))
+                .with_guessed_format()
+                .map_err(|e| e.to_string())
+        };
+        match reader()?.format() {
             Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
             Some(f) => return Err(format!("{f:?} images are not glTF 2.0 textures")),
             None => return Err("not a PNG or JPEG image".into()),
         }
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(16384);
-        limits.max_image_height = Some(16384);
-        limits.max_alloc = Some(MAX_TEXELS * 8);
-        reader.limits(limits);
-        let img = reader.decode().map_err(|e| e.to_string())?.into_rgb8();
-        let (width, height) = img.dimensions();
-        if u64::from(width) * u64::from(height) > MAX_TEXELS {
+        let (w, h) = reader()?.into_dimensions().map_err(|e| e.to_string())?;
+        let count = u64::from(w) * u64::from(h);
+        let limit = MAX_TEXELS.min(budget);
+        if count == 0 || count > limit {
             return Err(format!(
-                "{width} × {height} texels, more than viscut's limit of {MAX_TEXELS}"
+                "{w} × {h} texels, outside 1..={limit} (viscut's limit of {MAX_TEXELS} per image and {} per file)",
+                crate::gltf_albedo::MAX_TOTAL_TEXELS
             ));
         }
-        let lut: Vec<f32> = (0..=255u8)
-            .map(|v| srgb_to_linear(f32::from(v) / 255.0))
-            .collect();
-        let texels = img
-            .pixels()
-            .map(|p| [lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize]])
-            .collect();
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(w);
+        limits.max_image_height = Some(h);
+        limits.max_alloc = Some(count * 16);
+        let mut r = reader()?;
+        r.limits(limits);
+        let img = r.decode().map_err(|e| e.to_string())?.into_rgb8();
+        let (width, height) = img.dimensions();
+        if (width, height) != (w, h) {
+            return Err(format!(
+                "declares {w} × {h} texels but holds {width} × {height}"
+            ));
+        }
+        let texels = img.pixels().map(|p| p.0).collect();
         Ok(Self {
             width,
             height,
             texels,
-            wrap,
+            wrap: [WrappingMode::Repeat; 2],
         })
     }
 
-    /// The texel at integer coordinates after wrapping.
+    /// The same image read with other wrap modes.
+    pub(crate) fn with_wrap(&self, wrap: [WrappingMode; 2]) -> Self {
+        Self {
+            wrap,
+            ..self.clone()
+        }
+    }
+
+    /// How many texels it has.
+    pub(crate) fn texel_count(&self) -> u64 {
+        u64::from(self.width) * u64::from(self.height)
+    }
+
+    /// The linear texel at integer coordinates after wrapping.
     fn texel(&self, x: i64, y: i64) -> [f32; 3] {
         let x = wrap(x, self.width, self.wrap[0]);
         let y = wrap(y, self.height, self.wrap[1]);
-        self.texels[y * self.width as usize + x]
+        let t = self.texels[y * self.width as usize + x];
+        let lut = lut();
+        [lut[t[0] as usize], lut[t[1] as usize], lut[t[2] as usize]]
     }
 
     /// The bilinear sample at texture coordinates (u, v), texel centres at half
@@ -160,7 +192,7 @@ mod tests {
         Texture {
             width: 2,
             height: 1,
-            texels: vec![[0.0; 3], [1.0; 3]],
+            texels: vec![[0; 3], [255; 3]].into(),
             wrap: [wrap, wrap],
         }
     }
@@ -170,11 +202,17 @@ mod tests {
         let t = tex(WrappingMode::ClampToEdge);
         assert_eq!(t.sample([0.25, 0.5]), [0.0; 3], "texel centre");
         assert_eq!(t.sample([0.75, 0.5]), [1.0; 3]);
-        assert_eq!(t.sample([0.5, 0.5]), [0.5; 3], "between centres");
+        assert!(
+            (t.sample([0.5, 0.5])[0] - 0.5).abs() < 1e-6,
+            "between centres"
+        );
         assert_eq!(t.sample([-3.0, 9.0]), [0.0; 3], "clamped");
         let r = tex(WrappingMode::Repeat);
         assert_eq!(r.sample([1.25, 0.5]), [0.0; 3]);
-        assert_eq!(r.sample([0.0, 0.5]), [0.5; 3], "wraps across the edge");
+        assert!(
+            (r.sample([0.0, 0.5])[0] - 0.5).abs() < 1e-6,
+            "wraps across the edge"
+        );
         let m = tex(WrappingMode::MirroredRepeat);
         assert_eq!(m.sample([1.25, 0.5]), [1.0; 3], "mirrored");
         assert!(t.sample([f32::NAN, 0.0]).iter().all(|c| c.is_finite()));
@@ -190,13 +228,20 @@ mod tests {
 
     #[test]
     fn bad_images_are_refused() {
-        let w = [WrappingMode::Repeat; 2];
+        let w = MAX_TEXELS;
         assert!(Texture::decode(b"not an image", w).is_err());
         // A PNG header declaring 100000 × 100000 pixels, with nothing after it.
-        let mut png = b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR".to_vec();
-        png.extend(100_000u32.to_be_bytes());
-        png.extend(100_000u32.to_be_bytes());
-        png.extend([8, 2, 0, 0, 0, 0, 0, 0, 0]);
-        assert!(Texture::decode(&png, w).is_err());
+        let mut ihdr = b"IHDR".to_vec();
+        ihdr.extend(100_000u32.to_be_bytes());
+        ihdr.extend(100_000u32.to_be_bytes());
+        ihdr.extend([8, 2, 0, 0, 0]);
+        let mut png = b"\x89PNG\r\n\x1a\n\0\0\0\r".to_vec();
+        png.extend(&ihdr);
+        png.extend(crc32fast::hash(&ihdr).to_be_bytes());
+        png.extend(0u32.to_be_bytes());
+        png.extend(b"IDAT");
+        png.extend(crc32fast::hash(b"IDAT").to_be_bytes());
+        let e = Texture::decode(&png, w).err().unwrap();
+        assert!(e.contains("100000 × 100000"), "{e}");
     }
 }

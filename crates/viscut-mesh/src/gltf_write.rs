@@ -113,7 +113,7 @@ pub fn encode_glb(
     if !cameras.is_empty() {
         doc["cameras"] = json!(cameras);
     }
-    Ok(container(&doc, bin))
+    Ok(glb_container(&doc, bin))
 }
 
 /// The JSON arrays and the binary chunk being made.
@@ -240,8 +240,9 @@ fn vec3_bytes(v: &[Vec3]) -> Vec<u8> {
         .collect()
 }
 
-/// The GLB container around a JSON document and a binary chunk.
-fn container(doc: &Value, mut bin: Vec<u8>) -> Vec<u8> {
+/// The GLB container around a JSON document and a binary chunk (each padded to 4
+/// bytes, as the specification requires).
+pub fn glb_container(doc: &Value, mut bin: Vec<u8>) -> Vec<u8> {
     let mut json = serde_json::to_vec(doc).expect("a JSON value serialises");
     while !json.len().is_multiple_of(4) {
         json.push(b' ');

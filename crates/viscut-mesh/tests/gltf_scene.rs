@@ -136,20 +136,8 @@ fn edited(f: impl FnOnce(&mut serde_json::Value)) -> Vec<u8> {
     let glb = std::fs::read(blender_scene()).unwrap();
     let len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
     let mut json: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).unwrap();
-    let bin = &glb[20 + len..];
     f(&mut json);
-    let mut j = serde_json::to_vec(&json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend(((12 + 8 + j.len() + bin.len()) as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(j);
-    out.extend(bin);
-    out
+    viscut_mesh::gltf_write::glb_container(&json, glb[20 + len + 8..].to_vec())
 }
 
 #[test]
@@ -184,4 +172,21 @@ fn what_is_not_drawn_is_named_one_line_each() {
     );
     assert_eq!(s.warnings.len(), 7, "{w}");
     assert!(s.camera.is_none(), "an orthographic camera is not used");
+}
+
+#[test]
+fn a_node_without_triangles_is_left_out_with_a_warning() {
+    use serde_json::json;
+    let glb = edited(|j| {
+        j["meshes"][4]["primitives"][0]["mode"] = json!(1);
+    });
+    let s = viscut_mesh::gltf_scene::decode_scene(&glb, None).unwrap();
+    let names: Vec<&str> = s.nodes.iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(names, ["Floor", "Pedestal", "Ball", "Vase"]);
+    let w = s.warnings.join("\n");
+    assert!(
+        w.contains("node 4 (KnobMesh) has no triangles") && w.contains("node 5"),
+        "{w}"
+    );
+    assert!(w.contains("1 primitives are not triangles"), "{w}");
 }

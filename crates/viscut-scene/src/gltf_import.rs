@@ -23,10 +23,14 @@
 //! above the lowest point of every other part), and covers the middle of the others
 //! (their bounding box's centre, seen from above, lies inside its own). The largest
 //! floor-like part becomes the scene's ground: a viscut `ground` of its larger
-//! horizontal extent, at its top, centred on it, with its material (its per-vertex
-//! albedo is not carried over; a warning says so when it has one). Without one, a
-//! ground three times the scene's larger horizontal extent is put under the scene's
-//! bounding box, unless the caller asks for none (`--no-ground`).
+//! horizontal extent, 129 vertices a side, at its top, centred on it, with its material
+//! and, when it has a texture or vertex colours, their albedo seen from above
+//! (`albedo_from`, [`viscut_mesh::transfer`]). Without one, a ground three times the
+//! scene's larger horizontal extent is put under the scene's bounding box, unless the
+//! caller asks for none (`--no-ground`) or every material is unlit (a baked scene,
+//! `viscut render --bake`: nothing in it is lit, so it is tone-mapped by clamping, to
+//! show its colours as they are, and precomputed at the lightest settings, N = 2^10
+//! and 2 × 6 × 2 × 2 field points, since no shadow is drawn).
 
 use std::path::{Path, PathBuf};
 
@@ -217,17 +221,25 @@ pub fn floor_like(nodes: &[GltfNode]) -> Option<usize> {
     let (slo, shi) = scene_bounds(nodes);
     let scene_size = (shi - slo).max_element();
     let area = |n: &GltfNode| (n.bounds.1.x - n.bounds.0.x) * (n.bounds.1.z - n.bounds.0.z);
+    // Bounds of the nodes before k and after k, so that "every other node" costs O(1).
+    let empty = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    let grow = |(lo, hi): (Vec3, Vec3), n: &GltfNode| (lo.min(n.bounds.0), hi.max(n.bounds.1));
+    let mut before = vec![empty; nodes.len() + 1];
+    for (k, n) in nodes.iter().enumerate() {
+        before[k + 1] = grow(before[k], n);
+    }
+    let mut after = vec![empty; nodes.len() + 1];
+    for (k, n) in nodes.iter().enumerate().rev() {
+        after[k] = grow(after[k + 1], n);
+    }
     (0..nodes.len())
         .filter(|&k| {
             let (lo, hi) = nodes[k].bounds;
             let ext = hi - lo;
-            let others: Vec<GltfNode> = nodes
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != k)
-                .map(|(_, n)| n.clone())
-                .collect();
-            let (olo, ohi) = scene_bounds(&others);
+            let (olo, ohi) = (
+                before[k].0.min(after[k + 1].0),
+                before[k].1.max(after[k + 1].1),
+            );
             let centre = (olo + ohi) / 2.0;
             ext.y <= 0.01 * ext.x.max(ext.z)
                 && hi.y <= olo.y + 0.01 * scene_size

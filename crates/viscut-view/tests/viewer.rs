@@ -103,9 +103,14 @@ fn wait_for(h: &mut Harness<'_, ViewerApp>, what: &str, mut done: impl FnMut(&Vi
 /// The viewer on the test scene (data cached in `cache`), 900 × 560, after its first
 /// result.
 fn start_viewer(cache: &Path) -> Harness<'static, ViewerApp> {
+    start(scene(cache), None)
+}
+
+/// The viewer on `scene` (read from `path`), 900 × 560, after its first result.
+fn start(scene: Scene, path: Option<std::path::PathBuf>) -> Harness<'static, ViewerApp> {
     let opts = ViewOptions {
-        scene: scene(cache),
-        scene_path: None,
+        scene,
+        scene_path: path,
         build: BuildOptions {
             backend: Backend::Bvh,
             ..Default::default()
@@ -307,23 +312,7 @@ fn a_gltf_scene_opens_part_by_part_and_saves_as_gltf_parts() {
     (p.log2_n, p.spheres, p.grid) = (Some(10), Some(4), Some(4));
     (p.ground_rings, p.ground_far_rings, p.ground_sectors) = (Some(8), Some(4), Some(16));
     p.data_dir = Some(d.path().to_path_buf());
-    let opts = ViewOptions {
-        scene,
-        scene_path: Some(glb.clone()),
-        build: BuildOptions {
-            backend: Backend::Bvh,
-            ..Default::default()
-        },
-        screenshot: None,
-        size: [900.0, 560.0],
-        measure: None,
-    };
-    let outcome = Arc::new(Mutex::new(None));
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(900.0, 560.0))
-        .wgpu()
-        .build_eframe(|cc| ViewerApp::new(cc, opts, outcome));
-    wait_for(&mut h, "the first result", |a| a.ready());
+    let mut h = start(scene, Some(glb.clone()));
     // Every part is an object of its own, with its glTF material's factors to edit.
     for part in ["Pedestal", "Ball", "Vase", "Knob", "Knob.001"] {
         let _ = h.get_by_label(part);

@@ -27,8 +27,16 @@ pub fn run(a: Args) -> Result<()> {
         bail!("{}: not a glTF file (.gltf or .glb)", a.gltf.display());
     }
     let mut scene = a.input.load(&a.gltf, &a.allow.folders()?)?;
-    let out_dir = std::path::absolute(a.output.parent().unwrap_or(Path::new("")))?;
-    let gltf_dir = std::path::absolute(&scene.base)?;
+    // A bare file name's folder is the working directory.
+    let folder = |p: &Path| {
+        if p.as_os_str().is_empty() {
+            PathBuf::from(".")
+        } else {
+            p.to_path_buf()
+        }
+    };
+    let out_dir = std::path::absolute(folder(a.output.parent().unwrap_or(Path::new(""))))?;
+    let gltf_dir = std::path::absolute(folder(&scene.base))?;
     // The file is named relative to the scene when it lies in the scene's folder, else
     // by its absolute path (then the scene is opened with --allow that folder).
     let name = |p: &Path| -> Result<PathBuf> {

@@ -45,6 +45,11 @@ struct Timings {
 
 /// Runs `viscut render`.
 pub fn run(a: Args) -> Result<()> {
+    if let Some(p) = &a.bake
+        && !p.extension().is_some_and(|x| x.eq_ignore_ascii_case("glb"))
+    {
+        bail!("--bake {}: the baked scene is written as .glb", p.display());
+    }
     let b = a.scene.build()?;
     let first = b.engine.last_times();
     let im = &b.scene.file.image;
@@ -57,9 +62,6 @@ pub fn run(a: Args) -> Result<()> {
         vertex_colors(&b.engine).write(p)?;
     }
     if let Some(p) = &a.bake {
-        if !p.extension().is_some_and(|x| x.eq_ignore_ascii_case("glb")) {
-            bail!("--bake {}: the baked scene is written as .glb", p.display());
-        }
         let aspect = im.width as f32 / im.height as f32;
         let bytes = bake_glb(&b.engine, &b.camera, aspect, (im.exposure, im.tonemap))
             .map_err(|k| anyhow::anyhow!("{}: {k}", p.display()))?;

@@ -53,6 +53,31 @@ pub fn ggx_d(alpha: f32, nh: f32) -> f32 {
     a2 / (std::f32::consts::PI * t * t)
 }
 
+/// What a GGX lobe needs of one light direction (x, y, z) at normal `n`, viewer
+/// `wo`: cos θ_i, D(h) for α² = `a2`, and the Schlick weight (1 − ω·h)⁵ (ω_i·h =
+/// ω_o·h), written without branches for the lanes.
+#[inline(always)]
+pub(crate) fn lobe_terms(
+    n: Vec3,
+    wo: Vec3,
+    a2: f32,
+    (x, y, z): (f32, f32, f32),
+) -> (f32, f32, f32) {
+    let cos_i = n.x * x + n.y * y + n.z * z;
+    let (hx, hy, hz) = (x + wo.x, y + wo.y, z + wo.z);
+    let inv = lanes_inv_length(hx * hx + hy * hy + hz * hz);
+    let (hx, hy, hz) = (hx * inv, hy * inv, hz * inv);
+    let nh = n.x * hx + n.y * hy + n.z * hz;
+    let nh = if nh > 0.0 { nh } else { 0.0 };
+    let t = nh * nh * (a2 - 1.0) + 1.0;
+    let d = a2 / (std::f32::consts::PI * t * t);
+    let ih = x * hx + y * hy + z * hz;
+    let ih = if ih > 0.0 { ih } else { 0.0 };
+    let q = 1.0 - if ih < 1.0 { ih } else { 1.0 };
+    let q2 = q * q;
+    (cos_i, d, q2 * q2 * q)
+}
+
 /// GGX at one vertex.
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedGgx {
@@ -90,25 +115,13 @@ impl PreparedBrdf for PreparedGgx {
         let mut dv = [0.0; LANES];
         let mut p5 = [0.0; LANES];
         for j in 0..LANES {
-            let (x, y, z) = (w[0][j], w[1][j], w[2][j]);
-            let cos_i = n.x * x + n.y * y + n.z * z;
-            let (hx, hy, hz) = (x + wo.x, y + wo.y, z + wo.z);
-            let inv = lanes_inv_length(hx * hx + hy * hy + hz * hz);
-            let (hx, hy, hz) = (hx * inv, hy * inv, hz * inv);
-            let nh = n.x * hx + n.y * hy + n.z * hz;
-            let nh = if nh > 0.0 { nh } else { 0.0 };
-            let t = nh * nh * (a2 - 1.0) + 1.0;
-            let d = a2 / (std::f32::consts::PI * t * t);
+            let (cos_i, d, q5) = lobe_terms(n, wo, a2, (w[0][j], w[1][j], w[2][j]));
             let lit = cos_i > 0.0;
             let c = if lit { cos_i } else { 1.0 };
             let lambda_i = (c * c * (1.0 - a2) + a2).sqrt();
             let vis = 0.5 / (self.cos_o * lambda_i + c * self.lambda_o);
             dv[j] = if lit { d * vis } else { 0.0 };
-            let ih = x * hx + y * hy + z * hz;
-            let ih = if ih > 0.0 { ih } else { 0.0 };
-            let q = 1.0 - if ih < 1.0 { ih } else { 1.0 };
-            let q2 = q * q;
-            p5[j] = q2 * q2 * q;
+            p5[j] = q5;
         }
         for (c, fc) in f.iter_mut().enumerate() {
             let (base, f0) = (self.diffuse[c], self.f0[c]);

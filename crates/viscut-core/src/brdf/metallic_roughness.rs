@@ -29,7 +29,8 @@
 
 use glam::Vec3;
 
-use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam, lanes_inv_length};
+use super::ggx::lobe_terms;
+use super::{BrdfModel, MIN_COS, ParamVisitor, PreparedBrdf, ScalarParam};
 use crate::lanes::{LANES, Lanes};
 
 /// The smallest roughness the model takes (α = 4·10⁻⁴).
@@ -73,24 +74,12 @@ impl PreparedMetallicRoughness {
     /// f_r = c · a + b for one direction, as the pair (a, b).
     #[inline(always)]
     fn terms(&self, x: f32, y: f32, z: f32) -> (f32, f32) {
-        let (n, wo, a2) = (self.n, self.wo, self.a2);
-        let cos_i = n.x * x + n.y * y + n.z * z;
-        let (hx, hy, hz) = (x + wo.x, y + wo.y, z + wo.z);
-        let inv = lanes_inv_length(hx * hx + hy * hy + hz * hz);
-        let (hx, hy, hz) = (hx * inv, hy * inv, hz * inv);
-        let nh = n.x * hx + n.y * hy + n.z * hz;
-        let nh = if nh > 0.0 { nh } else { 0.0 };
-        let t = nh * nh * (a2 - 1.0) + 1.0;
-        let d = a2 / (std::f32::consts::PI * t * t);
+        let a2 = self.a2;
+        let (cos_i, d, q) = lobe_terms(self.n, self.wo, a2, (x, y, z));
         let lit = cos_i > 0.0;
         let c = if lit { cos_i } else { 1.0 };
         let vis = 1.0 / ((c + (c * c * (1.0 - a2) + a2).sqrt()) * self.lambda_o);
         let s = if lit { d * vis } else { 0.0 };
-        let oh = wo.x * hx + wo.y * hy + wo.z * hz;
-        let oh = if oh > 0.0 { oh } else { 0.0 };
-        let r = 1.0 - if oh < 1.0 { oh } else { 1.0 };
-        let r2 = r * r;
-        let q = r2 * r2 * r;
         let fd = 0.04 + 0.96 * q;
         let m = self.metallic;
         let a = (1.0 - m) * (1.0 - fd) * std::f32::consts::FRAC_1_PI + m * s * (1.0 - q);

@@ -176,8 +176,8 @@ impl<'a> Receiver<'a> {
 /// object resting on the floor does) is put 2 · `ON_PLANE` off it, on the side of its
 /// object's centre, so that the ground blocks what lies behind it as it does for the
 /// vertices beside it; on the plane itself a ground blocks nothing (which is right only
-/// for the ground's own vertices). The brute-force reference places such vertices the
-/// same way.
+/// for the ground's own vertices, and is kept for an object whose centre lies in the
+/// plane too). The brute-force reference places such vertices the same way.
 pub fn off_ground_planes(objects: &[Object], i: usize, x: Vec3) -> Vec3 {
     use viscut_core::occluder::ON_PLANE;
     let ObjectKind::Mesh { field, .. } = &objects[i].kind else {
@@ -189,9 +189,10 @@ pub fn off_ground_planes(objects: &[Object], i: usize, x: Vec3) -> Vec3 {
         if let ObjectKind::Ground { occluder } = &g.kind {
             // Distances in the ground's frame: its plane does not turn.
             let d = occluder.distance(x - g.translation);
-            if d.abs() <= ON_PLANE {
-                let side = occluder.distance(centre - g.translation).signum();
-                x += occluder.normal() * (side * 2.0 * ON_PLANE - d);
+            let c = occluder.distance(centre - g.translation);
+            // An object lying in the plane itself (a rug on the floor) has no side.
+            if d.abs() <= ON_PLANE && c.abs() > ON_PLANE {
+                x += occluder.normal() * (c.signum() * 2.0 * ON_PLANE - d);
             }
         }
     }
