@@ -162,6 +162,38 @@ fn check_references(root: &gltf::json::Root) -> Result<(), MeshErrorKind> {
             }
         }
     }
+    check_images(root)
+}
+
+/// Refuses what the gltf crate's image and texture accessors would unwrap: an image
+/// with neither a buffer view nor a URI, one in a buffer view without a MIME type (the
+/// specification requires it there), and references past the end of their arrays.
+fn check_images(root: &gltf::json::Root) -> Result<(), MeshErrorKind> {
+    let views = root.buffer_views.len();
+    for (i, img) in root.images.iter().enumerate() {
+        let fault = match (&img.buffer_view, &img.uri) {
+            (Some(v), _) if v.value() >= views => {
+                Some(format!("names buffer view {}, but there are {views}", v.value()))
+            }
+            (Some(_), _) if img.mime_type.is_none() => {
+                Some("lies in a buffer view without a mimeType".to_string())
+            }
+            (None, None) => Some("has neither a bufferView nor a uri".to_string()),
+            _ => None,
+        };
+        if let Some(f) = fault {
+            return Err(parse_err(format!("image {i} {f}")));
+        }
+    }
+    let (images, samplers) = (root.images.len(), root.samplers.len());
+    for (i, t) in root.textures.iter().enumerate() {
+        if t.source.value() >= images || t.sampler.is_some_and(|s| s.value() >= samplers) {
+            return Err(parse_err(format!(
+                "texture {i} names image {} or a sampler past the file's {images} images and {samplers} samplers",
+                t.source.value()
+            )));
+        }
+    }
     Ok(())
 }
 
