@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use gltf::mesh::Semantic;
 
-use crate::gltf_io::{Role, check_accessor};
-use crate::gltf_texture::{Texture, image_bytes};
+use crate::gltf_check::{Role, check_accessor};
+use crate::gltf_texture::{MAX_TOTAL_TEXELS, Texture, image_bytes};
 use crate::{MeshErrorKind, MeshLimits};
 
 /// The albedo gathered so far, with the textures decoded for it.
@@ -32,9 +32,6 @@ pub(crate) struct Albedo {
     /// Texels decoded so far, against [`MAX_TOTAL_TEXELS`].
     texels: u64,
 }
-
-/// The most texels one file's textures may hold together (2^28, 768 MiB as sRGB bytes).
-pub const MAX_TOTAL_TEXELS: u64 = 1 << 28;
 
 impl Albedo {
     /// Nothing read yet; `fold` as the module docs say.

@@ -234,9 +234,9 @@ fn node(
             continue;
         }
         if let Some(pos) = p.get(&gltf::mesh::Semantic::Positions) {
-            crate::gltf_io::check_accessor(
+            crate::gltf_check::check_accessor(
                 &pos,
-                crate::gltf_io::Role::Position,
+                crate::gltf_check::Role::Position,
                 buffers,
                 &crate::MeshLimits::DEFAULT,
             )?;

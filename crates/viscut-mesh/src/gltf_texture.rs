@@ -21,6 +21,9 @@ use gltf::texture::WrappingMode;
 /// The most texels an image may have (8192²).
 pub const MAX_TEXELS: u64 = 1 << 26;
 
+/// The most texels one file's textures may hold together (2^28, 768 MiB as sRGB bytes).
+pub const MAX_TOTAL_TEXELS: u64 = 1 << 28;
+
 /// A decoded image (sRGB bytes), with the wrap modes of the sampler it is read with.
 #[derive(Clone)]
 pub(crate) struct Texture {
@@ -66,7 +69,7 @@ impl Texture {
         if count == 0 || count > limit {
             return Err(format!(
                 "{w} × {h} texels, outside 1..={limit} (viscut's limit of {MAX_TEXELS} per image and {} per file)",
-                crate::gltf_albedo::MAX_TOTAL_TEXELS
+                MAX_TOTAL_TEXELS
             ));
         }
         let mut limits = image::Limits::default();
@@ -179,7 +182,7 @@ pub(crate) fn image_bytes(
                 })
         }
         gltf::image::Source::Uri { uri, .. } => {
-            crate::gltf_io::uri_data(uri, base, MAX_TEXELS as usize * 4)
+            crate::gltf_check::uri_data(uri, base, MAX_TEXELS as usize * 4)
         }
     }
 }

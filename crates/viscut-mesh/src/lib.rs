@@ -26,6 +26,7 @@
 
 pub mod distance;
 mod gltf_albedo;
+mod gltf_check;
 mod gltf_io;
 pub mod gltf_scene;
 mod gltf_texture;

@@ -47,7 +47,7 @@ pub struct Object {
     /// Material.
     pub brdf: Brdf,
     /// A linear RGB albedo per vertex that multiplies the material's base colour
-    /// ([`super::albedo`]), or `None`.
+    /// ([`VertexShading`](super::VertexShading)), or `None`.
     pub albedo: Option<Arc<[Vec3]>>,
     /// Shadowing.
     pub kind: ObjectKind,
