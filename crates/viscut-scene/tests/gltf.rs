@@ -271,8 +271,10 @@ fn a_baked_scene_opens_again_with_its_colours() {
 }
 
 /// Runs the Khronos glTF validator (npm `gltf-validator`) on `glb` and fails on any
-/// error it reports; skips with a message where node or the validator is absent.
+/// error it reports; skips with a message where node or the validator is absent,
+/// unless `VISCUT_REQUIRE_GLTF_VALIDATOR` is set (as `.ci/run` sets it).
 fn validate(glb: &[u8]) {
+    let required = std::env::var_os("VISCUT_REQUIRE_GLTF_VALIDATOR").is_some();
     let d = tempfile::tempdir().unwrap();
     let file = d.path().join("out.glb");
     std::fs::write(&file, glb).unwrap();
@@ -293,12 +295,20 @@ v.validateBytes(bytes).then((r) => {
     {
         Ok(o) => o,
         Err(_) => {
+            assert!(
+                !required,
+                "node is not installed, and the validator is required"
+            );
             eprintln!("skipped: node is not installed (the Khronos glTF validator runs on it)");
             return;
         }
     };
     let text = String::from_utf8_lossy(&out.stdout);
     if text.trim() == "ABSENT" {
+        assert!(
+            !required,
+            "gltf-validator is absent (NODE_PATH), and it is required"
+        );
         eprintln!(
             "skipped: the npm package gltf-validator is absent (set NODE_PATH to where it is)"
         );
