@@ -50,27 +50,17 @@ pub(crate) fn read(
     limits: &MeshLimits,
     node: Option<usize>,
 ) -> Result<Raw, MeshErrorKind> {
-    read_checked(&open(bytes, base)?, base, limits, node)
-}
-
-/// [`read`] of a checked file.
-pub(crate) fn read_checked(
-    c: &Checked,
-    base: Option<&Path>,
-    limits: &MeshLimits,
-    node: Option<usize>,
-) -> Result<Raw, MeshErrorKind> {
+    let c = open(bytes, base)?;
     let mut instances = instances(&c.document)?;
     if let Some(n) = node {
-        instances.retain(|i| i.node == Some(n));
-        let Some(first) = instances.first_mut() else {
+        let Some(one) = instances.iter().find(|i| i.node == Some(n)) else {
             return Err(parse_err(format!(
                 "node {n} is not a node with a mesh in the scene"
             )));
         };
-        first.world.w_axis = glam::Vec4::W;
+        instances = vec![one.without_translation()];
     }
-    read_instances(c, base, limits, &instances)
+    read_instances(&c, base, limits, &instances)
 }
 
 /// The geometry of `instances` (placed by their world transforms) of a checked file.
@@ -139,6 +129,16 @@ pub(crate) struct Instance<'a> {
     pub mesh: gltf::Mesh<'a>,
     /// Its world transform.
     pub world: Mat4,
+}
+
+impl Instance<'_> {
+    /// The same instance with the rotation and scale of its world transform only: the
+    /// geometry of its object, whose translation is the node's.
+    pub(crate) fn without_translation(&self) -> Self {
+        let mut one = self.clone();
+        one.world.w_axis = glam::Vec4::W;
+        one
+    }
 }
 
 /// Every mesh instance of the default scene (or of the first, or every mesh when there

@@ -194,9 +194,7 @@ fn mesh_vertices(
     limits: &crate::MeshLimits,
     inst: &crate::gltf_io::Instance<'_>,
 ) -> Result<Option<u64>, MeshErrorKind> {
-    let mut one = inst.clone();
-    one.world.w_axis = glam::Vec4::W;
-    let raw = read_instances(c, base, limits, &[one])?;
+    let raw = read_instances(c, base, limits, &[inst.without_translation()])?;
     if raw.triangles.is_empty() {
         return Ok(None);
     }
