@@ -17,6 +17,7 @@
 //! | [`lanes`] | f32 lane groups and vectorisable log2, exp2, pow for shading | "Shading" |
 //! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
+//! | [`rotate`] | cuts of a turned object's frame brought onto the fixed tree | issue 15 |
 //! | [`svc`] | what an SVC is a cut of, its leaf function (the ground's analytic SVC) | "Shading" (2), "Cuts" |
 //! | [`format`](mod@format) | the cut data file | "The compact cut" |
 //! | [`atomic`] | atomic file writes (temporary file, sync, rename) | — |
@@ -36,6 +37,7 @@ pub mod lanes;
 pub mod light;
 pub mod merge;
 pub mod occluder;
+pub mod rotate;
 pub mod select;
 pub mod shade;
 pub mod sphere;

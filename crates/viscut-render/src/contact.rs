@@ -40,13 +40,7 @@ pub use viscut_mesh::distance::point_triangle_distance;
 /// when it is below `max_distance` (`f32::INFINITY` otherwise).
 pub fn contact_distances(objects: &[Object], max_distance: f32) -> Vec<Vec<f32>> {
     let world: Vec<Vec<Vec3>> = objects.iter().map(Object::world_positions).collect();
-    let boxes: Vec<(Vec3, Vec3)> = objects
-        .iter()
-        .map(|o| {
-            let (lo, hi) = o.mesh.bounds();
-            (lo + o.translation, hi + o.translation)
-        })
-        .collect();
+    let boxes: Vec<(Vec3, Vec3)> = objects.iter().map(crate::engine::world_box).collect();
     let d = Vec3::splat(max_distance);
     let mut out: Vec<Vec<f32>> = world.iter().map(|w| vec![f32::INFINITY; w.len()]).collect();
     for (i, wi) in world.iter().enumerate() {

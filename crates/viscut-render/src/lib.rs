@@ -47,7 +47,26 @@ pub enum RenderError {
         #[source]
         source: std::io::Error,
     },
+    /// An object cannot be turned so.
+    #[error("object {object}: {problem}")]
+    Rotation {
+        /// The object's name.
+        object: String,
+        /// What is wrong.
+        problem: RotationProblem,
+    },
     /// Anything else, said in words.
     #[error("{0}")]
     Other(String),
+}
+
+/// Why a rotation is refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum RotationProblem {
+    /// Not a finite unit quaternion.
+    #[error("the rotation is not a finite unit quaternion")]
+    NotUnit,
+    /// A ground turned about another axis than +Y.
+    #[error("a ground turns about +Y only (its analytic SVC is the upper hemisphere)")]
+    GroundOffAxis,
 }

@@ -12,7 +12,7 @@ use glam::Vec3;
 use viscut_mesh::MeshErrorKind;
 use viscut_mesh::gltf_write::{BakedCamera, BakedPart, encode_glb};
 use viscut_render::camera::Camera;
-use viscut_render::engine::{Engine, ObjectKind};
+use viscut_render::engine::Engine;
 use viscut_render::image_io::{Tonemap, tonemap};
 
 /// The bytes of the baked glTF binary of the engine's scene as `camera` sees it in an
@@ -29,10 +29,9 @@ pub fn bake_glb(
         .iter()
         .enumerate()
         .map(|(i, o)| {
-            let normals = match o.kind {
-                ObjectKind::Ground { .. } => vec![Vec3::Y; o.mesh.positions.len()],
-                ObjectKind::Mesh { .. } => o.mesh.normals.clone(),
-            };
+            let normals = (0..o.mesh.positions.len())
+                .map(|v| o.world_normal(v))
+                .collect();
             let colors = e
                 .colors(i)
                 .iter()

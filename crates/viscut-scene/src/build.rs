@@ -265,6 +265,7 @@ impl ObjectBuild<'_> {
             name,
             mesh: Arc::new(mesh),
             translation: Vec3::from(spec.translation),
+            rotation: spec.rotation.map_or(glam::Quat::IDENTITY, |r| r.to_quat()),
             brdf: spec.material.clone(),
             albedo: albedo.map(Arc::from),
             kind,

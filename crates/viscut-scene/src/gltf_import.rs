@@ -102,6 +102,7 @@ pub fn scene_from_gltf(
             file_albedo: true,
             albedo_from: None,
             translation: n.translation.to_array(),
+            rotation: None,
             material,
         });
     }
@@ -201,6 +202,7 @@ fn ground_object(name: &str, (lo, hi): (Vec3, Vec3), material: Brdf) -> ObjectSp
         file_albedo: true,
         albedo_from: None,
         translation: [(lo.x + hi.x) / 2.0, hi.y, (lo.z + hi.z) / 2.0],
+        rotation: None,
         material,
     }
 }

@@ -20,6 +20,7 @@ pub mod gltf_import;
 pub mod object;
 pub mod overrides;
 pub mod reference;
+pub mod rotation;
 pub mod scene;
 pub mod spec;
 

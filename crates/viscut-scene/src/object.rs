@@ -11,6 +11,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::rotation::RotationSpec;
 use serde::{Deserialize, Serialize};
 use viscut_core::brdf::Brdf;
 use viscut_mesh::NormalMode;
@@ -207,6 +208,8 @@ pub struct ObjectSpec {
     pub albedo_from: Option<AlbedoSource>,
     /// Translation.
     pub translation: [f32; 3],
+    /// Rotation about the object frame's origin, applied before the translation.
+    pub rotation: Option<RotationSpec>,
     /// Material.
     pub material: Brdf,
 }
@@ -272,6 +275,9 @@ pub struct ObjectKeys {
     /// Translation.
     #[serde(default)]
     pub translation: [f32; 3],
+    /// Rotation (degrees about +Y, `{ axis, degrees }` or `{ euler }`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<RotationSpec>,
     /// Material.
     #[serde(default)]
     pub material: Brdf,
@@ -343,6 +349,18 @@ impl ObjectKeys {
             message: e.to_string(),
         })?;
         self.check_gltf_keys(kind, &resolve)?;
+        if let Some(r) = &self.rotation {
+            r.validate().map_err(|message| ObjectFault {
+                key: Some("rotation"),
+                message,
+            })?;
+            if kind == Some(Primitive::Ground) && !r.is_upright() {
+                return Err(ObjectFault {
+                    key: Some("rotation"),
+                    message: "a ground turns about +Y only".into(),
+                });
+            }
+        }
         if let Some(m) = &self.mesh {
             let p = resolve(m).map_err(|message| ObjectFault {
                 key: Some("mesh"),
@@ -366,6 +384,7 @@ impl ObjectKeys {
             file_albedo: self.file_albedo.unwrap_or(true),
             albedo_from: self.albedo_from,
             translation: self.translation,
+            rotation: self.rotation,
             material: self.material,
         })
     }
@@ -493,6 +512,7 @@ impl From<ObjectSpec> for ObjectKeys {
             file_albedo: (!o.file_albedo).then_some(false),
             albedo_from: o.albedo_from,
             translation: o.translation,
+            rotation: o.rotation,
             material: o.material,
         }
     }

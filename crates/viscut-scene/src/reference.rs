@@ -72,7 +72,7 @@ pub fn reference_colors(
         .iter()
         .filter_map(|o| match &o.kind {
             ObjectKind::Ground { occluder } if occluder.is_unbounded() => {
-                Some(occluder.translated(o.translation))
+                Some(occluder.rotated(o.rotation).translated(o.translation))
             }
             _ => None,
         })
@@ -147,8 +147,6 @@ struct TracedObject<'a> {
     /// Its index in the scene.
     index: usize,
     eps: f32,
-    /// Grounds shade with the normal +Y.
-    is_ground: bool,
     /// Its material and per-vertex albedo.
     shading: VertexShading<'a>,
 }
@@ -166,7 +164,6 @@ impl Tracing<'_> {
             o,
             index: i,
             eps: ray_offset * radius,
-            is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
             shading: o.vertex_shading(),
         };
         (0..o.mesh.positions.len())
@@ -223,14 +220,10 @@ impl Tracing<'_> {
     fn vertex_color(&self, at: &TracedObject, scratch: &mut Scratch, v: usize) -> Vec3 {
         let (dirs, slots, hits, f) = scratch;
         let (o, eps) = (at.o, at.eps);
-        let n = if at.is_ground {
-            Vec3::Y
-        } else {
-            o.mesh.normals[v]
-        };
+        let n = o.world_normal(v);
         // A vertex on a ground's plane is taken on its object's side of it, as the
         // engine takes it (`off_ground_planes`).
-        let x = off_ground_planes(self.objects, at.index, o.mesh.positions[v] + o.translation);
+        let x = off_ground_planes(self.objects, at.index, o.to_world(o.mesh.positions[v]));
         dirs.clear();
         slots.clear();
         for (s, d) in self.tree.leaf_dirs().iter().enumerate() {

@@ -41,6 +41,9 @@ pub struct EngineView {
 pub struct Edits {
     /// Current translations of the objects.
     pub translations: Vec<Vec3>,
+    /// Current rotations, as typed: degrees about the world's X, then Y, then Z (the
+    /// scene file's `euler`).
+    pub eulers: Vec<[f32; 3]>,
     /// Current materials.
     pub brdfs: Vec<Brdf>,
 }
@@ -194,6 +197,7 @@ impl ViewerApp {
             match e {
                 Event::Ready(info) => {
                     self.edits.translations = info.objects.iter().map(|o| o.translation).collect();
+                    self.edits.eulers = info.objects.iter().map(|o| euler_of(o.rotation)).collect();
                     self.edits.brdfs = info.objects.iter().map(|o| o.brdf.clone()).collect();
                     self.orbit.camera = info.camera;
                     self.orbit.home = info.camera;
@@ -248,4 +252,26 @@ impl eframe::App for ViewerApp {
         self.screenshot_mode_step(&ctx);
         self.quit_step(&ctx);
     }
+}
+
+impl Edits {
+    /// Object i's rotation.
+    pub fn rotation(&self, i: usize) -> glam::Quat {
+        self.eulers
+            .get(i)
+            .map_or(glam::Quat::IDENTITY, |e| rotation_of(*e))
+    }
+}
+
+/// The rotation of Euler angles in degrees about the world's X, then Y, then Z
+/// (R = R_z · R_y · R_x, the scene file's `euler`).
+pub fn rotation_of(e: [f32; 3]) -> glam::Quat {
+    let [x, y, z] = e.map(f32::to_radians);
+    glam::Quat::from_euler(glam::EulerRot::ZYX, z, y, x)
+}
+
+/// The Euler angles of a rotation ([`rotation_of`]'s inverse), degrees.
+pub fn euler_of(q: glam::Quat) -> [f32; 3] {
+    let (z, y, x) = q.to_euler(glam::EulerRot::ZYX);
+    [x, y, z].map(|a| (a.to_degrees() * 1e4).round() / 1e4)
 }

@@ -25,6 +25,7 @@ impl ViewerApp {
         if let Some(i) = self.selection.selected {
             ui.separator();
             self.position_editor(ui, i, &names[i].0);
+            self.rotation_editor(ui, i, names[i].1);
             ui.separator();
             self.material_editor(ui, i);
         }
@@ -72,6 +73,28 @@ impl ViewerApp {
         if changed && t.is_finite() {
             self.edits.translations[i] = t;
             self.worker.send(Command::Move(i, t));
+        }
+    }
+
+    /// The rotation of object `i` as three typed angles (degrees about the world's X,
+    /// then Y, then Z); a ground turns about Y only.
+    fn rotation_editor(&mut self, ui: &mut egui::Ui, i: usize, ground: bool) {
+        ui.label("Rotation (degrees about X, then Y, then Z)");
+        let mut e = self.edits.eulers[i];
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            for (k, (axis, v)) in ["x", "y", "z"].iter().zip(e.iter_mut()).enumerate() {
+                ui.label(*axis);
+                let enabled = !ground || k == 1;
+                changed |= ui
+                    .add_enabled(enabled, egui::DragValue::new(v).speed(0.5).max_decimals(2))
+                    .changed();
+            }
+        });
+        if changed && e.iter().all(|a| a.is_finite()) {
+            self.edits.eulers[i] = e;
+            self.worker
+                .send(Command::Turn(i, crate::app::rotation_of(e)));
         }
     }
 

@@ -32,29 +32,29 @@ pub fn ray_triangle(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> 
 /// The nearest non-ground object hit by the ray o + t d, with t.
 pub fn pick(
     objects: &[ObjectInfo],
-    translations: &[Vec3],
+    poses: (&[Vec3], &[glam::Quat]),
     o: Vec3,
     d: Vec3,
 ) -> Option<(usize, f32)> {
+    let (translations, rotations) = poses;
     let mut best: Option<(usize, f32)> = None;
     for (i, obj) in objects.iter().enumerate() {
         if obj.is_ground {
             continue;
         }
         let tr = translations.get(i).copied().unwrap_or(obj.translation);
+        // The ray in the object frame (a rotation keeps t).
+        let inv = rotations.get(i).copied().unwrap_or(obj.rotation).inverse();
+        let (ol, dl) = (inv * (o - tr), inv * d);
         let (lo, hi) = obj.mesh.bounds();
-        if !ray_box(o - tr, d, lo, hi) {
+        if !ray_box(ol, dl, lo, hi) {
             continue;
         }
         let p = &obj.mesh.positions;
         for t in &obj.mesh.triangles {
-            if let Some(h) = ray_triangle(
-                o - tr,
-                d,
-                p[t[0] as usize],
-                p[t[1] as usize],
-                p[t[2] as usize],
-            ) && best.is_none_or(|b| h < b.1)
+            if let Some(h) =
+                ray_triangle(ol, dl, p[t[0] as usize], p[t[1] as usize], p[t[2] as usize])
+                && best.is_none_or(|b| h < b.1)
             {
                 best = Some((i, h));
             }

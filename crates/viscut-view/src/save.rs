@@ -15,6 +15,10 @@ impl ViewerApp {
             if let Some(t) = self.edits.translations.get(i) {
                 o.translation = t.to_array();
             }
+            if self.edits.eulers.get(i).is_some() {
+                o.rotation =
+                    viscut_scene::rotation::RotationSpec::from_quat(self.edits.rotation(i));
+            }
             if let Some(b) = self.edits.brdfs.get(i) {
                 o.material = b.clone();
             }

@@ -3,9 +3,9 @@
 //! ([`crate::gpu`]), or a notice where there is no wgpu device.
 //!
 //! A dragged object moves in the horizontal plane through the point where it was
-//! grabbed (translation only, as the method allows: `../shared/design/METHOD.md`, "The
-//! problem"):
-//! the pointer's view ray is intersected with that plane and the grab offset added.
+//! grabbed: the pointer's view ray is intersected with that plane and the grab offset
+//! added. With Shift held, the drag turns it about +Y instead (half a degree per
+//! point of horizontal movement; issue 15); the panel types any rotation.
 
 use std::time::Instant;
 
@@ -27,6 +27,8 @@ pub struct Drag {
     pub plane_y: f32,
     /// Translation minus the grabbed point.
     pub offset: Vec3,
+    /// Set once the drag turns the object (Shift held): its Y angle when it started.
+    pub turn: Option<f32>,
 }
 
 /// The selected object and the drag in progress.
@@ -62,6 +64,8 @@ struct Controls<'a> {
     orbit: &'a mut Orbit,
     selection: &'a mut Selection,
     translations: &'a mut Vec<Vec3>,
+    /// The typed rotations (degrees about X, then Y, then Z).
+    eulers: &'a mut Vec<[f32; 3]>,
 }
 
 impl Controls<'_> {
@@ -80,7 +84,9 @@ impl Controls<'_> {
         }
         if response.dragged_by(egui::PointerButton::Primary) {
             if self.selection.drag.is_some() {
-                if let Some(p) = response.interact_pointer_pos() {
+                if ui.input(|i| i.modifiers.shift) {
+                    self.turn_by(response.drag_delta().x);
+                } else if let Some(p) = response.interact_pointer_pos() {
                     self.drag_to(vp, p);
                 }
             } else {
@@ -105,7 +111,8 @@ impl Controls<'_> {
             && let Some(p) = response.interact_pointer_pos()
         {
             let (o, d) = vp.ray_at(&self.orbit.camera, p);
-            self.selection.selected = pick::pick(objects, self.translations, o, d)
+            let rotations = self.rotations();
+            self.selection.selected = pick::pick(objects, (self.translations, &rotations), o, d)
                 .map(|(i, _)| i)
                 .or(self.selection.selected);
         }
@@ -114,7 +121,8 @@ impl Controls<'_> {
     /// A primary drag starts at `p`: the object hit, if any, is selected and grabbed.
     fn grab(&mut self, vp: Viewport, p: egui::Pos2, objects: &[ObjectInfo]) {
         let (o, d) = vp.ray_at(&self.orbit.camera, p);
-        let hit = pick::pick(objects, self.translations, o, d);
+        let rotations = self.rotations();
+        let hit = pick::pick(objects, (self.translations, &rotations), o, d);
         if let Some((i, t)) = hit {
             let at = o + d * t;
             self.selection.selected = Some(i);
@@ -122,7 +130,32 @@ impl Controls<'_> {
                 object: i,
                 plane_y: at.y,
                 offset: self.translations[i] - at,
+                turn: None,
             });
+        }
+    }
+
+    /// The objects' rotations as typed.
+    fn rotations(&self) -> Vec<glam::Quat> {
+        self.eulers
+            .iter()
+            .map(|e| crate::app::rotation_of(*e))
+            .collect()
+    }
+
+    /// Shift held: the grabbed object turns about +Y with the pointer's horizontal
+    /// movement, half a degree per point.
+    fn turn_by(&mut self, dx: f32) {
+        let Some(dr) = &mut self.selection.drag else {
+            return;
+        };
+        let i = dr.object;
+        dr.turn.get_or_insert(self.eulers[i][1]);
+        let e = &mut self.eulers[i];
+        e[1] = ((e[1] + 0.5 * dx + 180.0).rem_euclid(360.0)) - 180.0;
+        if dx != 0.0 && e[1].is_finite() {
+            self.worker
+                .send(Command::TurnDrag(i, crate::app::rotation_of(*e)));
         }
     }
 
@@ -166,6 +199,7 @@ impl ViewerApp {
             orbit: &mut self.orbit,
             selection: &mut self.selection,
             translations: &mut self.edits.translations,
+            eulers: &mut self.edits.eulers,
         }
         .handle(ui, &response, vp, &info.objects);
         let ppp = ui.ctx().pixels_per_point();
@@ -205,6 +239,7 @@ impl ViewerApp {
                     mesh: o.mesh.clone(),
                     colors: self.engine.colors.get(i).cloned().unwrap_or_default(),
                     translation: self.edits.translations[i],
+                    rotation: self.edits.rotation(i),
                 })
                 .collect(),
             colors_version: self.engine.shaded.as_ref().map_or(0, |s| s.version),

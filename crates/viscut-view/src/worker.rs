@@ -23,7 +23,7 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 use std::thread::JoinHandle;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use viscut_core::brdf::Brdf;
 use viscut_core::light::EnvMap;
 use viscut_mesh::Mesh;
@@ -45,6 +45,11 @@ pub enum Command {
     Drag(usize, Vec3),
     /// The drag ended: every preview cut is merged exactly.
     Release,
+    /// Turn object i to a rotation, exactly.
+    Turn(usize, Quat),
+    /// Turn object i while the pointer drags it (Shift-drag): a preview until
+    /// [`Command::Release`].
+    TurnDrag(usize, Quat),
     /// Set object i's material.
     Brdf(usize, Brdf),
     /// Rotate the environment (radians).
@@ -68,6 +73,8 @@ pub struct ObjectInfo {
     pub mesh: Arc<Mesh>,
     /// Translation at load.
     pub translation: Vec3,
+    /// Rotation at load.
+    pub rotation: Quat,
     /// Material at load.
     pub brdf: Brdf,
     /// Whether it is a ground (not draggable).
@@ -191,6 +198,7 @@ fn scene_info(engine: &Engine, camera: Camera) -> SceneInfo {
                 name: o.name.clone(),
                 mesh: o.mesh.clone(),
                 translation: o.translation,
+                rotation: o.rotation,
                 brdf: o.brdf.clone(),
                 is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
             })
@@ -242,6 +250,14 @@ fn apply<W: Fn()>(
         Command::Release => {
             engine.set_fidelity(Fidelity::Exact);
             Ok(())
+        }
+        Command::Turn(i, q) => {
+            engine.set_fidelity(Fidelity::Exact);
+            engine.turn_object(i, q).map_err(|e| e.to_string())
+        }
+        Command::TurnDrag(i, q) => {
+            engine.set_fidelity(Fidelity::Preview);
+            engine.turn_object(i, q).map_err(|e| e.to_string())
         }
         Command::Brdf(i, b) => {
             engine.set_brdf(i, b);

@@ -14,6 +14,7 @@ use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera_
 use viscut_scene::folders::Folders;
 use viscut_scene::gltf_import::{GroundChoice, scene_from_gltf};
 use viscut_scene::overrides::PrecomputeOverrides;
+use viscut_scene::rotation::RotationSpec;
 use viscut_scene::scene::Scene;
 use viscut_trace::Backend;
 
@@ -188,6 +189,10 @@ impl SceneArgs {
         for (i, t) in self.edits.moves(&scene)? {
             engine.move_object(i, t);
             scene.file.objects[i].translation = t.into();
+        }
+        for (i, q) in self.edits.turns(&scene)? {
+            engine.turn_object(i, q)?;
+            scene.file.objects[i].rotation = RotationSpec::from_quat(q);
         }
         let (camera, warnings) = scene_camera_checked(&scene, &engine);
         for w in &warnings {

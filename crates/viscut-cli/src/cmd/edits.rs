@@ -1,13 +1,14 @@
-//! Scene edits from the command line: move objects, set material parameters, turn the
-//! lighting. Materials, lighting and image settings are applied to the scene before it
-//! is built; moves are applied to the built engine, as the viewer moves objects, so that
+//! Scene edits from the command line: move and turn objects, set material parameters,
+//! turn the lighting. Materials, lighting and image settings are applied to the scene
+//! before it is built; moves and turns are applied to the built engine, as the viewer moves objects, so that
 //! a move in any direction reuses the data the scene's own placement made (a ground
 //! field stays the one of the file's ground plane; off that plane the ground's vertices
 //! use the spheres, docs/DESIGN.md "Ground fields") and never starts a precomputation.
 
 use anyhow::{Context, Result, anyhow, bail};
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use viscut_core::brdf::ParamValue;
+use viscut_scene::rotation::RotationSpec;
 use viscut_scene::scene::Scene;
 
 /// Edits of a scene.
@@ -16,6 +17,11 @@ pub struct Edits {
     /// Move an object: NAME=X,Y,Z (its translation; NAME or its index).
     #[arg(long = "move", value_name = "NAME=X,Y,Z")]
     pub moves: Vec<String>,
+    /// Turn an object: NAME=DEGREES (about +Y, right-handed: counter-clockwise seen
+    /// from above) or NAME=X,Y,Z:DEGREES (about that axis); replaces its rotation, and
+    /// like a move is applied to the built engine (no precomputation).
+    #[arg(long = "turn", value_name = "NAME=DEGREES", allow_hyphen_values = true)]
+    pub turns: Vec<String>,
     /// Set a material parameter: NAME.PARAM=VALUE (VALUE a number or R,G,B;
     /// NAME.model=blinn-phong switches the model).
     #[arg(long = "set", value_name = "NAME.PARAM=VALUE")]
@@ -48,6 +54,13 @@ fn floats(s: &str) -> Result<Vec<f32>> {
                 .ok_or_else(|| anyhow!("{x:?} is not a finite number"))
         })
         .collect()
+}
+
+fn one_float(s: &str) -> Result<f32> {
+    match floats(s)?[..] {
+        [x] => Ok(x),
+        _ => bail!("{s:?} is not one number"),
+    }
 }
 
 /// The index of the object called `name` (or numbered so).
@@ -88,10 +101,48 @@ impl Edits {
             .collect()
     }
 
-    /// Applies the edits other than moves to the scene, and checks the moves (which
-    /// [`Edits::moves`] gives, for the built engine).
+    /// The turns, checked against the scene: (object index, its new rotation), in the
+    /// order given.
+    pub fn turns(&self, scene: &Scene) -> Result<Vec<(usize, Quat)>> {
+        self.turns
+            .iter()
+            .map(|m| {
+                let (name, spec) = m.split_once('=').ok_or_else(|| {
+                    anyhow!("--turn {m:?}: expected NAME=DEGREES or NAME=X,Y,Z:DEGREES")
+                })?;
+                let rotation = match spec.split_once(':') {
+                    None => {
+                        RotationSpec::yaw(one_float(spec).with_context(|| format!("--turn {m:?}"))?)
+                    }
+                    Some((axis, deg)) => {
+                        let a = floats(axis).with_context(|| format!("--turn {m:?}"))?;
+                        let [x, y, z] = a[..] else {
+                            bail!("--turn {m:?}: an axis is three numbers X,Y,Z");
+                        };
+                        RotationSpec::Axis {
+                            axis: [x, y, z],
+                            degrees: one_float(deg).with_context(|| format!("--turn {m:?}"))?,
+                        }
+                    }
+                };
+                rotation
+                    .validate()
+                    .map_err(|e| anyhow!("--turn {m:?}: {e}"))?;
+                let i = find_object(scene, name)?;
+                if scene.file.objects[i].is_ground() && !rotation.is_upright() {
+                    bail!("--turn {m:?}: a ground turns about +Y only");
+                }
+                Ok((i, rotation.to_quat()))
+            })
+            .collect()
+    }
+
+    /// Applies the edits other than moves and turns to the scene, and checks the moves
+    /// and turns (which [`Edits::moves`] and [`Edits::turns`] give, for the built
+    /// engine).
     pub fn apply(&self, scene: &mut Scene) -> Result<()> {
         self.moves(scene)?;
+        self.turns(scene)?;
         for s in &self.sets {
             let (lhs, value) = s
                 .split_once('=')

@@ -115,6 +115,19 @@ impl PlanarOccluder {
             .expect("translation keeps the polygon")
     }
 
+    /// The occluder turned by `q` about the origin.
+    pub fn rotated(&self, q: glam::Quat) -> Self {
+        if self.is_unbounded() {
+            return Self {
+                corners: Vec::new(),
+                normal: (q * self.normal).normalize(),
+                offset: self.offset,
+            };
+        }
+        Self::new(self.corners.iter().map(|c| q * *c).collect())
+            .expect("a rotation keeps the polygon")
+    }
+
     /// Which side of the plane x is on: -1, 0 (on it, within [`ON_PLANE`]) or 1. The
     /// occlusion cut of a whole plane at x depends on nothing else (and x's normal).
     pub fn side(&self, x: Vec3) -> i8 {

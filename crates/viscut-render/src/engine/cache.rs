@@ -19,18 +19,20 @@
 //!
 //! A vertex merged again needs shading again.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use rayon::prelude::*;
 use viscut_core::cut::CutStreams;
 use viscut_core::merge::MergedCut;
 
 use super::fidelity::Fidelity;
-use super::object::{Object, ObjectKind};
+use super::object::{Object, ObjectKind, Pose};
 
 /// The per-vertex merged cuts and colours of an engine, with their validity.
 pub(crate) struct MergedCutCache {
     /// Merged cut per object and vertex.
     merged: Vec<Vec<MergedCut>>,
+    /// The frame each merged cut is in (`super::frame`).
+    frames: Vec<Vec<Quat>>,
     /// Whether the merged cut must be merged again.
     stale: Vec<Vec<bool>>,
     /// Whether the merged cut is a preview's (`super::merge::Fidelity`).
@@ -49,6 +51,8 @@ pub(crate) struct MergedCutCache {
 pub(super) struct ShadeSlot<'a> {
     /// The merged cuts.
     pub merged: &'a [MergedCut],
+    /// Their frames.
+    pub frames: &'a [Quat],
     /// Whether each vertex needs shading (cleared as it is shaded).
     pub needs: &'a mut [bool],
     /// The colours.
@@ -63,8 +67,11 @@ pub(super) struct MergeWork {
     pub vertex: usize,
     /// Its cut: the old one, whose buffers the merge reuses, then the new one.
     pub merged: MergedCut,
-    /// Its partial product while another object is dragged (`super::partial`).
-    pub partial: Option<CutStreams>,
+    /// Its partial product while another object is dragged (`super::partial`), and
+    /// the frame it is in.
+    pub partial: Option<(CutStreams, Quat)>,
+    /// The frame the new cut is in.
+    pub frame: Quat,
 }
 
 impl MergedCutCache {
@@ -76,6 +83,7 @@ impl MergedCutCache {
                 .iter()
                 .map(|&n| vec![MergedCut::default(); n])
                 .collect(),
+            frames: counts.iter().map(|&n| vec![Quat::IDENTITY; n]).collect(),
             stale: counts.iter().map(|&n| vec![true; n]).collect(),
             approximate: counts.iter().map(|&n| vec![false; n]).collect(),
             colors: counts.iter().map(|&n| vec![Vec3::ZERO; n]).collect(),
@@ -130,20 +138,22 @@ impl MergedCutCache {
     pub(super) fn invalidate_move(
         &mut self,
         objects: &[Object],
-        moved: (usize, Vec3),
+        moved: (usize, Pose),
         changes: impl Fn(usize, usize) -> bool + Sync,
     ) {
         let (i, old) = moved;
-        let t = objects[i].translation;
+        let now = objects[i].pose();
         self.stale[i]
             .par_iter_mut()
             .enumerate()
             .for_each(|(v, s)| *s = *s || changes(i, v));
         self.needs_shade[i].iter_mut().for_each(|s| *s = true);
         let reach: Option<(Vec3, Vec3, f32)> = match &objects[i].kind {
-            ObjectKind::Mesh { field, .. } => {
-                Some((field.centre() + old, field.centre() + t, field.range()))
-            }
+            ObjectKind::Mesh { field, .. } => Some((
+                old.apply(field.centre()),
+                now.apply(field.centre()),
+                field.range(),
+            )),
             ObjectKind::Ground { .. } => None,
         };
         for (j, oj) in objects.iter().enumerate() {
@@ -163,7 +173,7 @@ impl MergedCutCache {
                 .zip(oj.mesh.positions.par_iter())
                 .enumerate()
                 .for_each(|(v, (s, p))| {
-                    let x = *p + oj.translation;
+                    let x = oj.to_world(*p);
                     let near = x.distance_squared(a) <= r2 || x.distance_squared(b) <= r2;
                     if near && !*s && changes(j, v) {
                         *s = true;
@@ -202,6 +212,7 @@ impl MergedCutCache {
                         vertex: v,
                         merged: std::mem::take(&mut self.merged[i][v]),
                         partial: None,
+                        frame: Quat::IDENTITY,
                     });
                 }
             }
@@ -214,6 +225,7 @@ impl MergedCutCache {
     pub(super) fn store_merged(&mut self, work: Vec<MergeWork>, fidelity: Fidelity) {
         for w in work {
             self.merged[w.object][w.vertex] = w.merged;
+            self.frames[w.object][w.vertex] = w.frame;
             self.needs_shade[w.object][w.vertex] = true;
             self.approximate[w.object][w.vertex] = fidelity == Fidelity::Preview;
         }
@@ -233,6 +245,20 @@ impl MergedCutCache {
         self.approximate.iter().flatten().any(|a| *a)
     }
 
+    /// The frames of the cuts of the vertices to shade at this pass (every vertex if
+    /// `all`).
+    pub(super) fn frames_to_shade(&self, all: bool) -> Vec<Quat> {
+        let mut out: Vec<Quat> = Vec::new();
+        for (fr, needs) in self.frames.iter().zip(&self.needs_shade) {
+            for (f, n) in fr.iter().zip(needs) {
+                if (all || *n) && !out.contains(f) {
+                    out.push(*f);
+                }
+            }
+        }
+        out
+    }
+
     /// Whether every colour is to be shaded at this pass; clears the flag.
     pub(super) fn take_shade_all(&mut self) -> bool {
         std::mem::take(&mut self.shade_all)
@@ -242,6 +268,7 @@ impl MergedCutCache {
     pub(super) fn shade_slot(&mut self, i: usize) -> ShadeSlot<'_> {
         ShadeSlot {
             merged: &self.merged[i],
+            frames: &self.frames[i],
             needs: &mut self.needs_shade[i],
             colors: &mut self.colors[i],
         }

@@ -15,12 +15,10 @@
 //! out the points whose cut shows at most 1/1,000 of the sphere visible and renormalises
 //! the other weights.
 
-use glam::Vec3;
 use viscut_core::cut::{AnyCutRef, CutStreamsRef};
-use viscut_core::merge::MergeOp;
 use viscut_core::tree::index_height;
 
-use super::object::{Object, ObjectKind, Receiver};
+use super::object::{Object, ObjectKind, Pose, Receiver};
 
 /// What the field lookup does with sample points inside an object.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,6 +77,20 @@ struct FieldGroup<'a, 'p> {
     weights: &'p [f32],
 }
 
+/// One object's field group at a vertex: the cuts of the sample points merged and
+/// their weights, in the object's own frame.
+pub(super) struct Group<'a> {
+    /// The object.
+    pub object: usize,
+    /// The cuts.
+    pub cuts: Vec<AnyCutRef<'a>>,
+    /// Their weights (one group of the merge).
+    pub weights: Vec<f32>,
+    /// The lookup point's distance from the field's centre over its range: which of
+    /// several objects is nearest a ground vertex (`super::frame`).
+    pub nearness: f32,
+}
+
 /// Which objects' contributions a merge's inputs take (a receiver's own object never
 /// contributes): all of them, all but one (a partial product kept while that object is
 /// dragged, see `super::partial`), only one, or only the grounds or only the meshes'
@@ -110,72 +122,71 @@ impl Sources {
     }
 }
 
-/// Adds to a merge's inputs the field groups of the objects `sources` takes but `at`'s
-/// own: for each, a lookup in its ground field (a ground receiver on that field's plane)
-/// or its VCF.
-pub(super) fn push_field_groups<'a>(
+/// The field groups at `at` of the objects `sources` takes but `at`'s own: for each, a
+/// lookup in its ground field (a ground receiver on that field's plane) or its VCF.
+pub(super) fn field_groups<'a>(
     objects: &'a [Object],
     at: &Receiver<'_>,
     how: (Sources, GroupRule),
-    inputs: &mut Vec<AnyCutRef<'a>>,
-    op: &mut MergeOp,
-) {
+) -> Vec<Group<'a>> {
     let (sources, rule) = how;
-    for (j, oj) in objects.iter().enumerate() {
-        if j != at.object && sources.takes(j, false) {
-            push_object_group((oj, oj.translation), at, rule, inputs, op);
-        }
-    }
+    objects
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != at.object && sources.takes(j, false))
+        .filter_map(|(j, oj)| {
+            object_group((oj, oj.pose()), at, rule).map(|g| Group { object: j, ..g })
+        })
+        .collect()
 }
 
-/// Whether object `oj`, standing at translation `t`, adds a field group to the merge at
-/// `at` (a lookup that hits its field and is not visible everywhere).
-pub(super) fn contributes(oj: &Object, t: Vec3, at: &Receiver<'_>, rule: GroupRule) -> bool {
-    let mut inputs = Vec::new();
-    let mut op = MergeOp::new();
-    push_object_group((oj, t), at, rule, &mut inputs, &mut op);
-    !inputs.is_empty()
+/// Whether object `oj`, standing at `pose`, adds a field group to the merge at `at` (a
+/// lookup that hits its field and is not visible everywhere).
+pub(super) fn contributes(oj: &Object, pose: Pose, at: &Receiver<'_>, rule: GroupRule) -> bool {
+    object_group((oj, pose), at, rule).is_some()
 }
 
-/// Adds object `oj`'s field group at `at`, `oj` standing at translation `t`: a lookup in
-/// its ground field (a ground receiver on that field's plane) or its VCF. Nothing for a
-/// ground, or when the lookup misses the field or is visible everywhere.
-fn push_object_group<'a>(
-    object: (&'a Object, Vec3),
+/// Object `oj`'s field group at `at`, `oj` standing at `pose`: a lookup in its ground
+/// field (a ground receiver on that field's plane, `oj` turned about +Y at most) or its
+/// VCF. `None` for a ground, or when the lookup misses the field or is visible
+/// everywhere. The group's `object` is left 0 for the caller.
+fn object_group<'a>(
+    object: (&'a Object, Pose),
     at: &Receiver<'_>,
     rule: GroupRule,
-    inputs: &mut Vec<AnyCutRef<'a>>,
-    op: &mut MergeOp,
-) {
-    let (oj, t) = object;
+) -> Option<Group<'a>> {
+    let (oj, pose) = object;
     let ObjectKind::Mesh {
         data,
         field,
         ground,
     } = &oj.kind
     else {
-        return;
+        return None;
     };
-    let rel = at.x - t;
-    // A ground receiver on the plane of j's ground field looks it up there.
-    if let (ObjectKind::Ground { .. }, Some(g)) = (at.kind, ground)
+    let rel = pose.local(at.x);
+    let nearness = (rel - field.centre()).length() / field.range().max(f32::MIN_POSITIVE);
+    // A ground receiver on the plane of j's ground field looks it up there; the field
+    // holds while j turns about +Y only (the plane is then the same plane of its frame).
+    let upright = viscut_core::rotate::yaw_of(pose.rotation).is_some();
+    if let (ObjectKind::Ground { .. }, Some(g), true) = (at.kind, ground, upright)
         && g.covers_height(rel.y)
     {
-        if let Some(l) = g.lookup(rel) {
-            let cuts = data.ground_streams().expect("data with a ground field");
-            let (points, weights) = chosen(rule.neighbours, &l.points, &l.weights);
-            let group = FieldGroup {
-                cuts,
-                points,
-                weights,
-            };
-            let keep = GroupRule {
-                inside: InsidePoints::Keep,
-                ..rule
-            };
-            push_field_group(&group, keep, inputs, op);
-        }
-    } else if let Some(l) = field.lookup(rel) {
+        let l = g.lookup(rel)?;
+        let cuts = data.ground_streams().expect("data with a ground field");
+        let (points, weights) = chosen(rule.neighbours, &l.points, &l.weights);
+        let group = FieldGroup {
+            cuts,
+            points,
+            weights,
+        };
+        let keep = GroupRule {
+            inside: InsidePoints::Keep,
+            ..rule
+        };
+        field_group(&group, keep, nearness)
+    } else {
+        let l = field.lookup(rel)?;
         let vcf = data.vcf_streams().expect("mesh data has a field");
         let (points, weights) = chosen(rule.neighbours, &l.points, &l.weights);
         let group = FieldGroup {
@@ -183,25 +194,27 @@ fn push_object_group<'a>(
             points,
             weights,
         };
-        push_field_group(&group, rule, inputs, op);
+        field_group(&group, rule, nearness)
     }
 }
 
-/// Adds one weighted group of field cuts — the sample points around a vertex with
-/// positive weight — to a merge's inputs. A group visible everywhere is left out. With
+/// One weighted group of field cuts — the sample points around a vertex with positive
+/// weight — as a merge takes it, or `None` for a group visible everywhere. With
 /// [`InsidePoints::Skip`], points inside the object are left out and the other weights
 /// renormalised; if every point is inside, the vertex is taken to be inside too.
-fn push_field_group<'a>(
+fn field_group<'a>(
     group: &FieldGroup<'a, '_>,
     rule: GroupRule,
-    inputs: &mut Vec<AnyCutRef<'a>>,
-    op: &mut MergeOp,
-) {
+    nearness: f32,
+) -> Option<Group<'a>> {
     let (big_h, skip_inside) = (rule.big_h, rule.inside == InsidePoints::Skip);
     let (cuts, points, weights) = (group.cuts, group.points, group.weights);
-    let mut kept_weights = [0.0f32; 8];
-    let start = inputs.len();
-    let mut k = 0;
+    let mut out = Group {
+        object: 0,
+        cuts: Vec::with_capacity(points.len()),
+        weights: Vec::with_capacity(points.len()),
+        nearness,
+    };
     let mut all_visible = true;
     let (mut kept, mut inside) = (0.0f32, 0.0f32);
     for (p, &w) in points.iter().zip(weights) {
@@ -212,26 +225,26 @@ fn push_field_group<'a>(
                 continue;
             }
             all_visible &= is_visible_everywhere(&c);
-            inputs.push(c);
-            kept_weights[k] = w;
+            out.cuts.push(c);
+            out.weights.push(w);
             kept += w;
-            k += 1;
         }
     }
-    if k == 0 && inside > 0.0 {
+    if out.cuts.is_empty() && inside > 0.0 {
         // Every neighbour is inside the object: so is x, in effect.
-        inputs.push(cuts.cut(points[0] as usize));
-        op.push_group(&[1.0]);
-    } else if all_visible || k == 0 {
-        inputs.truncate(start);
-    } else {
-        if inside > 0.0 {
-            for w in &mut kept_weights[..k] {
-                *w /= kept;
-            }
-        }
-        op.push_group(&kept_weights[..k]);
+        out.cuts.push(cuts.cut(points[0] as usize));
+        out.weights.push(1.0);
+        return Some(out);
     }
+    if all_visible || out.cuts.is_empty() {
+        return None;
+    }
+    if inside > 0.0 {
+        for w in &mut out.weights {
+            *w /= kept;
+        }
+    }
+    Some(out)
 }
 
 /// Whether a VCF sample point lies inside the object: it sees the object in (almost)

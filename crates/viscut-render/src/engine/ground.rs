@@ -56,7 +56,9 @@ pub(super) fn placed_grounds(objects: &[Object]) -> Vec<(usize, PlanarOccluder)>
         .iter()
         .enumerate()
         .filter_map(|(j, o)| match &o.kind {
-            ObjectKind::Ground { occluder } => Some((j, occluder.translated(o.translation))),
+            ObjectKind::Ground { occluder } => {
+                Some((j, occluder.rotated(o.rotation).translated(o.translation)))
+            }
             ObjectKind::Mesh { .. } => None,
         })
         .collect()

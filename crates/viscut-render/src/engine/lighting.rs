@@ -2,11 +2,18 @@
 //! environment map, its projection onto the N directions as a light tree (a leaf holds
 //! the lighting integrated over its direction's solid angle, a parent the sum of its two
 //! children), scaled by the intensity and rebuilt when the map or its rotation changes.
+//!
+//! A vertex merged in a frame F turned by φ about +Y (`super::frame`) is shaded with the
+//! light tree of F: L_F(ω) = L(R_y(φ) ω), which is the map projected at the environment's
+//! rotation minus φ (both rounded to whole sub-texel columns by the projector). These
+//! trees are made when a frame is first shaded in and dropped when no vertex is in it.
 
 use std::sync::Arc;
 use std::time::Instant;
 
+use glam::{Quat, Vec3};
 use viscut_core::light::{EnvMap, EnvProjector, LightTree, NodeRecords};
+use viscut_core::rotate::yaw_of;
 use viscut_core::tree::DirectionTree;
 
 use super::shade::NodeDirections;
@@ -41,17 +48,37 @@ pub(super) struct Lighting {
     /// shading kernel, and the choice of directions they were built for (`None`: not
     /// built for the current light tree).
     records: (NodeRecords, Option<NodeDirections>),
+    /// The light trees of the other frames vertices are shaded in, with their records.
+    turned: Vec<TurnedLight>,
+}
+
+/// The light of a frame turned about +Y.
+struct TurnedLight {
+    frame: Quat,
+    light: LightTree,
+    records: NodeRecords,
+}
+
+/// The light a vertex in one frame is shaded with.
+pub(super) struct FrameLight<'a> {
+    /// The light tree.
+    pub light: &'a LightTree,
+    /// The node directions shading uses.
+    pub dirs: &'a [Vec3],
+    /// The shading records.
+    pub records: &'a NodeRecords,
 }
 
 impl Lighting {
     /// `env` projected, with the default node directions.
     pub(super) fn new(env: Environment) -> Result<Self, RenderError> {
-        let light = project(&env)?;
+        let light = project(&env, env.rotation)?;
         Ok(Self {
             env,
             light,
             node_directions: NodeDirections::default(),
             records: (NodeRecords::default(), None),
+            turned: Vec::new(),
         })
     }
 
@@ -68,6 +95,8 @@ impl Lighting {
     /// since they were built (about a millisecond at N = 2^15).
     pub(super) fn update_records(&mut self, tree: &DirectionTree) {
         if self.records.1 != Some(self.node_directions) {
+            // The turned frames' records were made for the old choice too.
+            self.turned.clear();
             self.records = (
                 NodeRecords::new(&self.light, self.node_dirs(tree)),
                 Some(self.node_directions),
@@ -84,9 +113,64 @@ impl Lighting {
     /// Projects the environment again; returns the seconds it took.
     pub(super) fn relight(&mut self) -> Result<f64, RenderError> {
         let t = Instant::now();
-        self.light = project(&self.env)?;
+        self.light = project(&self.env, self.env.rotation)?;
         self.records.1 = None;
+        self.turned.clear();
         Ok(t.elapsed().as_secs_f64())
+    }
+
+    /// Makes the light of every frame in `frames` that has none, and drops those of
+    /// frames not in it; returns the seconds it took. (A projection that fails — it
+    /// cannot, once the world frame's succeeded with the same map — would leave the
+    /// frame the world's light.)
+    pub(super) fn prepare_frames(&mut self, tree: &DirectionTree, frames: &[Quat]) -> f64 {
+        let t = Instant::now();
+        self.update_records(tree);
+        self.turned.retain(|l| frames.contains(&l.frame));
+        for &f in frames {
+            if f == Quat::IDENTITY || self.turned.iter().any(|l| l.frame == f) {
+                continue;
+            }
+            let phi = yaw_of(f).unwrap_or(0.0);
+            let light =
+                project(&self.env, self.env.rotation - phi).unwrap_or_else(|_| self.light.clone());
+            let dirs = match self.node_directions {
+                NodeDirections::Mean => tree.node_dirs(),
+                NodeDirections::LightWeighted => light.dirs(),
+            };
+            let records = NodeRecords::new(&light, dirs);
+            self.turned.push(TurnedLight {
+                frame: f,
+                light,
+                records,
+            });
+        }
+        t.elapsed().as_secs_f64()
+    }
+
+    /// The light of frame `f` ([`Lighting::prepare_frames`] made it).
+    pub(super) fn frame_light<'a>(&'a self, tree: &'a DirectionTree, f: Quat) -> FrameLight<'a> {
+        if f == Quat::IDENTITY {
+            return FrameLight {
+                light: &self.light,
+                dirs: self.node_dirs(tree),
+                records: self.records(),
+            };
+        }
+        let l = self
+            .turned
+            .iter()
+            .find(|l| l.frame == f)
+            .expect("the frame's light was prepared");
+        let dirs = match self.node_directions {
+            NodeDirections::Mean => tree.node_dirs(),
+            NodeDirections::LightWeighted => l.light.dirs(),
+        };
+        FrameLight {
+            light: &l.light,
+            dirs,
+            records: &l.records,
+        }
     }
 
     /// Replaces the map (a new projector if the size differs); the light tree is not yet
@@ -111,10 +195,10 @@ impl Lighting {
     }
 }
 
-/// The light tree of an environment: its map projected at its rotation, times its
+/// The light tree of an environment: its map projected at `rotation`, times its
 /// intensity.
-fn project(env: &Environment) -> Result<LightTree, RenderError> {
-    let mut lt = env.projector.project(&env.map, env.rotation)?;
+fn project(env: &Environment, rotation: f32) -> Result<LightTree, RenderError> {
+    let mut lt = env.projector.project(&env.map, rotation)?;
     lt.scale(env.intensity);
     Ok(lt)
 }

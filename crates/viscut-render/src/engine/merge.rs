@@ -10,18 +10,21 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+use glam::Quat;
 use rayon::prelude::*;
 use viscut_core::cut::{AnyCutRef, Cut, CutStreams, HeightCutRef, IndexCutRef, ValueCoding};
 use viscut_core::merge::{
     MergeOp, MergedCut, StagedMerge, counter_merge, counter_merge_literal, overlap_merge,
 };
 use viscut_core::occluder::PlanarOccluder;
+use viscut_core::rotate::Resampler;
 use viscut_core::tree::DirectionTree;
 
 use super::Engine;
 use super::cache::MergeWork;
 use super::fidelity::Fidelity;
-use super::field_group::{GroupRule, InsidePoints, Neighbours, Sources, push_field_groups};
+use super::field_group::{Group, GroupRule, InsidePoints, Neighbours, Sources, field_groups};
+use super::frame::{self, LeafMaps};
 use super::ground::{GroundCuts, placed_grounds};
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
@@ -53,6 +56,16 @@ struct Scratch {
     first: Option<CutStreams>,
     /// Pieces of a ground's occlusion cut.
     pieces: Cut,
+    /// Brings cuts of another frame into the vertex's (`super::frame`).
+    resampler: Resampler,
+    /// A foreign field group merged alone, before it is resampled.
+    sub: MergedCut,
+    /// The operation of that merge.
+    sub_op: MergeOp,
+    /// A resampled cut.
+    turned: Cut,
+    /// The resampled inputs, packed: the SVC (if foreign) first, then the foreign groups.
+    foreign: Option<CutStreams>,
 }
 
 /// What every vertex merge of one update reads.
@@ -61,8 +74,12 @@ struct MergePass<'a> {
     objects: &'a [Object],
     config: MergeConfig,
     ground_svc: &'a CutStreams,
-    /// The grounds where they are now, once for all vertices.
-    grounds: Vec<(usize, PlanarOccluder)>,
+    /// The grounds where they are now, in every frame a vertex may be merged in.
+    grounds: Vec<(Quat, Vec<(usize, PlanarOccluder)>)>,
+    /// The frame of every vertex, if all objects share one.
+    common: Option<Quat>,
+    /// Leaf maps between frames.
+    maps: &'a LeafMaps,
     /// The object being dragged, whose partial products the merges keep and use.
     dragged: Option<usize>,
 }
@@ -101,7 +118,9 @@ impl Engine {
             objects: &self.objects,
             config: self.config,
             ground_svc: &self.ground.streams,
-            grounds: placed_grounds(&self.objects),
+            grounds: grounds_by_frame(&self.objects),
+            common: frame::common_frame(&self.objects),
+            maps: &self.maps,
             dragged,
         };
         let nanos = AtomicU64::new(0);
@@ -122,21 +141,23 @@ impl Engine {
 }
 
 impl MergePass<'_> {
-    /// Merges the cut of one stale vertex into its work item (what the cache holds):
-    /// from its partial product if another object is being dragged (made first if the
-    /// vertex has none yet), else from all its inputs. Returns the nanoseconds spent in
-    /// the merge traversal itself.
+    /// Merges the cut of one stale vertex into its work item (what the cache holds), in
+    /// the vertex's frame: from its partial product if another object is being dragged
+    /// (made first if the vertex has none yet, or has one of another frame), else from
+    /// all its inputs. Returns the nanoseconds spent in the merge traversal itself.
     fn merge_vertex(&self, w: &mut MergeWork, scratch: &mut Scratch) -> u64 {
         let at = Receiver::of(self.objects, w.object, w.vertex);
         let fidelity = self.config.fidelity;
         let n = fidelity.neighbours();
+        let f = self.frame_of(&at, n);
+        w.frame = f;
         // What the kept product holds, and what is merged with it.
         let (kept, rest) = match self.dragged {
             Some(d) if d != w.object => (Sources::AllBut(d), Sources::Only(d)),
             Some(_) if fidelity == Fidelity::Preview => (Sources::Grounds, Sources::Fields),
             _ => {
                 return self.merge_inputs(
-                    &at,
+                    (&at, f),
                     (First::Svc, Sources::All, n),
                     scratch,
                     &mut w.merged,
@@ -144,20 +165,56 @@ impl MergePass<'_> {
             }
         };
         let mut nanos = 0;
+        if w.partial.as_ref().is_some_and(|(_, pf)| *pf != f) {
+            w.partial = None;
+        }
         if w.partial.is_none() {
-            let (p, t) = self.make_partial(&at, kept, scratch);
-            w.partial = Some(p);
+            let (p, t) = self.make_partial((&at, f), kept, scratch);
+            w.partial = Some((p, f));
             nanos += t;
         }
-        let p = w.partial.as_ref().expect("made above");
-        nanos + self.merge_inputs(&at, (First::Partial(p), rest, n), scratch, &mut w.merged)
+        let (p, _) = w.partial.as_ref().expect("made above");
+        nanos
+            + self.merge_inputs(
+                (&at, f),
+                (First::Partial(p), rest, n),
+                scratch,
+                &mut w.merged,
+            )
+    }
+
+    /// The frame vertex `at` is merged in (`super::frame`).
+    fn frame_of(&self, at: &Receiver<'_>, neighbours: Neighbours) -> Quat {
+        if let Some(f) = self.common {
+            return f;
+        }
+        let obj = &self.objects[at.object];
+        if !frame::is_ground(obj) {
+            return frame::own_frame(obj);
+        }
+        let rule = GroupRule {
+            big_h: self.tree.height(),
+            inside: self.config.inside,
+            neighbours,
+        };
+        let groups = field_groups(self.objects, at, (Sources::All, rule));
+        frame::ground_vertex_frame(self.objects, at.object, &groups)
+    }
+
+    /// The grounds where they are now, in frame `f`.
+    fn grounds_in(&self, f: Quat) -> &[(usize, PlanarOccluder)] {
+        self.grounds
+            .iter()
+            .find(|(g, _)| *g == f)
+            .map(|(_, v)| v.as_slice())
+            .expect("a ground list for every frame in use")
     }
 
     /// The product of the SVC and the contributions `sources` takes (exact), filled back
     /// to a whole cut and packed in the merge's coding; and the traversal's nanoseconds.
     fn make_partial(
         &self,
-        at: &Receiver<'_>,
+        at: (&Receiver<'_>, Quat),
         sources: Sources,
         scratch: &mut Scratch,
     ) -> (CutStreams, u64) {
@@ -180,27 +237,50 @@ impl MergePass<'_> {
 
     /// Merges `first` (group 0, alone, with zero skip) times the contributions of the
     /// objects `sources` takes — field groups and grounds' occluder cuts — into `out`,
-    /// dropping zeros. The SVC and the first ground's occlusion cut are multiplied in one
-    /// walk ([`PlanarOccluder::multiply`], shared by every method: a ground is not a
-    /// field) and go in as one input; with nothing else to merge, that product is the
-    /// result. Returns the nanoseconds spent in the traversal.
+    /// dropping zeros, in frame `f` (inputs of other frames resampled into it). The SVC
+    /// and the first ground's occlusion cut are multiplied in one walk
+    /// ([`PlanarOccluder::multiply`], shared by every method: a ground is not a field)
+    /// and go in as one input; with nothing else to merge, that product is the result.
+    /// Returns the nanoseconds spent in the traversal.
     fn merge_inputs(
         &self,
-        at: &Receiver<'_>,
+        at: (&Receiver<'_>, Quat),
         what: (First<'_>, Sources, Neighbours),
         scratch: &mut Scratch,
         out: &mut MergedCut,
     ) -> u64 {
+        let (at, f) = at;
         let (first, sources, neighbours) = what;
         let big_h = self.tree.height();
         let method = self.config.method;
+        let grounds = self.grounds_in(f);
+        // The receiver as the grounds' cuts in frame f see it.
+        let inv = f.inverse();
+        let at_f = Receiver {
+            x: inv * at.x,
+            normal: at.normal.map(|n| inv * n),
+            ..*at
+        };
         let ground = match first {
-            First::Svc => self
-                .grounds
+            First::Svc => grounds
                 .iter()
                 .find(|(j, _)| *j != at.object && sources.takes(*j, true)),
             First::Partial(_) => None,
         };
+        let rule = GroupRule {
+            big_h,
+            inside: self.config.inside,
+            neighbours,
+        };
+        let groups = field_groups(self.objects, at, (sources, rule));
+        let (native, foreign): (Vec<Group<'_>>, Vec<Group<'_>>) = groups
+            .into_iter()
+            .partition(|g| frame::is_native(&self.objects[g.object], f));
+        let own = &self.objects[at.object];
+        let svc_foreign = matches!(first, First::Svc)
+            && matches!(own.kind, ObjectKind::Mesh { .. })
+            && !frame::is_native(own, f);
+        let mut nanos = self.resample_foreign(at, f, svc_foreign, &foreign, scratch);
         let Scratch {
             ground: cuts,
             op,
@@ -208,6 +288,7 @@ impl MergePass<'_> {
             svc_ground,
             first: packed,
             pieces,
+            foreign: turned,
             ..
         } = scratch;
         op.clear();
@@ -216,34 +297,38 @@ impl MergePass<'_> {
         op.push_group(&[1.0]);
         // Ground cuts first (they must outlive the input list).
         let skip = ground.map(|(j, _)| *j);
-        cuts.fill(
-            self.tree,
-            method.coding(),
-            &self.grounds,
-            (at, sources, skip),
-        );
+        cuts.fill(self.tree, method.coding(), grounds, (&at_f, sources, skip));
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());
-        let svc = match (first, &self.objects[at.object].kind) {
+        let turned = turned.as_ref().map(CutStreams::view);
+        let svc = match (first, &own.kind) {
             (First::Partial(p), _) => p.view().cut(0),
+            (First::Svc, ObjectKind::Mesh { .. }) if svc_foreign => {
+                turned.expect("resampled above").cut(0)
+            }
             (First::Svc, ObjectKind::Mesh { data, .. }) => data.svc(at.vertex),
             (First::Svc, ObjectKind::Ground { .. }) => self.ground_svc.view().cut(0),
         };
         inputs.push(svc);
-        let rule = GroupRule {
-            big_h,
-            inside: self.config.inside,
-            neighbours,
-        };
-        push_field_groups(self.objects, at, (sources, rule), &mut inputs, op);
+        for g in &native {
+            inputs.extend_from_slice(&g.cuts);
+            op.push_group(&g.weights);
+        }
+        if let Some(t) = turned {
+            for k in usize::from(svc_foreign)..t.len() {
+                inputs.push(t.cut(k));
+                op.push_group(&[1.0]);
+            }
+        }
         for g in cuts.packed() {
             inputs.push(g);
             op.push_group(&[1.0]);
         }
         if let Some((_, occluder)) = ground {
-            occluder.multiply(self.tree, (at.x, at.normal), svc, (svc_ground, pieces));
+            let x = (at_f.x, at_f.normal);
+            occluder.multiply(self.tree, x, svc, (svc_ground, pieces));
             if inputs.len() == 1 {
                 std::mem::swap(out, svc_ground);
-                return 0;
+                return nanos;
             }
             filled.fill_from_sparse(big_h, &svc_ground.indices, &svc_ground.values);
             let p = packed.get_or_insert_with(|| {
@@ -255,8 +340,83 @@ impl MergePass<'_> {
         }
         let t = Instant::now();
         traverse(method, big_h, &inputs, op, out);
-        t.elapsed().as_nanos() as u64
+        nanos += t.elapsed().as_nanos() as u64;
+        nanos
     }
+
+    /// Brings into frame `f` what of vertex `at`'s inputs is not native to it: its SVC
+    /// if `svc` (a tipped object's own vertex), then each foreign field group, merged
+    /// alone and resampled once; packed in `scratch.foreign` in that order. Returns the
+    /// nanoseconds of the groups' merges.
+    fn resample_foreign(
+        &self,
+        at: &Receiver<'_>,
+        f: Quat,
+        svc: bool,
+        foreign: &[Group<'_>],
+        scratch: &mut Scratch,
+    ) -> u64 {
+        let big_h = self.tree.height();
+        let method = self.config.method;
+        let packed = scratch
+            .foreign
+            .get_or_insert_with(|| CutStreams::pack(big_h, method.coding(), ValueCoding::F32, []));
+        packed.clear();
+        let mut nanos = 0;
+        if svc {
+            let own = &self.objects[at.object];
+            let ObjectKind::Mesh { data, .. } = &own.kind else {
+                unreachable!("only a mesh's SVC is foreign");
+            };
+            let map = self.maps.get(self.tree, f, own.rotation);
+            scratch.resampler.set_source(big_h, &data.svc(at.vertex));
+            scratch.resampler.resample(big_h, &map, &mut scratch.turned);
+            packed.push(&scratch.turned);
+        }
+        for g in foreign {
+            let op = &mut scratch.sub_op;
+            op.clear();
+            op.set_zero_skip(false);
+            op.set_drop_zeros(true);
+            op.push_group(&g.weights);
+            let t = Instant::now();
+            traverse(method, big_h, &g.cuts, op, &mut scratch.sub);
+            nanos += t.elapsed().as_nanos() as u64;
+            let map = self.maps.get(self.tree, f, self.objects[g.object].rotation);
+            let sub = &scratch.sub;
+            scratch
+                .resampler
+                .set_sparse_source(big_h, &sub.indices, &sub.values);
+            scratch.resampler.resample(big_h, &map, &mut scratch.turned);
+            packed.push(&scratch.turned);
+        }
+        nanos
+    }
+}
+
+/// The grounds where they are now, in each frame a vertex may be merged in.
+fn grounds_by_frame(objects: &[Object]) -> Vec<(Quat, Vec<(usize, PlanarOccluder)>)> {
+    let world = placed_grounds(objects);
+    frame::frames_in_use(objects)
+        .into_iter()
+        .map(|f| {
+            let inv = f.inverse();
+            let g = world
+                .iter()
+                .map(|(j, o)| {
+                    (
+                        *j,
+                        if f == Quat::IDENTITY {
+                            o.clone()
+                        } else {
+                            o.rotated(inv)
+                        },
+                    )
+                })
+                .collect();
+            (f, g)
+        })
+        .collect()
 }
 
 /// Runs `method`'s traversal over `inputs` (all in the coding it reads), in stages when

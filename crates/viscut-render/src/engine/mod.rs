@@ -46,6 +46,7 @@ mod albedo;
 mod cache;
 mod fidelity;
 mod field_group;
+mod frame;
 mod ground;
 mod lighting;
 mod merge;
@@ -58,7 +59,7 @@ mod shade;
 use std::sync::Arc;
 use std::time::Instant;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use viscut_core::brdf::Brdf;
 use viscut_core::light::{EnvMap, LightTree};
 use viscut_core::merge::MergedCut;
@@ -69,12 +70,14 @@ pub use fidelity::Fidelity;
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
 pub use method::MergeMethod;
-pub use object::{Object, ObjectKind, off_ground_planes};
+pub(crate) use object::world_box;
+pub use object::{Object, ObjectKind, Pose, off_ground_planes};
 pub use shade::NodeDirections;
 
 use crate::RenderError;
 use cache::MergedCutCache;
 use field_group::{GroupRule, InsidePoints, Neighbours};
+use frame::LeafMaps;
 use ground::GroundSvc;
 use lighting::Lighting;
 use merge::MergeConfig;
@@ -113,6 +116,8 @@ pub struct Engine {
     cache: MergedCutCache,
     /// Partial products of the vertices of other objects while one object is dragged.
     partials: PartialProducts,
+    /// Leaf maps that bring cuts of turned objects into a vertex's frame.
+    maps: LeafMaps,
     /// Times of the last update.
     last: UpdateTimes,
 }
@@ -134,6 +139,10 @@ impl Engine {
         let lighting = Lighting::new(env)?;
         let cache = MergedCutCache::new(&objects);
         let partials = PartialProducts::new(&objects);
+        let maps = LeafMaps::new(&tree);
+        for o in &objects {
+            o.check_rotation()?;
+        }
         Ok(Self {
             tree,
             objects,
@@ -146,6 +155,7 @@ impl Engine {
             ground,
             cache,
             partials,
+            maps,
             last: UpdateTimes::default(),
         })
     }
@@ -254,11 +264,38 @@ impl Engine {
 
     /// Moves object i to translation `t`, marking stale exactly the merges it changes.
     pub fn move_object(&mut self, i: usize, t: Vec3) {
-        let old = self.objects[i].translation;
-        if old == t {
-            return;
+        let pose = Pose {
+            translation: t,
+            ..self.objects[i].pose()
+        };
+        // A finite translation of a valid pose: no error to report.
+        let _ = self.set_pose(i, pose);
+    }
+
+    /// Turns object i to rotation `r` (about its frame's origin), marking stale exactly
+    /// the merges it changes. A ground turns about +Y only.
+    pub fn turn_object(&mut self, i: usize, r: Quat) -> Result<(), RenderError> {
+        let pose = Pose {
+            rotation: r,
+            ..self.objects[i].pose()
+        };
+        self.set_pose(i, pose)
+    }
+
+    /// Puts object i at `pose` (a move, a turn or both), marking stale exactly the
+    /// merges it changes; a move and a turn cost the same rule (`moves`).
+    pub fn set_pose(&mut self, i: usize, pose: Pose) -> Result<(), RenderError> {
+        let old = self.objects[i].pose();
+        let pose = Pose {
+            rotation: pose.rotation.normalize(),
+            ..pose
+        };
+        if old == pose {
+            return Ok(());
         }
-        self.objects[i].translation = t;
+        self.objects[i].at_pose(pose).check_rotation()?;
+        self.objects[i].translation = pose.translation;
+        self.objects[i].rotation = pose.rotation;
         self.partials.begin_move(i);
         let rule = GroupRule {
             big_h: self.tree.height(),
@@ -268,6 +305,12 @@ impl Engine {
         let changes = moves::MoveChanges::new(&self.objects, i, old, rule);
         self.cache
             .invalidate_move(&self.objects, (i, old), |j, v| changes.changes(j, v));
+        Ok(())
+    }
+
+    /// Leaf maps kept for turned objects, and their bytes.
+    pub fn leaf_map_footprint(&self) -> (usize, usize) {
+        self.maps.footprint()
     }
 
     /// Number of partial products kept for the dragged object's moves, and their bytes.
@@ -318,13 +361,13 @@ impl Engine {
         let (merged, traversal) = self.merge_stale();
         let t1 = Instant::now();
         self.cache.set_view(eye);
-        let shaded = self.shade(eye);
+        let (shaded, frame_light) = self.shade(eye);
         let t2 = Instant::now();
         self.last = UpdateTimes {
             merge: (t1 - t0).as_secs_f64(),
             traversal,
-            shade: (t2 - t1).as_secs_f64(),
-            light,
+            shade: (t2 - t1).as_secs_f64() - frame_light,
+            light: light + frame_light,
             merged,
             shaded,
         };

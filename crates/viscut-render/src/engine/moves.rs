@@ -16,23 +16,27 @@
 //!   ground's rectangle in view always changes the cut: its outline moves relative to
 //!   the vertex.
 //!
+//! A turn (a change of rotation, issue 15) is a move too: d's own vertices are all stale
+//! (their frame, or the grounds and other objects seen from it, turned), and another
+//! object's vertex is stale where d contributes to it before or after — which is also
+//! what decides a ground vertex's frame (`super::frame`).
+//!
 //! A vertex that keeps its merged cut is still shaded again if it moved (the view
 //! direction changed): the cache re-shades every vertex of the moved object.
 
-use glam::Vec3;
 use viscut_core::occluder::{OcclusionKey, PlanarOccluder};
 
 use super::field_group::{GroupRule, contributes};
 use super::ground::placed_grounds;
-use super::object::{Object, ObjectKind, Receiver};
+use super::object::{Object, ObjectKind, Pose, Receiver};
 
-/// A move of object `moved` from translation `old` to where it is now, with what every
+/// A move of object `moved` from pose `old` to where it is now, with what every
 /// vertex's test reads made once: the grounds where they are, and the moved object's
 /// occluder before and after if it is a ground.
 pub(super) struct MoveChanges<'a> {
     objects: &'a [Object],
     moved: usize,
-    old: Vec3,
+    old: Pose,
     rule: GroupRule,
     /// The grounds where they are now, with their indices.
     grounds: Vec<(usize, PlanarOccluder)>,
@@ -46,12 +50,13 @@ fn changed(a: OcclusionKey, b: OcclusionKey) -> bool {
 }
 
 impl<'a> MoveChanges<'a> {
-    /// The move of `objects[moved]` (now at its new place) from translation `old`.
-    pub(super) fn new(objects: &'a [Object], moved: usize, old: Vec3, rule: GroupRule) -> Self {
+    /// The move of `objects[moved]` (now at its new place) from pose `old`.
+    pub(super) fn new(objects: &'a [Object], moved: usize, old: Pose, rule: GroupRule) -> Self {
         let d = &objects[moved];
+        let place = |o: &PlanarOccluder, p: Pose| o.rotated(p.rotation).translated(p.translation);
         let moved_ground = match &d.kind {
             ObjectKind::Ground { occluder } => {
-                Some((occluder.translated(old), occluder.translated(d.translation)))
+                Some((place(occluder, old), place(occluder, d.pose())))
             }
             ObjectKind::Mesh { .. } => None,
         };
@@ -77,12 +82,15 @@ impl<'a> MoveChanges<'a> {
                 ),
                 None => {
                     contributes(d, self.old, &at, self.rule)
-                        || contributes(d, d.translation, &at, self.rule)
+                        || contributes(d, d.pose(), &at, self.rule)
                 }
             };
         }
+        if self.objects[j].rotation != self.old.rotation {
+            return true;
+        }
         let before = Receiver {
-            x: at.x - self.objects[j].translation + self.old,
+            x: at.x - self.objects[j].translation + self.old.translation,
             ..at
         };
         let ground_changes = self.grounds.iter().any(|(k, g)| {
@@ -96,8 +104,8 @@ impl<'a> MoveChanges<'a> {
             || self.objects.iter().enumerate().any(|(k, o)| {
                 k != j
                     && matches!(o.kind, ObjectKind::Mesh { .. })
-                    && (contributes(o, o.translation, &before, self.rule)
-                        || contributes(o, o.translation, &at, self.rule))
+                    && (contributes(o, o.pose(), &before, self.rule)
+                        || contributes(o, o.pose(), &at, self.rule))
             })
     }
 }

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use viscut_core::brdf::Brdf;
 use viscut_core::field::{FieldGeometry, GroundField};
 use viscut_core::format::DataFile;
@@ -14,7 +14,7 @@ use viscut_core::tree::DirectionTree;
 use viscut_mesh::Mesh;
 
 use super::method::MergeMethod;
-use crate::RenderError;
+use crate::{RenderError, RotationProblem};
 
 /// What an object is, for shadows.
 #[derive(Debug, Clone)]
@@ -44,6 +44,9 @@ pub struct Object {
     pub mesh: Arc<Mesh>,
     /// Current translation.
     pub translation: Vec3,
+    /// Current rotation about the object frame's origin (applied before the
+    /// translation: world = R p + t). A ground turns about +Y only.
+    pub rotation: Quat,
     /// Material.
     pub brdf: Brdf,
     /// A linear RGB albedo per vertex that multiplies the material's base colour
@@ -59,8 +62,63 @@ impl Object {
         self.mesh
             .positions
             .iter()
-            .map(|p| *p + self.translation)
+            .map(|p| self.to_world(*p))
             .collect()
+    }
+
+    /// A point of the object frame in the world, where the object is now.
+    pub fn to_world(&self, p: Vec3) -> Vec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// A world point in the object frame, where the object is now.
+    pub fn to_local(&self, x: Vec3) -> Vec3 {
+        self.rotation.inverse() * (x - self.translation)
+    }
+
+    /// The normal of vertex v in the world (+Y on a ground, turned with it).
+    pub fn world_normal(&self, v: usize) -> Vec3 {
+        match self.kind {
+            ObjectKind::Mesh { .. } => self.rotation * self.mesh.normals[v],
+            ObjectKind::Ground { .. } => self.rotation * Vec3::Y,
+        }
+    }
+
+    /// The object's pose: translation and rotation.
+    pub fn pose(&self) -> Pose {
+        Pose {
+            translation: self.translation,
+            rotation: self.rotation,
+        }
+    }
+
+    /// The object put at `pose`.
+    pub(super) fn at_pose(&self, pose: Pose) -> Self {
+        Self {
+            translation: pose.translation,
+            rotation: pose.rotation,
+            ..self.clone()
+        }
+    }
+
+    /// Refuses a rotation that is not a finite unit quaternion, and a ground turned
+    /// about any axis but +Y (its analytic SVC is the upper hemisphere of every frame
+    /// turned about +Y, `super::frame`).
+    pub(super) fn check_rotation(&self) -> Result<(), RenderError> {
+        let q = self.rotation;
+        let problem = if !q.is_finite() || (q.length() - 1.0).abs() > 1e-3 {
+            RotationProblem::NotUnit
+        } else if matches!(self.kind, ObjectKind::Ground { .. })
+            && viscut_core::rotate::yaw_of(q).is_none()
+        {
+            RotationProblem::GroundOffAxis
+        } else {
+            return Ok(());
+        };
+        Err(RenderError::Rotation {
+            object: self.name.clone(),
+            problem,
+        })
     }
 
     /// Refuses a mesh whose data was made for another direction tree, in another cut
@@ -106,6 +164,27 @@ impl Object {
     }
 }
 
+/// Where an object is: world = `rotation` · p + `translation`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// The translation.
+    pub translation: Vec3,
+    /// The rotation about the object frame's origin.
+    pub rotation: Quat,
+}
+
+impl Pose {
+    /// A point of the object frame in the world.
+    pub fn apply(&self, p: Vec3) -> Vec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// A world point in the object frame.
+    pub fn local(&self, x: Vec3) -> Vec3 {
+        self.rotation.inverse() * (x - self.translation)
+    }
+}
+
 /// Centre and radius of a sphere around the non-ground objects (the whole scene if it
 /// has only grounds).
 pub(super) fn bounds(objects: &[Object]) -> (Vec3, f32) {
@@ -118,9 +197,9 @@ pub(super) fn bounds(objects: &[Object]) -> (Vec3, f32) {
         if any_mesh && matches!(o.kind, ObjectKind::Ground { .. }) {
             continue;
         }
-        let (a, b) = o.mesh.bounds();
-        lo = lo.min(a + o.translation);
-        hi = hi.max(b + o.translation);
+        let (a, b) = world_box(o);
+        lo = lo.min(a);
+        hi = hi.max(b);
     }
     ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-3))
 }
@@ -130,12 +209,28 @@ pub(super) fn scene_radius(objects: &[Object]) -> f32 {
     let mut r: f32 = 0.0;
     let (c, _) = bounds(objects);
     for o in objects {
-        let (a, b) = o.mesh.bounds();
-        r = r
-            .max((a + o.translation - c).length())
-            .max((b + o.translation - c).length());
+        let (a, b) = world_box(o);
+        r = r.max((a - c).length()).max((b - c).length());
     }
     r.max(1e-3)
+}
+
+/// The world box around an object's box turned and moved where it is now.
+pub(crate) fn world_box(o: &Object) -> (Vec3, Vec3) {
+    let (a, b) = o.mesh.bounds();
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for k in 0..8 {
+        let p = Vec3::new(
+            if k & 1 == 0 { a.x } else { b.x },
+            if k & 2 == 0 { a.y } else { b.y },
+            if k & 4 == 0 { a.z } else { b.z },
+        );
+        let w = o.to_world(p);
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    (lo, hi)
 }
 
 /// The vertex whose cut is merged.
@@ -157,16 +252,12 @@ impl<'a> Receiver<'a> {
     pub(super) fn of(objects: &'a [Object], i: usize, v: usize) -> Self {
         let obj = &objects[i];
         // Only the part above the vertex's tangent plane matters: the SVC is 0 below it.
-        let normal = match obj.kind {
-            ObjectKind::Mesh { .. } => Some(obj.mesh.normals[v]),
-            ObjectKind::Ground { .. } => Some(Vec3::Y),
-        };
         Self {
             object: i,
             vertex: v,
             kind: &obj.kind,
-            x: off_ground_planes(objects, i, obj.mesh.positions[v] + obj.translation),
-            normal,
+            x: off_ground_planes(objects, i, obj.to_world(obj.mesh.positions[v])),
+            normal: Some(obj.world_normal(v)),
         }
     }
 }
@@ -183,16 +274,16 @@ pub fn off_ground_planes(objects: &[Object], i: usize, x: Vec3) -> Vec3 {
     let ObjectKind::Mesh { field, .. } = &objects[i].kind else {
         return x;
     };
-    let centre = field.centre() + objects[i].translation;
+    let centre = objects[i].to_world(field.centre());
     let mut x = x;
     for g in objects {
         if let ObjectKind::Ground { occluder } = &g.kind {
-            // Distances in the ground's frame: its plane does not turn.
-            let d = occluder.distance(x - g.translation);
-            let c = occluder.distance(centre - g.translation);
+            // Distances in the ground's frame.
+            let d = occluder.distance(g.to_local(x));
+            let c = occluder.distance(g.to_local(centre));
             // An object lying in the plane itself (a rug on the floor) has no side.
             if d.abs() <= ON_PLANE && c.abs() > ON_PLANE {
-                x += occluder.normal() * (c.signum() * 2.0 * ON_PLANE - d);
+                x += g.rotation * occluder.normal() * (c.signum() * 2.0 * ON_PLANE - d);
             }
         }
     }

@@ -30,6 +30,7 @@
 //! a move of another object, or a change of the merge, drops every P_x. Each P_x is made
 //! the first time a move of d makes x stale.
 
+use glam::Quat;
 use viscut_core::cut::CutStreams;
 
 use super::object::Object;
@@ -38,8 +39,9 @@ use super::object::Object;
 pub(super) struct PartialProducts {
     /// The object whose moves they serve (`None`: none kept).
     dragged: Option<usize>,
-    /// P_x per object and vertex, packed as one cut (`None`: not made yet).
-    cuts: Vec<Vec<Option<CutStreams>>>,
+    /// P_x per object and vertex, packed as one cut, with the frame it is in
+    /// (`super::frame`; `None`: not made yet).
+    cuts: Vec<Vec<Option<(CutStreams, Quat)>>>,
 }
 
 impl PartialProducts {
@@ -76,12 +78,12 @@ impl PartialProducts {
     }
 
     /// Takes P_x of vertex v of object i out (`None` if not made).
-    pub(super) fn take(&mut self, i: usize, v: usize) -> Option<CutStreams> {
+    pub(super) fn take(&mut self, i: usize, v: usize) -> Option<(CutStreams, Quat)> {
         self.cuts[i][v].take()
     }
 
     /// Puts P_x of vertex v of object i back.
-    pub(super) fn put(&mut self, i: usize, v: usize, p: CutStreams) {
+    pub(super) fn put(&mut self, i: usize, v: usize, p: (CutStreams, Quat)) {
         self.cuts[i][v] = Some(p);
     }
 
@@ -91,6 +93,6 @@ impl PartialProducts {
             .iter()
             .flatten()
             .flatten()
-            .fold((0, 0), |(n, b), c| (n + 1, b + c.bytes()))
+            .fold((0, 0), |(n, b), (c, _)| (n + 1, b + c.bytes()))
     }
 }

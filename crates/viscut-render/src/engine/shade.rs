@@ -4,7 +4,7 @@
 //! node's level-order index, f_r uses ω_k and the view direction. Only the vertices the
 //! cache marks are shaded, or all of them after a lighting or view change.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use rayon::prelude::*;
 use viscut_core::shade::ShadeContext;
 use viscut_core::svc::SvcFunction;
@@ -30,27 +30,33 @@ viscut_choice::choices! {
 }
 
 impl Engine {
-    /// Shades the vertices that need it for a viewer at `eye`; returns how many.
-    pub(super) fn shade(&mut self, eye: Vec3) -> usize {
-        self.lighting.update_records(&self.tree);
-        let lighting = &self.lighting;
-        let node_dirs = lighting.node_dirs(&self.tree);
+    /// Shades the vertices that need it for a viewer at `eye`; returns how many, and the
+    /// seconds spent making the light of turned frames. A
+    /// vertex merged in a turned frame (`super::frame`) is shaded there: with that
+    /// frame's light tree, its normal and view direction taken into the frame.
+    pub(super) fn shade(&mut self, eye: Vec3) -> (usize, f64) {
         let all = self.cache.take_shade_all();
+        let frames = self.cache.frames_to_shade(all);
+        let light_time = self.lighting.prepare_frames(&self.tree, &frames);
+        let lighting = &self.lighting;
         let mut count = 0;
         for (i, obj) in self.objects.iter().enumerate() {
             let function = match &obj.kind {
                 ObjectKind::Mesh { data, .. } => data.params().svc_function,
                 ObjectKind::Ground { .. } => self.ground.function,
             };
-            let ctx = ShadeContext::new(
-                &lighting.light,
-                node_dirs,
-                function == SvcFunction::Visibility,
-            )
-            .with_records(lighting.records());
+            let contexts: Vec<(Quat, ShadeContext<'_>)> = frames
+                .iter()
+                .map(|&f| {
+                    let l = lighting.frame_light(&self.tree, f);
+                    let ctx =
+                        ShadeContext::new(l.light, l.dirs, function == SvcFunction::Visibility)
+                            .with_records(l.records);
+                    (f, ctx)
+                })
+                .collect();
             let slot = self.cache.shade_slot(i);
-            let merged = slot.merged;
-            let is_ground = matches!(obj.kind, ObjectKind::Ground { .. });
+            let (merged, frames_of) = (slot.merged, slot.frames);
             let shading = obj.vertex_shading();
             count += slot
                 .colors
@@ -60,19 +66,22 @@ impl Engine {
                 .filter(|(_, (_, need))| all || **need)
                 .map(|(v, (c, need))| {
                     *need = false;
-                    let x = obj.mesh.positions[v] + obj.translation;
-                    let n = if is_ground {
-                        Vec3::Y
-                    } else {
-                        obj.mesh.normals[v]
-                    };
+                    let f = frames_of[v];
+                    let (_, ctx) = contexts
+                        .iter()
+                        .find(|(g, _)| *g == f)
+                        .expect("a context for every frame shaded");
+                    let x = obj.to_world(obj.mesh.positions[v]);
+                    let n = obj.world_normal(v);
                     let wo = (eye - x).normalize_or(n);
+                    let inv = f.inverse();
+                    let (n, wo) = (inv * n, inv * wo);
                     let m = &merged[v];
                     *c = shading.color(v, |b| ctx.shade(m, b, n, wo));
                     1usize
                 })
                 .sum::<usize>();
         }
-        count
+        (count, light_time)
     }
 }

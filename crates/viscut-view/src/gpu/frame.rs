@@ -23,6 +23,8 @@ pub struct DrawObject {
     pub colors: Arc<Vec<Vec3>>,
     /// Translation to draw it at.
     pub translation: Vec3,
+    /// Rotation to draw it at (before the translation).
+    pub rotation: glam::Quat,
 }
 
 /// An environment map with its version: the GPU re-uploads the texture when the
@@ -144,7 +146,7 @@ impl ViewFrame {
             queue.write_buffer(
                 &gpu.objects[k].uniform,
                 0,
-                bytemuck::cast_slice(&[o.translation.x, o.translation.y, o.translation.z, 0.0]),
+                bytemuck::cast_slice(&object_uniform(o)),
             );
         }
     }
@@ -165,7 +167,7 @@ impl ViewFrame {
         });
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("object"),
-            size: 16,
+            size: 32,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -291,4 +293,10 @@ impl CallbackTrait for ViewFrame {
         pass.set_bind_group(0, &t.blit_bind, &[]);
         pass.draw(0..3, 0..1);
     }
+}
+
+/// Object `o`'s uniform (`ObjectU` in `view.wgsl`): its translation, then its rotation.
+fn object_uniform(o: &DrawObject) -> [f32; 8] {
+    let (t, q) = (o.translation, o.rotation);
+    [t.x, t.y, t.z, 0.0, q.x, q.y, q.z, q.w]
 }

@@ -13,7 +13,13 @@ struct Globals {
 @group(0) @binding(1) var env_tex: texture_2d<f32>;
 @group(0) @binding(2) var env_smp: sampler;
 
-struct ObjectU { translation: vec4<f32> };
+// world = R p + t, R the unit quaternion `rotation` (x, y, z, w).
+struct ObjectU { translation: vec4<f32>, rotation: vec4<f32> };
+
+fn rotate(q: vec4<f32>, p: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, p);
+    return p + q.w * t + cross(q.xyz, t);
+}
 @group(1) @binding(0) var<uniform> obj: ObjectU;
 
 fn tonemap(c: vec3<f32>) -> vec3<f32> {
@@ -55,7 +61,7 @@ struct VOut { @builtin(position) clip: vec4<f32>, @location(0) color: vec3<f32> 
 
 @vertex fn mesh_vs(v: VIn) -> VOut {
     var o: VOut;
-    o.clip = g.view_proj * vec4<f32>(v.pos + obj.translation.xyz, 1.0);
+    o.clip = g.view_proj * vec4<f32>(rotate(obj.rotation, v.pos) + obj.translation.xyz, 1.0);
     o.color = v.color;
     return o;
 }
