@@ -152,6 +152,7 @@ fn method_result(
         view_change: median(&s.view_change),
         light_change: median(&s.light_change),
         object_move: median(&s.object_move),
+        object_turn: median(&s.object_turn),
         merge: median(&s.merge),
         traversal: median(&s.traversal),
         merged_vertices: median_count(&s.merged),

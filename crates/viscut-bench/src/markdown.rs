@@ -92,8 +92,8 @@ fn our_row(sc: &SceneResult) -> String {
 fn breakdown(r: &BenchReport) -> String {
     let mut s = String::new();
     s += "\nTime = BRDF edit / object move, as in the paper. \"Paper's method\" here is height-coded data and the counter merge as METHOD.md writes it; \"ours\" the same data with our counter merge (runs). *Merge proper* is the merge traversal alone (the three algorithms); the *merge stage* adds what every method does alike before it: the field lookups and the ground's exact cuts (see docs/DESIGN.md, \"The ground\").\n\n";
-    s += "| scene | method | encoding | SVC MB | VCF MB | BRDF edit s | view s | lighting s | move s | merge stage s | merge proper s | vertices merged / move | full merge s | mean cut | rel. RMS error | max error |\n";
-    s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    s += "| scene | method | encoding | SVC MB | VCF MB | BRDF edit s | view s | lighting s | move s | turn s | merge stage s | merge proper s | vertices merged / move | full merge s | mean cut | rel. RMS error | max error |\n";
+    s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for sc in &r.scenes {
         for m in sc.methods.values() {
             s += &method_row(sc, m);
@@ -105,7 +105,7 @@ fn breakdown(r: &BenchReport) -> String {
 /// A method's row of the breakdown.
 fn method_row(sc: &SceneResult, m: &MethodResult) -> String {
     format!(
-        "| {} | {} | {} | {:.2} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.0} | {:.3} | {:.0} | {:.3}% | {:.3} |\n",
+        "| {} | {} | {} | {:.2} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.0} | {:.3} | {:.0} | {:.3}% | {:.3} |\n",
         sc.scene.name(),
         crate::method_name(m.method),
         m.encoding,
@@ -115,6 +115,7 @@ fn method_row(sc: &SceneResult, m: &MethodResult) -> String {
         m.view_change,
         m.light_change,
         m.object_move,
+        m.object_turn,
         m.merge,
         m.traversal,
         m.merged_vertices,

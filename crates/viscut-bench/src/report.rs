@@ -33,6 +33,8 @@ pub struct MethodResult {
     pub light_change: f64,
     /// Median object move time: from the move to all colours updated (s).
     pub object_move: f64,
+    /// Median turn of the moved object about +Y, timed as a move (s).
+    pub object_turn: f64,
     /// Median merge time of a move, field lookups and ground cuts included (s).
     pub merge: f64,
     /// Median time of the merge traversal alone in a move (s).

@@ -1,5 +1,6 @@
 //! The timed runs: on each engine, the same sequence of edits — a BRDF edit (the
-//! Blinn-Phong exponent), a view change, a lighting rotation and 10 object moves — with
+//! Blinn-Phong exponent), a view change, a lighting rotation, 10 object moves and as
+//! many turns of the moved object about +Y — with
 //! the engines taking turns in a rotating order (`../shared/design/METHOD.md`,
 //! "Rendering": BRDF, view and lighting edits redo only the shading; a move re-merges).
 
@@ -26,6 +27,10 @@ pub struct Samples {
     pub light_change: Vec<f64>,
     /// Object moves.
     pub object_move: Vec<f64>,
+    /// Turns of the moved object about +Y (issue 15), timed as the moves are.
+    pub object_turn: Vec<f64>,
+    /// Vertices merged per turn.
+    pub turn_merged: Vec<usize>,
     /// Merges of the moves.
     pub merge: Vec<f64>,
     /// The merge traversal alone in the moves.
@@ -125,13 +130,36 @@ fn time_moves(c: &mut Contender, seq: &EditSequence) {
     }
 }
 
+/// Turns of the moved object about +Y where the moves left it, as many as the moves and
+/// timed as they are (from the turn to all colours updated): 7° more at each, then back
+/// to its rotation before them, so that every run starts alike.
+fn time_turns(c: &mut Contender, seq: &EditSequence) -> Result<(), BenchError> {
+    let e = &mut c.engine;
+    let i = seq.moves.object;
+    let start = e.objects()[i].rotation;
+    let n = seq.moves.path.len();
+    for k in 0..n {
+        let q = if k + 1 == n {
+            start
+        } else {
+            glam::Quat::from_rotation_y((7.0 * (k + 1) as f32).to_radians()) * start
+        };
+        let t = Instant::now();
+        e.turn_object(i, q)?;
+        let u = e.update(seq.eye);
+        c.samples.object_turn.push(t.elapsed().as_secs_f64());
+        c.samples.turn_merged.push(u.merged);
+    }
+    Ok(())
+}
+
 /// One run of the sequence on one engine.
 fn time_run(c: &mut Contender, seq: &EditSequence, run: usize) -> Result<(), BenchError> {
     time_brdf_edit(c, seq, run)?;
     time_view_change(c, seq, run);
     time_light_change(c, seq, run)?;
     time_moves(c, seq);
-    Ok(())
+    time_turns(c, seq)
 }
 
 /// The order of the engines in run `run`: the report's order rotated by `run`.

@@ -31,10 +31,15 @@ use crate::sphere::NearestDirection;
 use crate::tree::{DirectionTree, index_first_leaf, index_height};
 
 /// For a rotation Q, the leaf of the source frame nearest to Q ω_l, for every leaf l of
-/// the target frame (both over one direction tree's leaves, in leaf order).
+/// the target frame (both over one direction tree's leaves, in leaf order), and the
+/// inverse: the target leaves of every source leaf.
 #[derive(Clone, Debug)]
 pub struct LeafMap {
     map: Vec<u32>,
+    /// Target leaves by source leaf: those of source leaf s are
+    /// `targets[offsets[s]..offsets[s + 1]]`.
+    offsets: Vec<u32>,
+    targets: Vec<u32>,
     identity: bool,
 }
 
@@ -47,13 +52,43 @@ impl LeafMap {
             .iter()
             .map(|d| nearest.nearest((q * *d).normalize_or(*d)))
             .collect();
+        Self::from_map(map)
+    }
+
+    /// A map from its source leaf per target leaf.
+    fn from_map(map: Vec<u32>) -> Self {
+        let n = map.len();
+        let mut offsets = vec![0u32; n + 1];
+        for &m in &map {
+            offsets[m as usize + 1] += 1;
+        }
+        for s in 0..n {
+            offsets[s + 1] += offsets[s];
+        }
+        let mut fill = offsets.clone();
+        let mut targets = vec![0u32; n];
+        for (l, &m) in map.iter().enumerate() {
+            targets[fill[m as usize] as usize] = l as u32;
+            fill[m as usize] += 1;
+        }
         let identity = map.iter().enumerate().all(|(l, &m)| l as u32 == m);
-        Self { map, identity }
+        Self {
+            map,
+            offsets,
+            targets,
+            identity,
+        }
     }
 
     /// The source leaf of every target leaf.
     pub fn as_slice(&self) -> &[u32] {
         &self.map
+    }
+
+    /// The target leaves that take source leaf `s`'s value.
+    pub fn targets_of(&self, s: u32) -> &[u32] {
+        let (a, b) = (self.offsets[s as usize], self.offsets[s as usize + 1]);
+        &self.targets[a as usize..b as usize]
     }
 
     /// Whether every leaf maps onto itself (the cut is unchanged).
@@ -63,18 +98,29 @@ impl LeafMap {
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.map.len() * 4
+        (self.map.len() + self.offsets.len() + self.targets.len()) * 4
     }
 }
 
 /// Buffers that bring cuts through a [`LeafMap`], reused from cut to cut.
+///
+/// The work is proportional to the leaves whose value differs from the cut's prevailing
+/// one (the value that covers the most leaves: visible, for a field group), not to N: those leaves are sent through the map's inverse, sorted, and the target cut is
+/// the prevailing value's largest aligned nodes between runs of equal values — the
+/// zero-threshold cut of the gathered leaf values ([`Resampler::resample_dense`] makes
+/// it from all N values; a test checks that both agree node for node).
 #[derive(Clone, Debug, Default)]
 pub struct Resampler {
-    /// The source cut's value at every source leaf.
+    /// The source's nodes in leaf order, gaps as nodes of value 0: (first leaf, leaves,
+    /// value).
+    nodes: Vec<(u32, u32, f32)>,
+    /// Which target leaves' values are not the prevailing one, one bit each.
+    marks: Vec<u64>,
+    /// Their values (only marked entries are meaningful).
+    values: Vec<f32>,
+    /// Dense buffers of [`Resampler::resample_dense`].
     source: Vec<f32>,
-    /// The resampled value at every target leaf.
     target: Vec<f32>,
-    /// For every target leaf, the end of the run of equal values starting there.
     run: Vec<u32>,
 }
 
@@ -86,19 +132,21 @@ impl Resampler {
 
     /// Sets the source to a cut (height- or index-coded).
     pub fn set_source(&mut self, big_h: u32, cut: &AnyCutRef<'_>) {
-        self.clear_source(big_h);
+        self.nodes.clear();
         match cut {
             AnyCutRef::Height(c) => {
-                let mut at = 0usize;
+                let mut at = 0u32;
                 for i in 0..c.len() {
-                    let n = 1usize << c.height(i);
-                    self.source[at..at + n].fill(c.value(i));
+                    let n = 1u32 << c.height(i);
+                    self.nodes.push((at, n, c.value(i)));
                     at += n;
                 }
             }
             AnyCutRef::Index(c) => {
                 for i in 0..c.len() {
-                    self.fill_node(big_h, c.index(i), c.value(i));
+                    let x = c.index(i);
+                    let n = 1u32 << index_height(big_h, x);
+                    self.nodes.push((index_first_leaf(big_h, x), n, c.value(i)));
                 }
             }
         }
@@ -107,22 +155,21 @@ impl Resampler {
     /// Sets the source to a sparse list of nodes (level-order indices in leaf order, as
     /// a merge that drops zeros leaves them); leaves no node covers are 0.
     pub fn set_sparse_source(&mut self, big_h: u32, indices: &[u32], values: &[f32]) {
-        self.clear_source(big_h);
+        self.nodes.clear();
+        let mut at = 0u32;
         for (&i, &v) in indices.iter().zip(values) {
-            self.fill_node(big_h, i, v);
+            let first = index_first_leaf(big_h, i);
+            if first > at {
+                self.nodes.push((at, first - at, 0.0));
+            }
+            let n = 1u32 << index_height(big_h, i);
+            self.nodes.push((first, n, v));
+            at = first + n;
         }
-    }
-
-    fn clear_source(&mut self, big_h: u32) {
-        let n = 1usize << big_h;
-        self.source.clear();
-        self.source.resize(n, 0.0);
-    }
-
-    fn fill_node(&mut self, big_h: u32, index: u32, value: f32) {
-        let first = index_first_leaf(big_h, index) as usize;
-        let n = 1usize << index_height(big_h, index);
-        self.source[first..first + n].fill(value);
+        let total = 1u32 << big_h;
+        if at < total {
+            self.nodes.push((at, total - at, 0.0));
+        }
     }
 
     /// The source brought through `map` into `out`: the zero-threshold cut of the
@@ -130,11 +177,96 @@ impl Resampler {
     pub fn resample(&mut self, big_h: u32, map: &LeafMap, out: &mut Cut) {
         let n = 1usize << big_h;
         assert_eq!(map.map.len(), n, "a leaf map of this tree");
-        assert_eq!(self.source.len(), n, "a source of this tree");
+        let prevailing = self.prevailing();
+        // The changed target leaves as a bit set (in leaf order without sorting) and
+        // their values; only marked entries of `values` are read.
+        self.marks.clear();
+        self.marks.resize(n.div_ceil(64), 0);
+        self.values.resize(n, 0.0);
+        for &(first, len, v) in &self.nodes {
+            if v.to_bits() == prevailing.to_bits() {
+                continue;
+            }
+            for s in first..first + len {
+                for &l in map.targets_of(s) {
+                    self.marks[l as usize / 64] |= 1u64 << (l % 64);
+                    self.values[l as usize] = v;
+                }
+            }
+        }
+        out.clear();
+        let mut at = 0u64;
+        let mut run: Option<(u64, u64, f32)> = None;
+        for (w, &word) in self.marks.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let l = (w * 64) as u64 + u64::from(bits.trailing_zeros());
+                bits &= bits - 1;
+                let v = self.values[l as usize];
+                run = match run {
+                    Some((s, e, rv)) if e == l && rv.to_bits() == v.to_bits() => {
+                        Some((s, e + 1, rv))
+                    }
+                    Some((s, e, rv)) => {
+                        fill(out, big_h, (&mut at, s), prevailing);
+                        fill(out, big_h, (&mut at, e), rv);
+                        Some((l, l + 1, v))
+                    }
+                    None => Some((l, l + 1, v)),
+                };
+            }
+        }
+        if let Some((s, e, rv)) = run {
+            fill(out, big_h, (&mut at, s), prevailing);
+            fill(out, big_h, (&mut at, e), rv);
+        }
+        fill(out, big_h, (&mut at, n as u64), prevailing);
+    }
+
+    /// A value that covers many leaves: that of the largest node (the first of the
+    /// largest). Any value gives the same cut; this one makes the changed leaves few
+    /// (for a field group, "visible", which a weighted sum gives as 1 to within rounding
+    /// rather than 1.0 itself).
+    fn prevailing(&self) -> f32 {
+        self.nodes
+            .iter()
+            .fold(
+                (0u32, 0.0f32),
+                |best, x| if x.1 > best.0 { (x.1, x.2) } else { best },
+            )
+            .1
+    }
+
+    /// [`Resampler::resample`] from all N leaf values (O(N); the reference it is tested
+    /// against).
+    pub fn resample_dense(&mut self, big_h: u32, map: &LeafMap, out: &mut Cut) {
+        let n = 1usize << big_h;
+        self.source.clear();
+        self.source.resize(n, 0.0);
+        for &(first, len, v) in &self.nodes {
+            self.source[first as usize..(first + len) as usize].fill(v);
+        }
         self.target.clear();
         self.target
             .extend(map.map.iter().map(|&m| self.source[m as usize]));
         cut_of_leaf_values(big_h, &self.target, &mut self.run, out);
+    }
+}
+
+/// Pushes onto `out` the fewest aligned nodes of value `v` from leaf `*at` to `end`
+/// (greedy: at c the largest 2^h that divides c and fits), and moves `*at` to `end`.
+fn fill(out: &mut Cut, big_h: u32, span: (&mut u64, u64), v: f32) {
+    let (at, end) = span;
+    while *at < end {
+        let align = if *at == 0 {
+            big_h
+        } else {
+            at.trailing_zeros().min(big_h)
+        };
+        let room = 63 - (end - *at).leading_zeros();
+        let h = align.min(room);
+        out.push(h as u8, v);
+        *at += 1u64 << h;
     }
 }
 
@@ -273,16 +405,59 @@ mod tests {
     }
 
     #[test]
+    fn the_sparse_resample_equals_the_dense_one() {
+        let t = tree(11);
+        let big_h = t.height();
+        let nearest = NearestDirection::new(t.leaf_dirs());
+        let mut run = Vec::new();
+        let mut r = Resampler::new();
+        let (mut a, mut b, mut src) = (Cut::default(), Cut::default(), Cut::default());
+        // Mostly visible with a shadow; mostly dark with a lit patch; fractional values.
+        let fs: [&dyn Fn(Vec3) -> f32; 3] = [&shadow, &|d| 1.0 - shadow(d), &|d| {
+            if d.x > 0.3 {
+                0.25
+            } else if d.z > 0.5 {
+                0.75
+            } else {
+                1.0
+            }
+        }];
+        for (k, f) in fs.iter().enumerate() {
+            let vals: Vec<f32> = t.leaf_dirs().iter().map(|d| f(*d)).collect();
+            cut_of_leaf_values(big_h, &vals, &mut run, &mut src);
+            let q = Quat::from_axis_angle(Vec3::new(0.2, 1.0, -0.4).normalize(), 0.4 + k as f32);
+            let map = LeafMap::new(&t, &nearest, q);
+            // Through a sparse list (zeros dropped) and through a whole cut.
+            let nz: Vec<(u32, f32)> = src
+                .iter()
+                .filter(|x| x.2 != 0.0)
+                .map(|(h, s, v)| (crate::tree::node_index(big_h, h, s), v))
+                .collect();
+            let (idx, val): (Vec<u32>, Vec<f32>) = nz.into_iter().unzip();
+            r.set_sparse_source(big_h, &idx, &val);
+            r.resample(big_h, &map, &mut a);
+            r.resample_dense(big_h, &map, &mut b);
+            assert_eq!(a, b, "function {k}, sparse source");
+            let streams = crate::cut::CutStreams::pack(
+                big_h,
+                crate::cut::CutCoding::Index,
+                crate::cut::ValueCoding::F32,
+                [&src],
+            );
+            r.set_source(big_h, &streams.view().cut(0));
+            r.resample(big_h, &map, &mut a);
+            assert_eq!(a, b, "function {k}, whole cut");
+        }
+    }
+
+    #[test]
     fn sparse_sources_fill_gaps_with_zero() {
         let big_h = 4;
         let mut r = Resampler::new();
         // Node of height 2 covering leaves 4..8 (level-order index of (h=2, s=1)).
         let i = crate::tree::node_index(big_h, 2, 4);
         r.set_sparse_source(big_h, &[i], &[0.5]);
-        let map = LeafMap {
-            map: (0..16).collect(),
-            identity: true,
-        };
+        let map = LeafMap::from_map((0..16).collect());
         let mut out = Cut::default();
         r.resample(big_h, &map, &mut out);
         let v = out.expand(big_h);

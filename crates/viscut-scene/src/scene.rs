@@ -34,6 +34,9 @@
 //! fit = 1.0                    # scale to this largest extent, base on y = 0
 //! weld = 1e-6                  # weld vertices closer than this × bbox diagonal
 //! translation = [0.0, 0.0, 0.0]
+//! rotation = 30                # degrees about +Y (counter-clockwise seen from above);
+//!                              # or { axis = [1, 0, 0], degrees = 90 }, or
+//!                              # { euler = [x, y, z] }: about X, then Y, then Z
 //! material = { model = "blinn-phong", exponent = 15 }
 //!
 //! [[object]]

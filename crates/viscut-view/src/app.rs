@@ -166,6 +166,11 @@ impl ViewerApp {
         &self.edits.translations
     }
 
+    /// Current rotation of object i.
+    pub fn rotation_of(&self, i: usize) -> glam::Quat {
+        self.edits.rotation(i)
+    }
+
     /// Current materials.
     pub fn brdfs(&self) -> &[Brdf] {
         &self.edits.brdfs

@@ -3,8 +3,8 @@
 //! `viscut view`: the interactive viewer (eframe/egui on wgpu).
 //!
 //! - Orbit (left-drag on the background), pan (right- or middle-drag), zoom (wheel).
-//! - Click an object to select it; drag it along the ground (translation only, as the
-//!   method allows), or type its position.
+//! - Click an object to select it; drag it along the ground, Shift-drag to turn it
+//!   about +Y, or type its position and its rotation (degrees about X, then Y, then Z).
 //! - A material panel for the selected object (the model and its parameters, through
 //!   the BRDFs' parameter visitor) and an environment panel (map file, rotation,
 //!   intensity, background), all live.

@@ -113,6 +113,8 @@ pub struct Shaded {
     pub colors: Vec<Vec<Vec3>>,
     /// The translations they were computed for.
     pub translations: Vec<Vec3>,
+    /// The rotations they were computed for.
+    pub rotations: Vec<Quat>,
     /// Times of the update.
     pub times: UpdateTimes,
     /// Mean merged cut size.
@@ -146,6 +148,7 @@ fn publish(e: &Engine, version: u64, t: UpdateTimes) -> Arc<Shaded> {
         version,
         colors: e.all_colors().to_vec(),
         translations: e.objects().iter().map(|o| o.translation).collect(),
+        rotations: e.objects().iter().map(|o| o.rotation).collect(),
         times: t,
         mean_cut: e.mean_cut_size(),
         exact: e.is_exact(),

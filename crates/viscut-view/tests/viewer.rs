@@ -337,3 +337,55 @@ fn a_gltf_scene_opens_part_by_part_and_saves_as_gltf_parts() {
         "{text}"
     );
 }
+
+#[test]
+fn shift_drag_turns_the_ball_and_saving_keeps_the_turn() {
+    if !have_adapter() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let mut h = start_viewer(d.path());
+    let t0 = h.state().translations()[0];
+    let centre = h
+        .state()
+        .project(t0 + Vec3::new(0.0, 0.25, 0.0))
+        .expect("the ball is in view");
+    let results = h.state().results;
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::SHIFT));
+    h.drag_at(centre);
+    h.step();
+    for k in 1..=6 {
+        h.hover_at(centre + egui::vec2(10.0 * k as f32, 0.0));
+        h.step();
+    }
+    h.drop_at(centre + egui::vec2(60.0, 0.0));
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.run_steps(2);
+    // Turned about +Y, not moved.
+    let q = h.state().rotation_of(0);
+    let angle = viscut_core::rotate::yaw_of(q).expect("about +Y");
+    assert!(
+        angle.to_degrees().abs() > 10.0,
+        "turned by {}°",
+        angle.to_degrees()
+    );
+    assert_eq!(h.state().translations()[0], t0, "not moved");
+    wait_for(&mut h, "the turn's exact result", |a| {
+        let s = a.shaded().unwrap();
+        a.results > results && s.rotations[0] == q && s.exact
+    });
+    let saved = d.path().join("turned.toml");
+    h.state_mut().set_save_path(&saved.display().to_string());
+    h.get_by_label("Save scene").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&saved).expect("the scene was saved");
+    let back: toml::Value = toml::from_str(&text).unwrap();
+    let r = back["object"][0]["rotation"]
+        .as_float()
+        .expect("a yaw in degrees") as f32;
+    assert!(
+        (r - angle.to_degrees()).abs() < 1e-3,
+        "{r} saved for {}",
+        angle.to_degrees()
+    );
+}

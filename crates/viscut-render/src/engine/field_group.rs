@@ -2,7 +2,8 @@
 //! world position X and every other object j with a field, the weighted group of VCF
 //! cuts that stands for j's visibility from X.
 //!
-//! If j's range (outermost sphere) contains X, X − t_j is looked up in j's field: the 8
+//! If j's range (outermost sphere) contains X, R_j⁻¹ (X − t_j) is looked up in j's field
+//! (R_j, t_j its pose): the 8
 //! sample points around it (4 on each of the two enclosing spheres) with trilinear
 //! weights ([`viscut_core::field::FieldGeometry::lookup`]). A vertex of a ground that
 //! lies on the plane of j's ground field ([`viscut_core::field::GroundField`]) looks it

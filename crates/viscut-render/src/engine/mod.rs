@@ -1,17 +1,18 @@
 //! The run-time engine: fields, merged cuts, shading (`../shared/design/METHOD.md`,
 //! "Rendering").
 //!
-//! For a vertex x of object i at world position X = x + t_i:
+//! For a vertex x of object i at world position X = R_i x + t_i (R_i its rotation,
+//! issue 15):
 //!
 //! 1. **Field lookup** (`field_group`, `ground`). For every other object j with a field
-//!    whose range (outermost sphere) contains X, look X − t_j up in j's field: 8 sample
+//!    whose range (outermost sphere) contains X, look R_j⁻¹ (X − t_j) up in j's field: 8 sample
 //!    points with trilinear weights ([`viscut_core::field::FieldGeometry::lookup`]) form
 //!    one weighted group of VCF cuts. A group whose cuts are all "visible everywhere" (the one-node cut with
 //!    value 1) is left out. Every ground j contributes its exact occlusion cut at X
 //!    ([`viscut_core::occluder::PlanarOccluder::cut`]).
 //!    **Ground receivers.** A vertex of a ground that lies on the plane of j's ground
 //!    field ([`viscut_core::field::GroundField`], made for the height at which j stands
-//!    on the ground) looks X − t_j up there instead: 4 points with bilinear weights, far
+//!    on the ground, j upright) looks R_j⁻¹ (X − t_j) up there instead: 4 points with bilinear weights, far
 //!    denser than the spheres beside j's base, where j's shadow on the ground changes
 //!    fastest. Off that plane (j lifted, or another ground) the spheres serve.
 //!    **Points inside the object (choice).** A sample point inside object j sees j in
@@ -27,7 +28,11 @@
 //! 3. **Shade** (`shade`). Equation (3) over the cached cut, with the light tree and the
 //!    BRDF of the object ([`viscut_core::shade::ShadeContext`]).
 //!
-//! Moving object j invalidates only what it can change: its own vertices, and the
+//! **Frames** (`frame`). Each vertex is merged and shaded in one frame turned about +Y
+//! (its object's, for an upright mesh); inputs of objects turned otherwise are resampled
+//! into it ([`viscut_core::rotate`]), and it is shaded with that frame's light tree.
+//!
+//! Moving or turning object j invalidates only what it can change: its own vertices, and the
 //! vertices of other objects inside its field's range before or after the move (all
 //! other vertices, for a ground). BRDF, view and lighting edits re-shade from the cache.
 //!
@@ -92,7 +97,8 @@ pub struct UpdateTimes {
     pub traversal: f64,
     /// Shading.
     pub shade: f64,
-    /// Rebuilding the light tree.
+    /// Rebuilding light trees in this update: the environment's, if a lighting edit
+    /// came before it, and those of frames first shaded in (turned objects).
     pub light: f64,
     /// Vertices merged.
     pub merged: usize,
@@ -120,6 +126,8 @@ pub struct Engine {
     maps: LeafMaps,
     /// Times of the last update.
     last: UpdateTimes,
+    /// Seconds of the last relight not yet reported by an update.
+    pending_light: f64,
 }
 
 impl Engine {
@@ -157,6 +165,7 @@ impl Engine {
             partials,
             maps,
             last: UpdateTimes::default(),
+            pending_light: 0.0,
         })
     }
 
@@ -349,14 +358,14 @@ impl Engine {
 
     /// Rebuilds the light tree; every colour is shaded again at the next update.
     fn relight(&mut self) -> Result<(), RenderError> {
-        self.last.light = self.lighting.relight()?;
+        self.pending_light = self.lighting.relight()?;
         self.cache.invalidate_all_shading();
         Ok(())
     }
 
     /// Re-merges stale vertices and re-shades what changed, for a viewer at `eye`.
     pub fn update(&mut self, eye: Vec3) -> UpdateTimes {
-        let light = self.last.light;
+        let light = std::mem::take(&mut self.pending_light);
         let t0 = Instant::now();
         let (merged, traversal) = self.merge_stale();
         let t1 = Instant::now();
