@@ -4,6 +4,14 @@
 //! object's, the ground's, and the ground's near contact (within `delta` of an object)
 //! — and the time of the turn against a move of the same object in the same run.
 //!
+//! Each pose is measured against two references: the brute-force reference over the
+//! engine's own N directions (the issue's), and one over 4N directions (at most 2^16)
+//! ([`viscut_scene::reference::FinerDirections`]), which does not share the engine's
+//! quadrature (docs/BENCHMARKS.md §21 says why that matters for a turned object). For a
+//! turn by φ about +Y, a last row gives the unturned scene under the lighting turned by
+//! −φ against the finer reference: the object meets the light at the same angles, over the
+//! same directions of its frame, as turned.
+//!
 //! `cargo run --release --features embree -p viscut-scene --example rotation_report -- SCENE OBJECT [delta]`
 //!
 //! A tipped pose is lowered or raised so that the object's lowest vertex is where it was
@@ -16,7 +24,9 @@ use viscut_render::compare::error_stats;
 use viscut_render::contact::contact_distances;
 use viscut_render::engine::{Engine, ObjectKind};
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
-use viscut_scene::reference::{ReferenceOptions, reference_colors};
+use viscut_scene::reference::{
+    FinerDirections, ReferenceOptions, reference_colors, reference_colors_over,
+};
 use viscut_scene::scene::Scene;
 
 fn main() {
@@ -43,25 +53,25 @@ fn main() {
     let ray_offset = scene.precompute_params().ray_offset;
     let start = e.objects()[i].translation;
     let low = lowest(&e, i);
-    let poses: [(&str, Quat); 7] = [
-        ("unturned", Quat::IDENTITY),
-        ("7° about +Y", Quat::from_rotation_y(7f32.to_radians())),
-        ("30° about +Y", Quat::from_rotation_y(30f32.to_radians())),
-        ("90° about +Y", Quat::from_rotation_y(90f32.to_radians())),
-        ("137° about +Y", Quat::from_rotation_y(137f32.to_radians())),
-        (
-            "tipped 90° about X",
-            Quat::from_rotation_x(90f32.to_radians()),
-        ),
-        (
-            "leaning 25° about Z, 40° about +Y",
-            Quat::from_rotation_y(40f32.to_radians()) * Quat::from_rotation_z(25f32.to_radians()),
-        ),
-    ];
+    let poses = poses();
+    let big_h = e.tree().height();
+    let fine_h = (big_h + 2).min(viscut_core::sphere::MAX_LOG2_N);
+    let fine = FinerDirections::new(&e, fine_h).expect("a finer direction set");
+    let opts = ReferenceOptions {
+        backend: viscut_trace::Backend::best(),
+        ray_offset,
+        progress: false,
+    };
+    let fine_reference = |e: &Engine| {
+        let light = fine.light(e).expect("the light");
+        reference_colors_over(e, eye, &opts, (&fine.tree, &light))
+            .expect("a reference")
+            .0
+    };
     println!(
-        "| pose | all | {name} | ground | ground near contact (n) | turn s | move s (same run) |"
+        "| pose | reference | all | {name} | ground | ground near contact (n) | turn s | move s (same run) |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for (label, q) in poses {
         let t0 = Instant::now();
         e.turn_object(i, q).expect("a turn");
@@ -78,18 +88,70 @@ fn main() {
         let moved = t1.elapsed().as_secs_f64();
         e.move_object(i, start + Vec3::Y * lift);
         e.update(eye);
-        let opts = ReferenceOptions {
-            backend: viscut_trace::Backend::best(),
-            ray_offset,
-            progress: false,
-        };
         let (r, _) = reference_colors(&e, eye, &opts).expect("a reference");
-        let row = errors(&e, &r, i, delta);
-        println!(
-            "| {label} | {:.3}% | {:.3}% | {:.3}% | {:.3}% ({}) | {turn:.3} | {moved:.3} |",
-            row[0], row[1], row[2], row[3], row[4] as usize
-        );
+        let rf = fine_reference(&e);
+        for (which, r) in [
+            (format!("2^{big_h} (the engine's)"), &r),
+            (format!("2^{fine_h}"), &rf),
+        ] {
+            let row = errors(&e, r, i, delta);
+            println!(
+                "| {label} | {which} | {:.3}% | {:.3}% | {:.3}% | {:.3}% ({}) | {turn:.3} | {moved:.3} |",
+                row[0], row[1], row[2], row[3], row[4] as usize
+            );
+        }
+        if let Some(phi) = viscut_core::rotate::yaw_of(q).filter(|p| p.abs() > 1e-6) {
+            equivalent_row(&mut e, (i, start, phi, eye), (delta, fine_h), &fine_reference);
+        }
     }
+}
+
+/// The unturned scene under the lighting turned by −φ, against the finer reference; the
+/// engine is left as it was (object `i` turned by φ at `start`).
+fn equivalent_row(
+    e: &mut Engine,
+    what: (usize, Vec3, f32, Vec3),
+    how: (f32, u32),
+    fine_reference: &dyn Fn(&Engine) -> Vec<Vec<Vec3>>,
+) {
+    let (i, start, phi, eye) = what;
+    let (delta, fine_h) = how;
+    let (q, rho) = (e.objects()[i].rotation, e.environment().rotation);
+    e.turn_object(i, Quat::IDENTITY).expect("a turn");
+    e.move_object(i, start);
+    e.set_rotation(rho - phi).expect("the lighting");
+    e.update(eye);
+    let rf = fine_reference(e);
+    let row = errors(e, &rf, i, delta);
+    println!(
+        "| unturned, lighting turned by −{:.0}° | 2^{fine_h} | {:.3}% | {:.3}% | {:.3}% | {:.3}% ({}) | | |",
+        phi.to_degrees(),
+        row[0],
+        row[1],
+        row[2],
+        row[3],
+        row[4] as usize
+    );
+    e.set_rotation(rho).expect("the lighting");
+    e.turn_object(i, q).expect("a turn");
+    e.update(eye);
+}
+
+/// The poses measured: the unturned one, four turns about +Y and two tipped poses.
+fn poses() -> [(&'static str, Quat); 7] {
+    let deg = f32::to_radians;
+    [
+        ("unturned", Quat::IDENTITY),
+        ("7° about +Y", Quat::from_rotation_y(deg(7.0))),
+        ("30° about +Y", Quat::from_rotation_y(deg(30.0))),
+        ("90° about +Y", Quat::from_rotation_y(deg(90.0))),
+        ("137° about +Y", Quat::from_rotation_y(deg(137.0))),
+        ("tipped 90° about X", Quat::from_rotation_x(deg(90.0))),
+        (
+            "leaning 25° about Z, 40° about +Y",
+            Quat::from_rotation_y(deg(40.0)) * Quat::from_rotation_z(deg(25.0)),
+        ),
+    ]
 }
 
 /// The object's lowest world y.

@@ -21,6 +21,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use rayon::prelude::*;
+use viscut_core::light::LightTree;
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::shade::ShadeContext;
 use viscut_core::tree::DirectionTree;
@@ -58,6 +59,70 @@ pub fn reference_colors(
     eye: Vec3,
     opts: &ReferenceOptions,
 ) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), BuildError> {
+    reference_colors_over(engine, eye, opts, (engine.tree(), engine.light()))
+}
+
+/// A direction set finer than the engine's, and the projection of the engine's map onto
+/// it: 2^`log2_n` directions by the same point repulsion and leaf ordering, turned by a
+/// generic rotation (1 rad about (0.3, 0.8, 0.5)) so that they share no structure with
+/// the engine's set, which the same repulsion from the same start makes. A reference
+/// over it ([`reference_colors_over`], with [`FinerDirections::light`]) does not share the
+/// engine's quadrature — the visibility sampled at the same N directions — so it also
+/// measures what the direction set itself costs (docs/BENCHMARKS.md §21: a turned
+/// object is shaded over its own frame's directions, which the engine's reference does
+/// not share).
+pub struct FinerDirections {
+    /// The directions' tree.
+    pub tree: DirectionTree,
+    projector: viscut_core::light::EnvProjector,
+}
+
+impl FinerDirections {
+    /// 2^`log2_n` directions for `engine`'s map.
+    pub fn new(engine: &Engine, log2_n: u32) -> Result<Self, BuildError> {
+        let params = viscut_core::sphere::RepulsionParams {
+            log2_n,
+            ..Default::default()
+        };
+        let turn = glam::Quat::from_axis_angle(Vec3::new(0.3, 0.8, 0.5).normalize(), 1.0);
+        let dirs: Vec<Vec3> = viscut_core::sphere::generate_directions(&params)
+            .map_err(viscut_render::RenderError::from)?
+            .into_iter()
+            .map(|d| (turn * d).normalize())
+            .collect();
+        let tree = DirectionTree::build(&dirs, engine.tree().ordering())
+            .map_err(viscut_render::RenderError::from)?;
+        let map = &engine.environment().map;
+        let projector = viscut_core::light::EnvProjector::new(
+            &tree,
+            map.width(),
+            map.height(),
+            viscut_core::light::EnvProjector::DEFAULT_SUBSAMPLES,
+        )
+        .map_err(viscut_render::RenderError::from)?;
+        Ok(Self { tree, projector })
+    }
+
+    /// The light tree of `engine`'s environment as it is now (map, rotation, intensity).
+    pub fn light(&self, engine: &Engine) -> Result<LightTree, BuildError> {
+        let env = engine.environment();
+        let mut light = self
+            .projector
+            .project(&env.map, env.rotation)
+            .map_err(viscut_render::RenderError::from)?;
+        light.scale(env.intensity);
+        Ok(light)
+    }
+}
+
+/// Reference vertex colours over the directions of `dirs` (a tree and its light tree:
+/// the engine's, or [`FinerDirections`]).
+pub fn reference_colors_over(
+    engine: &Engine,
+    eye: Vec3,
+    opts: &ReferenceOptions,
+    dirs: (&DirectionTree, &LightTree),
+) -> Result<(Vec<Vec<Vec3>>, ReferenceReport), BuildError> {
     let ReferenceOptions {
         backend,
         ray_offset,
@@ -65,8 +130,8 @@ pub fn reference_colors(
     } = *opts;
     let t0 = Instant::now();
     let occ = scene_occluder(engine, backend)?;
-    let tree = engine.tree();
-    let ctx = ShadeContext::new(engine.light(), tree.node_dirs(), false);
+    let (tree, light) = dirs;
+    let ctx = ShadeContext::new(light, tree.node_dirs(), false);
     let planes = engine
         .objects()
         .iter()

@@ -263,3 +263,51 @@ fn random_edits(e: &mut Engine) {
         }
     }
 }
+
+/// The sense of a turn matches the environment's rotation: turning every object about
+/// +Y by φ (about the world's origin) and the lighting by +φ, the brute-force reference
+/// changes only by its own quadrature (the geometry meets other directions of the fixed
+/// set), while the opposite sense would light the scene from elsewhere; and the engine
+/// stays as close to that reference as unturned.
+#[test]
+fn a_turn_and_the_lighting_turn_the_same_way() {
+    let d = tempfile::tempdir().unwrap();
+    let e = engine(&scene(d.path()));
+    let r0 = reference(&e);
+    let base = rel_rms(e.all_colors(), &r0);
+    let phi = 30f32.to_radians();
+    let q = Quat::from_rotation_y(phi);
+    let mut changes = Vec::new();
+    for sign in [1.0f32, -1.0] {
+        let mut t = engine(&scene(d.path()));
+        for i in 0..3 {
+            let at = t.objects()[i].translation;
+            t.move_object(i, q * at);
+            t.turn_object(i, q).unwrap();
+        }
+        let rot = t.environment().rotation;
+        t.set_rotation(rot + sign * phi).unwrap();
+        t.update(q * EYE);
+        let opts = viscut_scene::reference::ReferenceOptions {
+            backend: viscut_trace::Backend::best(),
+            ray_offset: 1e-4,
+            progress: false,
+        };
+        let r = viscut_scene::reference::reference_colors(&t, q * EYE, &opts)
+            .unwrap()
+            .0;
+        let ours = rel_rms(t.all_colors(), &r);
+        eprintln!(
+            "lighting turned by {sign} × 30°: the reference moved {}, ours against it {ours}",
+            rel_rms(&r, &r0)
+        );
+        changes.push(rel_rms(&r, &r0));
+        if sign > 0.0 {
+            assert!(ours <= 1.5 * base, "{ours} against {base} unturned");
+        }
+    }
+    assert!(
+        changes[0] < 0.02 && changes[1] > 10.0 * changes[0],
+        "reference changes {changes:?}"
+    );
+}

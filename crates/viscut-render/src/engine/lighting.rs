@@ -119,14 +119,20 @@ impl Lighting {
         Ok(t.elapsed().as_secs_f64())
     }
 
-    /// Makes the light of every frame in `frames` that has none, and drops those of
-    /// frames not in it; returns the seconds it took. (A projection that fails — it
+    /// Makes the light of every frame in `frames.0` that has none, and drops those of
+    /// frames not in `frames.1` (the frames of every cached cut); returns the seconds it
+    /// took. (A projection that fails — it
     /// cannot, once the world frame's succeeded with the same map — would leave the
     /// frame the world's light.)
-    pub(super) fn prepare_frames(&mut self, tree: &DirectionTree, frames: &[Quat]) -> f64 {
+    pub(super) fn prepare_frames(
+        &mut self,
+        tree: &DirectionTree,
+        frames: (&[Quat], &[Quat]),
+    ) -> f64 {
+        let (frames, kept) = frames;
         let t = Instant::now();
         self.update_records(tree);
-        self.turned.retain(|l| frames.contains(&l.frame));
+        self.turned.retain(|l| kept.contains(&l.frame));
         for &f in frames {
             if f == Quat::IDENTITY || self.turned.iter().any(|l| l.frame == f) {
                 continue;

@@ -17,15 +17,15 @@ use viscut_core::merge::{
     MergeOp, MergedCut, StagedMerge, counter_merge, counter_merge_literal, overlap_merge,
 };
 use viscut_core::occluder::PlanarOccluder;
-use viscut_core::rotate::Resampler;
 use viscut_core::tree::DirectionTree;
 
 use super::Engine;
 use super::cache::MergeWork;
 use super::fidelity::Fidelity;
-use super::field_group::{Group, GroupRule, InsidePoints, Neighbours, Sources, field_groups};
+use super::field_group::{GroupRule, InsidePoints, Neighbours, Sources, field_groups};
+use super::foreign::{Prepared, grounds_by_frame};
 use super::frame::{self, LeafMaps};
-use super::ground::{GroundCuts, placed_grounds};
+use super::ground::GroundCuts;
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
 
@@ -43,7 +43,7 @@ pub(super) struct MergeConfig {
 
 /// Per-thread buffers of a merge.
 #[derive(Default)]
-struct Scratch {
+pub(super) struct Scratch {
     ground: GroundCuts,
     op: MergeOp,
     /// A partial product as merged, before it is filled back to a whole cut.
@@ -56,37 +56,29 @@ struct Scratch {
     first: Option<CutStreams>,
     /// Pieces of a ground's occlusion cut.
     pieces: Cut,
-    /// Brings cuts of another frame into the vertex's (`super::frame`).
-    resampler: Resampler,
-    /// A foreign field group merged alone, before it is resampled.
-    sub: MergedCut,
-    /// The operation of that merge.
-    sub_op: MergeOp,
-    /// A resampled cut.
-    turned: Cut,
-    /// The resampled inputs, packed: the SVC (if foreign) first, then the foreign groups.
-    foreign: Option<CutStreams>,
+    /// Buffers of the inputs brought from other frames.
+    pub foreign: super::foreign::ForeignScratch,
 }
 
 /// What every vertex merge of one update reads.
-struct MergePass<'a> {
-    tree: &'a DirectionTree,
-    objects: &'a [Object],
-    config: MergeConfig,
-    ground_svc: &'a CutStreams,
+pub(super) struct MergePass<'a> {
+    pub tree: &'a DirectionTree,
+    pub objects: &'a [Object],
+    pub config: MergeConfig,
+    pub ground_svc: &'a CutStreams,
     /// The grounds where they are now, in every frame a vertex may be merged in.
-    grounds: Vec<(Quat, Vec<(usize, PlanarOccluder)>)>,
+    pub grounds: Vec<(Quat, Vec<(usize, PlanarOccluder)>)>,
     /// The frame of every vertex, if all objects share one.
-    common: Option<Quat>,
+    pub common: Option<Quat>,
     /// Leaf maps between frames.
-    maps: &'a LeafMaps,
+    pub maps: &'a LeafMaps,
     /// The object being dragged, whose partial products the merges keep and use.
-    dragged: Option<usize>,
+    pub dragged: Option<usize>,
 }
 
 /// The first input of a merge: the vertex's SVC, or its partial product.
 #[derive(Clone, Copy)]
-enum First<'p> {
+pub(super) enum First<'p> {
     /// The SVC (a ground's analytic one on a ground).
     Svc,
     /// The partial product of every input but the dragged object's (`super::partial`).
@@ -202,7 +194,7 @@ impl MergePass<'_> {
     }
 
     /// The grounds where they are now, in frame `f`.
-    fn grounds_in(&self, f: Quat) -> &[(usize, PlanarOccluder)] {
+    pub(super) fn grounds_in(&self, f: Quat) -> &[(usize, PlanarOccluder)] {
         self.grounds
             .iter()
             .find(|(g, _)| *g == f)
@@ -253,34 +245,16 @@ impl MergePass<'_> {
         let (first, sources, neighbours) = what;
         let big_h = self.tree.height();
         let method = self.config.method;
-        let grounds = self.grounds_in(f);
-        // The receiver as the grounds' cuts in frame f see it.
-        let inv = f.inverse();
-        let at_f = Receiver {
-            x: inv * at.x,
-            normal: at.normal.map(|n| inv * n),
-            ..*at
-        };
-        let ground = match first {
-            First::Svc => grounds
-                .iter()
-                .find(|(j, _)| *j != at.object && sources.takes(*j, true)),
-            First::Partial(_) => None,
-        };
-        let rule = GroupRule {
-            big_h,
-            inside: self.config.inside,
-            neighbours,
-        };
-        let groups = field_groups(self.objects, at, (sources, rule));
-        let (native, foreign): (Vec<Group<'_>>, Vec<Group<'_>>) = groups
-            .into_iter()
-            .partition(|g| frame::is_native(&self.objects[g.object], f));
-        let own = &self.objects[at.object];
-        let svc_foreign = matches!(first, First::Svc)
-            && matches!(own.kind, ObjectKind::Mesh { .. })
-            && !frame::is_native(own, f);
-        let mut nanos = self.resample_foreign(at, f, svc_foreign, &foreign, scratch);
+        let p = self.prepare(at, f, (first, sources, neighbours));
+        let mut nanos = self.resample_foreign(&p, scratch);
+        let Prepared {
+            grounds,
+            at_f,
+            ground,
+            native,
+            svc_foreign,
+            ..
+        } = p;
         let Scratch {
             ground: cuts,
             op,
@@ -288,7 +262,7 @@ impl MergePass<'_> {
             svc_ground,
             first: packed,
             pieces,
-            foreign: turned,
+            foreign,
             ..
         } = scratch;
         op.clear();
@@ -299,7 +273,8 @@ impl MergePass<'_> {
         let skip = ground.map(|(j, _)| *j);
         cuts.fill(self.tree, method.coding(), grounds, (&at_f, sources, skip));
         let mut inputs: Vec<AnyCutRef<'_>> = Vec::with_capacity(1 + 8 * self.objects.len());
-        let turned = turned.as_ref().map(CutStreams::view);
+        let turned = foreign.packed.as_ref().map(CutStreams::view);
+        let own = &self.objects[at.object];
         let svc = match (first, &own.kind) {
             (First::Partial(p), _) => p.view().cut(0),
             (First::Svc, ObjectKind::Mesh { .. }) if svc_foreign => {
@@ -343,86 +318,12 @@ impl MergePass<'_> {
         nanos += t.elapsed().as_nanos() as u64;
         nanos
     }
-
-    /// Brings into frame `f` what of vertex `at`'s inputs is not native to it: its SVC
-    /// if `svc` (a tipped object's own vertex), then each foreign field group, merged
-    /// alone and resampled once; packed in `scratch.foreign` in that order. Returns the
-    /// nanoseconds of the groups' merges.
-    fn resample_foreign(
-        &self,
-        at: &Receiver<'_>,
-        f: Quat,
-        svc: bool,
-        foreign: &[Group<'_>],
-        scratch: &mut Scratch,
-    ) -> u64 {
-        let big_h = self.tree.height();
-        let method = self.config.method;
-        let packed = scratch
-            .foreign
-            .get_or_insert_with(|| CutStreams::pack(big_h, method.coding(), ValueCoding::F32, []));
-        packed.clear();
-        let mut nanos = 0;
-        if svc {
-            let own = &self.objects[at.object];
-            let ObjectKind::Mesh { data, .. } = &own.kind else {
-                unreachable!("only a mesh's SVC is foreign");
-            };
-            let map = self.maps.get(self.tree, f, own.rotation);
-            scratch.resampler.set_source(big_h, &data.svc(at.vertex));
-            scratch.resampler.resample(big_h, &map, &mut scratch.turned);
-            packed.push(&scratch.turned);
-        }
-        for g in foreign {
-            let op = &mut scratch.sub_op;
-            op.clear();
-            op.set_zero_skip(false);
-            op.set_drop_zeros(true);
-            op.push_group(&g.weights);
-            let t = Instant::now();
-            traverse(method, big_h, &g.cuts, op, &mut scratch.sub);
-            nanos += t.elapsed().as_nanos() as u64;
-            let map = self.maps.get(self.tree, f, self.objects[g.object].rotation);
-            let sub = &scratch.sub;
-            scratch
-                .resampler
-                .set_sparse_source(big_h, &sub.indices, &sub.values);
-            scratch.resampler.resample(big_h, &map, &mut scratch.turned);
-            packed.push(&scratch.turned);
-        }
-        nanos
-    }
-}
-
-/// The grounds where they are now, in each frame a vertex may be merged in.
-fn grounds_by_frame(objects: &[Object]) -> Vec<(Quat, Vec<(usize, PlanarOccluder)>)> {
-    let world = placed_grounds(objects);
-    frame::frames_in_use(objects)
-        .into_iter()
-        .map(|f| {
-            let inv = f.inverse();
-            let g = world
-                .iter()
-                .map(|(j, o)| {
-                    (
-                        *j,
-                        if f == Quat::IDENTITY {
-                            o.clone()
-                        } else {
-                            o.rotated(inv)
-                        },
-                    )
-                })
-                .collect();
-            (f, g)
-        })
-        .collect()
 }
 
 /// Runs `method`'s traversal over `inputs` (all in the coding it reads), in stages when
 /// there are more than one traversal takes (many objects' fields at one vertex:
 /// [`StagedMerge`]).
-fn traverse(
+pub(super) fn traverse(
     method: MergeMethod,
     big_h: u32,
     inputs: &[AnyCutRef<'_>],

@@ -51,6 +51,7 @@ mod albedo;
 mod cache;
 mod fidelity;
 mod field_group;
+mod foreign;
 mod frame;
 mod ground;
 mod lighting;

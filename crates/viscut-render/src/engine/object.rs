@@ -234,6 +234,7 @@ pub(crate) fn world_box(o: &Object) -> (Vec3, Vec3) {
 }
 
 /// The vertex whose cut is merged.
+#[derive(Clone, Copy)]
 pub(super) struct Receiver<'a> {
     /// Its object's index.
     pub object: usize,

@@ -37,7 +37,8 @@ impl Engine {
     pub(super) fn shade(&mut self, eye: Vec3) -> (usize, f64) {
         let all = self.cache.take_shade_all();
         let frames = self.cache.frames_to_shade(all);
-        let light_time = self.lighting.prepare_frames(&self.tree, &frames);
+        let kept = self.cache.frames_to_shade(true);
+        let light_time = self.lighting.prepare_frames(&self.tree, (&frames, &kept));
         let lighting = &self.lighting;
         let mut count = 0;
         for (i, obj) in self.objects.iter().enumerate() {
