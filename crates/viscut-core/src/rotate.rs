@@ -118,6 +118,10 @@ pub struct Resampler {
     marks: Vec<u64>,
     /// Their values (only marked entries are meaningful).
     values: Vec<f32>,
+    /// The height of the source's largest node (gaps of a sparse source aside): no node
+    /// of the result is larger, so that a source made under a solid-angle threshold (an
+    /// SVC, whose nodes bound the one-point rule of shading) keeps it.
+    max_height: u32,
     /// Dense buffers of [`Resampler::resample_dense`].
     source: Vec<f32>,
     target: Vec<f32>,
@@ -133,11 +137,13 @@ impl Resampler {
     /// Sets the source to a cut (height- or index-coded).
     pub fn set_source(&mut self, big_h: u32, cut: &AnyCutRef<'_>) {
         self.nodes.clear();
+        self.max_height = 0;
         match cut {
             AnyCutRef::Height(c) => {
                 let mut at = 0u32;
                 for i in 0..c.len() {
                     let n = 1u32 << c.height(i);
+                    self.max_height = self.max_height.max(c.height(i));
                     self.nodes.push((at, n, c.value(i)));
                     at += n;
                 }
@@ -145,8 +151,9 @@ impl Resampler {
             AnyCutRef::Index(c) => {
                 for i in 0..c.len() {
                     let x = c.index(i);
-                    let n = 1u32 << index_height(big_h, x);
-                    self.nodes.push((index_first_leaf(big_h, x), n, c.value(i)));
+                    let h = index_height(big_h, x);
+                    self.max_height = self.max_height.max(h);
+                    self.nodes.push((index_first_leaf(big_h, x), 1u32 << h, c.value(i)));
                 }
             }
         }
@@ -156,13 +163,16 @@ impl Resampler {
     /// a merge that drops zeros leaves them); leaves no node covers are 0.
     pub fn set_sparse_source(&mut self, big_h: u32, indices: &[u32], values: &[f32]) {
         self.nodes.clear();
+        self.max_height = 0;
         let mut at = 0u32;
         for (&i, &v) in indices.iter().zip(values) {
             let first = index_first_leaf(big_h, i);
             if first > at {
                 self.nodes.push((at, first - at, 0.0));
             }
-            let n = 1u32 << index_height(big_h, i);
+            let h = index_height(big_h, i);
+            self.max_height = self.max_height.max(h);
+            let n = 1u32 << h;
             self.nodes.push((first, n, v));
             at = first + n;
         }
@@ -178,6 +188,7 @@ impl Resampler {
         let n = 1usize << big_h;
         assert_eq!(map.map.len(), n, "a leaf map of this tree");
         let prevailing = self.prevailing();
+        let cap = self.max_height.min(big_h);
         // The changed target leaves as a bit set (in leaf order without sorting) and
         // their values; only marked entries of `values` are read.
         self.marks.clear();
@@ -208,8 +219,8 @@ impl Resampler {
                         Some((s, e + 1, rv))
                     }
                     Some((s, e, rv)) => {
-                        fill(out, big_h, (&mut at, s), prevailing);
-                        fill(out, big_h, (&mut at, e), rv);
+                        fill(out, cap, (&mut at, s), prevailing);
+                        fill(out, cap, (&mut at, e), rv);
                         Some((l, l + 1, v))
                     }
                     None => Some((l, l + 1, v)),
@@ -217,10 +228,10 @@ impl Resampler {
             }
         }
         if let Some((s, e, rv)) = run {
-            fill(out, big_h, (&mut at, s), prevailing);
-            fill(out, big_h, (&mut at, e), rv);
+            fill(out, cap, (&mut at, s), prevailing);
+            fill(out, cap, (&mut at, e), rv);
         }
-        fill(out, big_h, (&mut at, n as u64), prevailing);
+        fill(out, cap, (&mut at, n as u64), prevailing);
     }
 
     /// A value that covers many leaves: that of the largest node (the first of the
@@ -238,7 +249,7 @@ impl Resampler {
     }
 
     /// [`Resampler::resample`] from all N leaf values (O(N); the reference it is tested
-    /// against).
+    /// against), with the same cap on node heights.
     pub fn resample_dense(&mut self, big_h: u32, map: &LeafMap, out: &mut Cut) {
         let n = 1usize << big_h;
         self.source.clear();
@@ -250,18 +261,29 @@ impl Resampler {
         self.target
             .extend(map.map.iter().map(|&m| self.source[m as usize]));
         cut_of_leaf_values(big_h, &self.target, &mut self.run, out);
+        if self.max_height < big_h {
+            // The same cap, node by node.
+            let mut capped = Cut::default();
+            let mut at = 0u64;
+            for (h, s, v) in out.iter() {
+                debug_assert_eq!(u64::from(s), at);
+                fill(&mut capped, self.max_height, (&mut at, u64::from(s) + (1u64 << h)), v);
+            }
+            *out = capped;
+        }
     }
 }
 
-/// Pushes onto `out` the fewest aligned nodes of value `v` from leaf `*at` to `end`
-/// (greedy: at c the largest 2^h that divides c and fits), and moves `*at` to `end`.
-fn fill(out: &mut Cut, big_h: u32, span: (&mut u64, u64), v: f32) {
+/// Pushes onto `out` the fewest aligned nodes of value `v` and height at most `cap` from
+/// leaf `*at` to `end` (greedy: at c the largest 2^h that divides c and fits), and moves
+/// `*at` to `end`.
+fn fill(out: &mut Cut, cap: u32, span: (&mut u64, u64), v: f32) {
     let (at, end) = span;
     while *at < end {
         let align = if *at == 0 {
-            big_h
+            cap
         } else {
-            at.trailing_zeros().min(big_h)
+            at.trailing_zeros().min(cap)
         };
         let room = 63 - (end - *at).leading_zeros();
         let h = align.min(room);
@@ -446,8 +468,36 @@ mod tests {
             );
             r.set_source(big_h, &streams.view().cut(0));
             r.resample(big_h, &map, &mut a);
+            r.resample_dense(big_h, &map, &mut b);
             assert_eq!(a, b, "function {k}, whole cut");
         }
+    }
+
+    #[test]
+    fn no_node_is_larger_than_the_sources_largest() {
+        // An SVC made under a solid-angle threshold keeps it when turned.
+        let t = tree(10);
+        let big_h = t.height();
+        let nearest = NearestDirection::new(t.leaf_dirs());
+        let mut src = Cut::default();
+        let mut at = 0u32;
+        while at < 1 << big_h {
+            src.push(3, if at < 512 { 1.0 } else { 0.0 });
+            at += 8;
+        }
+        let streams = crate::cut::CutStreams::pack(
+            big_h,
+            crate::cut::CutCoding::Height,
+            crate::cut::ValueCoding::F32,
+            [&src],
+        );
+        let mut r = Resampler::new();
+        r.set_source(big_h, &streams.view().cut(0));
+        let map = LeafMap::new(&t, &nearest, Quat::from_rotation_x(0.3));
+        let mut out = Cut::default();
+        r.resample(big_h, &map, &mut out);
+        assert!(out.heights().iter().all(|&h| h <= 3), "{:?}", out.heights());
+        assert!(out.len() >= (1 << big_h) / 8);
     }
 
     #[test]
