@@ -79,7 +79,7 @@ impl ViewerApp {
     /// The rotation of object `i` as three typed angles (degrees about the world's X,
     /// then Y, then Z); a ground turns about Y only.
     fn rotation_editor(&mut self, ui: &mut egui::Ui, i: usize, ground: bool) {
-        ui.label("Rotation (degrees about X, then Y, then Z)");
+        ui.label("Rotation (° about X, then Y, then Z)");
         let mut e = self.edits.eulers[i];
         let mut changed = false;
         ui.horizontal(|ui| {

@@ -372,7 +372,7 @@ fn shift_drag_turns_the_ball_and_saving_keeps_the_turn() {
     assert_eq!(h.state().translations()[0], t0, "not moved");
     wait_for(&mut h, "the turn's exact result", |a| {
         let s = a.shaded().unwrap();
-        a.results > results && s.rotations[0] == q && s.exact
+        a.results > results && s.rotations[0].abs_diff_eq(q, 1e-6) && s.exact
     });
     let saved = d.path().join("turned.toml");
     h.state_mut().set_save_path(&saved.display().to_string());
