@@ -12,7 +12,7 @@
 //! −φ against the finer reference: the object meets the light at the same angles, over the
 //! same directions of its frame, as turned.
 //!
-//! `cargo run --release --features embree -p viscut-scene --example rotation_report -- SCENE OBJECT [delta]`
+//! `cargo run --release --features embree -p viscut-scene --example rotation_report -- SCENE OBJECT [delta] [world|own]`
 //!
 //! A tipped pose is lowered or raised so that the object's lowest vertex is where it was
 //! unturned (it rests on the ground as before).
@@ -22,7 +22,7 @@ use std::time::Instant;
 use glam::{Quat, Vec3};
 use viscut_render::compare::error_stats;
 use viscut_render::contact::contact_distances;
-use viscut_render::engine::{Engine, ObjectKind};
+use viscut_render::engine::{Engine, ObjectKind, TurnedFrames};
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::reference::{
     FinerDirections, ReferenceOptions, reference_colors, reference_colors_over,
@@ -38,6 +38,10 @@ fn main() {
         .next()
         .expect("usage: rotation_report SCENE OBJECT [delta]");
     let delta: f32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.02);
+    let frames: TurnedFrames = args
+        .next()
+        .map_or(Ok(TurnedFrames::default()), |a| a.parse())
+        .expect("own or world");
     let folders =
         viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
             .expect("the data folder");
@@ -49,7 +53,9 @@ fn main() {
         .position(|o| o.name == name)
         .expect("the object");
     let eye = scene_camera(&scene, &e).position;
+    e.set_turned_frames(frames);
     e.update(eye);
+    println!("turned frames: {frames:?}");
     let ray_offset = scene.precompute_params().ray_offset;
     let start = e.objects()[i].translation;
     let low = lowest(&e, i);

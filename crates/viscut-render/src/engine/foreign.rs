@@ -150,9 +150,12 @@ impl<'p> MergePass<'p> {
 }
 
 /// The grounds where they are now, in each frame a vertex may be merged in.
-pub(super) fn grounds_by_frame(objects: &[Object]) -> Vec<(Quat, Vec<(usize, PlanarOccluder)>)> {
+pub(super) fn grounds_by_frame(
+    objects: &[Object],
+    policy: frame::TurnedFrames,
+) -> Vec<(Quat, Vec<(usize, PlanarOccluder)>)> {
     let world = placed_grounds(objects);
-    frame::frames_in_use(objects)
+    frame::frames_in_use(objects, policy)
         .into_iter()
         .map(|f| {
             let inv = f.inverse();

@@ -5,12 +5,14 @@
 //! tree, so the inputs of one vertex's merge may live in different frames. A vertex is
 //! merged in one frame F, always a rotation about +Y:
 //!
-//! - a vertex of a mesh turned about +Y (or not at all): its object's frame, so its SVC —
-//!   the input that decides self-shadowing — is used as stored;
-//! - a vertex of a tipped mesh (turned about another axis): the world frame;
-//! - a ground vertex: the frame of the nearest mesh (lookup distance over its field's
-//!   range) upright and contributing to it, so the sharpest shadow on it, the one
-//!   beside a base, is used as stored; with none, the ground's own frame.
+//! - under [`TurnedFrames::World`], the world frame (a ground's vertices: the ground's
+//!   own, turned about +Y at most): a turned object's own cuts are resampled into it,
+//!   and the lighting's quadrature is the unturned one;
+//! - under [`TurnedFrames::Own`] (the default), a vertex of a mesh turned about +Y (or not at all): its
+//!   object's frame, so its SVC is used as stored and the lighting turned into it; a
+//!   vertex of a tipped mesh: the world frame; a ground vertex: the frame of the nearest
+//!   mesh (lookup distance over its field's range) upright and contributing to it, with
+//!   none, the ground's own frame.
 //!
 //! Inputs of another frame are brought into F through a [`LeafMap`]
 //! ([`viscut_core::rotate`]): a field group is merged alone and resampled once, an SVC is
@@ -31,13 +33,38 @@ use viscut_core::tree::DirectionTree;
 use super::field_group::Group;
 use super::object::{Object, ObjectKind};
 
-/// The frame of object `o`'s own vertices: its rotation if it turns about +Y only, else
-/// the world frame.
-pub(super) fn own_frame(o: &Object) -> Quat {
-    if yaw_of(o.rotation).is_some() {
-        o.rotation
-    } else {
-        Quat::IDENTITY
+/// Which frame the vertices of turned objects are merged and shaded in (a choice,
+/// docs/DESIGN.md "Rotation"; `Engine::set_turned_frames`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnedFrames {
+    /// An upright object's own frame: its own cuts as stored, the lighting turned into
+    /// it; ground vertices in the frame of the nearest upright contributor (default:
+    /// the closer to an independent reference, docs/BENCHMARKS.md §21).
+    #[default]
+    Own,
+    /// The world frame for every vertex: a turned object's own cuts resampled into it,
+    /// the world's light tree, so the direction set's quadrature of the lighting is the
+    /// unturned one (the closer to the reference over the engine's own directions).
+    World,
+}
+
+viscut_choice::choices! {
+    TurnedFrames, "turned frames", String, |m| m;
+    Own => "own",
+    World => "world",
+}
+
+/// The frame of object `o`'s own vertices: under [`TurnedFrames::Own`] its rotation if
+/// it turns about +Y only, else (and under [`TurnedFrames::World`]) the world frame —
+/// or a ground's own, which turns about +Y only and whose analytic SVC is the same in
+/// every such frame.
+pub(super) fn own_frame(o: &Object, policy: TurnedFrames) -> Quat {
+    let upright = yaw_of(o.rotation).is_some();
+    match policy {
+        TurnedFrames::Own if upright => o.rotation,
+        TurnedFrames::World if is_ground(o) => o.rotation,
+        _ => Quat::IDENTITY,
     }
 }
 
@@ -47,8 +74,18 @@ pub(super) fn is_native(o: &Object, f: Quat) -> bool {
 }
 
 /// The frame of a ground vertex of object `ground`, given the field groups that reach it:
-/// the frame of the nearest upright contributor, else the ground's own.
-pub(super) fn ground_vertex_frame(objects: &[Object], ground: usize, groups: &[Group<'_>]) -> Quat {
+/// under [`TurnedFrames::Own`] the frame of the nearest upright contributor, else (and
+/// under [`TurnedFrames::World`]) the ground's own.
+pub(super) fn ground_vertex_frame(
+    objects: &[Object],
+    ground: usize,
+    groups: &[Group<'_>],
+    policy: TurnedFrames,
+) -> Quat {
+    let own = own_frame(&objects[ground], policy);
+    if policy == TurnedFrames::World {
+        return own;
+    }
     groups
         .iter()
         .filter(|g| yaw_of(objects[g.object].rotation).is_some())
@@ -57,10 +94,7 @@ pub(super) fn ground_vertex_frame(objects: &[Object], ground: usize, groups: &[G
                 .total_cmp(&b.nearness)
                 .then(a.object.cmp(&b.object))
         })
-        .map_or_else(
-            || own_frame(&objects[ground]),
-            |g| objects[g.object].rotation,
-        )
+        .map_or(own, |g| objects[g.object].rotation)
 }
 
 /// Whether every object is native to one frame (then no vertex needs a lookup to know
@@ -79,10 +113,10 @@ pub(super) fn is_ground(o: &Object) -> bool {
 }
 
 /// The frames of a scene's vertices can be in: every object's own frame.
-pub(super) fn frames_in_use(objects: &[Object]) -> Vec<Quat> {
+pub(super) fn frames_in_use(objects: &[Object], policy: TurnedFrames) -> Vec<Quat> {
     let mut out: Vec<Quat> = vec![Quat::IDENTITY];
     for o in objects {
-        let f = own_frame(o);
+        let f = own_frame(o, policy);
         if !out.contains(&f) {
             out.push(f);
         }

@@ -24,7 +24,7 @@ use super::cache::MergeWork;
 use super::fidelity::Fidelity;
 use super::field_group::{GroupRule, InsidePoints, Neighbours, Sources, field_groups};
 use super::foreign::{Prepared, grounds_by_frame};
-use super::frame::{self, LeafMaps};
+use super::frame::{self, LeafMaps, TurnedFrames};
 use super::ground::GroundCuts;
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
@@ -39,6 +39,8 @@ pub(super) struct MergeConfig {
     pub inside: InsidePoints,
     /// Exact, or a preview.
     pub fidelity: Fidelity,
+    /// The frame turned objects' vertices are merged in.
+    pub frames: TurnedFrames,
 }
 
 /// Per-thread buffers of a merge.
@@ -110,7 +112,7 @@ impl Engine {
             objects: &self.objects,
             config: self.config,
             ground_svc: &self.ground.streams,
-            grounds: grounds_by_frame(&self.objects),
+            grounds: grounds_by_frame(&self.objects, self.config.frames),
             common: frame::common_frame(&self.objects),
             maps: &self.maps,
             dragged,
@@ -182,7 +184,7 @@ impl MergePass<'_> {
         }
         let obj = &self.objects[at.object];
         if !frame::is_ground(obj) {
-            return frame::own_frame(obj);
+            return frame::own_frame(obj, self.config.frames);
         }
         let rule = GroupRule {
             big_h: self.tree.height(),
@@ -190,7 +192,7 @@ impl MergePass<'_> {
             neighbours,
         };
         let groups = field_groups(self.objects, at, (Sources::All, rule));
-        frame::ground_vertex_frame(self.objects, at.object, &groups)
+        frame::ground_vertex_frame(self.objects, at.object, &groups, self.config.frames)
     }
 
     /// The grounds where they are now, in frame `f`.

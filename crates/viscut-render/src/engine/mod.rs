@@ -73,6 +73,7 @@ use viscut_core::tree::DirectionTree;
 
 pub use albedo::VertexShading;
 pub use fidelity::Fidelity;
+pub use frame::TurnedFrames;
 pub use ground::GroundSvcParams;
 pub use lighting::Environment;
 pub use method::MergeMethod;
@@ -160,6 +161,7 @@ impl Engine {
                 method,
                 inside: InsidePoints::Keep,
                 fidelity: Fidelity::Exact,
+                frames: TurnedFrames::default(),
             },
             ground,
             cache,
@@ -212,6 +214,15 @@ impl Engine {
             if f == Fidelity::Exact {
                 self.cache.refine();
             }
+        }
+    }
+
+    /// The frame turned objects' vertices are merged and shaded in ([`TurnedFrames`]);
+    /// a change merges every vertex again.
+    pub fn set_turned_frames(&mut self, frames: TurnedFrames) {
+        if self.config.frames != frames {
+            self.config.frames = frames;
+            self.invalidate_all();
         }
     }
 
