@@ -153,7 +153,8 @@ impl Resampler {
                     let x = c.index(i);
                     let h = index_height(big_h, x);
                     self.max_height = self.max_height.max(h);
-                    self.nodes.push((index_first_leaf(big_h, x), 1u32 << h, c.value(i)));
+                    self.nodes
+                        .push((index_first_leaf(big_h, x), 1u32 << h, c.value(i)));
                 }
             }
         }
@@ -267,7 +268,12 @@ impl Resampler {
             let mut at = 0u64;
             for (h, s, v) in out.iter() {
                 debug_assert_eq!(u64::from(s), at);
-                fill(&mut capped, self.max_height, (&mut at, u64::from(s) + (1u64 << h)), v);
+                fill(
+                    &mut capped,
+                    self.max_height,
+                    (&mut at, u64::from(s) + (1u64 << h)),
+                    v,
+                );
             }
             *out = capped;
         }

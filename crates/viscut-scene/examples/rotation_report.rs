@@ -29,19 +29,22 @@ use viscut_scene::reference::{
 };
 use viscut_scene::scene::Scene;
 
-fn main() {
+/// The command line: scene, object, δ, turned frames.
+fn args() -> (String, String, f32, TurnedFrames) {
+    let usage = "usage: rotation_report SCENE OBJECT [delta] [own|world]";
     let mut args = std::env::args().skip(1);
-    let path = args
-        .next()
-        .expect("usage: rotation_report SCENE OBJECT [delta]");
-    let name = args
-        .next()
-        .expect("usage: rotation_report SCENE OBJECT [delta]");
+    let path = args.next().expect(usage);
+    let name = args.next().expect(usage);
     let delta: f32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.02);
     let frames: TurnedFrames = args
         .next()
         .map_or(Ok(TurnedFrames::default()), |a| a.parse())
-        .expect("own or world");
+        .expect(usage);
+    (path, name, delta, frames)
+}
+
+fn main() {
+    let (path, name, delta, frames) = args();
     let folders =
         viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
             .expect("the data folder");
@@ -107,7 +110,12 @@ fn main() {
             );
         }
         if let Some(phi) = viscut_core::rotate::yaw_of(q).filter(|p| p.abs() > 1e-6) {
-            equivalent_row(&mut e, (i, start, phi, eye), (delta, fine_h), &fine_reference);
+            equivalent_row(
+                &mut e,
+                (i, start, phi, eye),
+                (delta, fine_h),
+                &fine_reference,
+            );
         }
     }
 }
