@@ -22,7 +22,8 @@
 //! the leaf set onto itself (the identity) and approximate otherwise: a leaf takes the
 //! value of the object's leaf nearest its rotated direction, at most the covering
 //! radius of the direction set away (about 0.6 of the mean leaf spacing, 0.66° at
-//! N = 2^15), so shadow outlines move by at most that angle. The cost is O(N) per cut.
+//! N = 2^15), so shadow outlines move by at most that angle. The cost is proportional to
+//! the leaves whose value differs from the prevailing one ([`Resampler`]), not to N.
 
 use glam::{Quat, Vec3};
 
@@ -104,9 +105,11 @@ impl LeafMap {
 
 /// Buffers that bring cuts through a [`LeafMap`], reused from cut to cut.
 ///
-/// The work is proportional to the leaves whose value differs from the cut's prevailing
-/// one (the value that covers the most leaves: visible, for a field group), not to N: those leaves are sent through the map's inverse, sorted, and the target cut is
-/// the prevailing value's largest aligned nodes between runs of equal values — the
+/// The work is proportional to the leaves whose value differs from a prevailing one (the
+/// largest node's: visible, for a field group), plus N/64 words of a bit set, not to N:
+/// those leaves are sent through the map's inverse onto the bit set, read back in leaf
+/// order, and the target cut is the prevailing value's largest aligned nodes (no larger
+/// than the source's largest) between runs of equal values — the
 /// zero-threshold cut of the gathered leaf values ([`Resampler::resample_dense`] makes
 /// it from all N values; a test checks that both agree node for node).
 #[derive(Clone, Debug, Default)]

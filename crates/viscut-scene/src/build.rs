@@ -113,7 +113,8 @@ fn albedo_from(
         return Ok(None);
     };
     let at = Vec3::from(o.translation);
-    let points: Vec<Vec3> = mesh.positions.iter().map(|p| *p + at).collect();
+    let turn = o.rotation.map_or(glam::Quat::IDENTITY, |r| r.to_quat());
+    let points: Vec<Vec3> = mesh.positions.iter().map(|p| turn * *p + at).collect();
     Ok(Some(viscut_mesh::transfer::sample_from_above(
         &l.mesh.positions,
         &l.mesh.triangles,

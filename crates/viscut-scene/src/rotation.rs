@@ -52,7 +52,7 @@ impl RotationSpec {
                 let a = Vec3::from(*axis);
                 if !finite(*degrees) {
                     Err(format!("angle must be finite, got {degrees}"))
-                } else if !a.is_finite() || a.length() < 1e-6 {
+                } else if !(a.is_finite() && a.length() >= 1e-6 && a.length().is_finite()) {
                     Err(format!("the axis must be finite and nonzero, got {axis:?}"))
                 } else {
                     Ok(())
@@ -89,7 +89,8 @@ impl RotationSpec {
     /// The scene-file form of a rotation: a yaw in degrees where it is one, else an axis
     /// and angle.
     pub fn from_quat(q: Quat) -> Option<Self> {
-        if q.is_near_identity() {
+        // Within float rounding of no turn (glam's `is_near_identity` allows 0.16°).
+        if q.w.abs() >= 1.0 - 1e-12 || q.xyz().length() <= 1e-9 {
             return None;
         }
         if let Some(a) = viscut_core::rotate::yaw_of(q) {
@@ -151,6 +152,11 @@ mod tests {
         assert!(RotationSpec::Yaw(f32::NAN).validate().is_err());
         assert!(
             parse("rotation = { euler = [1e9, 0, 0] }")
+                .validate()
+                .is_err()
+        );
+        assert!(
+            parse("rotation = { axis = [1e30, 1e30, 0], degrees = 3 }")
                 .validate()
                 .is_err()
         );

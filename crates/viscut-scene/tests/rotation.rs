@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::{Quat, Vec3};
 use viscut_core::brdf::{BlinnPhong, Brdf};
-use viscut_render::engine::{Engine, Fidelity, MergeMethod};
+use viscut_render::engine::{Engine, Fidelity, MergeMethod, TurnedFrames};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::folders::Folders;
 use viscut_scene::scene::Scene;
@@ -197,6 +197,23 @@ fn random_turns_and_moves_leave_the_cache_equal_to_a_full_recompute() {
         let (mut e, _) = build_engine(&s, &opts).unwrap();
         random_edits(&mut e);
     }
+    // The other choice of frames, and a scene without a ground whose objects share one
+    // turn (every vertex then in that frame under both choices).
+    let (mut e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
+    e.set_turned_frames(TurnedFrames::World);
+    random_edits(&mut e);
+    let mut alone = s.clone();
+    alone.file.objects.remove(1);
+    for o in &mut alone.file.objects {
+        o.rotation = Some(viscut_scene::rotation::RotationSpec::yaw(30.0));
+    }
+    let (mut e, _) = build_engine(&alone, &BuildOptions::default()).unwrap();
+    e.set_turned_frames(TurnedFrames::World);
+    e.update(EYE);
+    let before = e.all_colors().to_vec();
+    e.invalidate_all();
+    e.update(EYE);
+    assert_eq!(e.all_colors(), &before[..]);
 }
 
 /// 40 random turns (about +Y mostly, some tipped, the ground's about +Y), moves, drags

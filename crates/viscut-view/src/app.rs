@@ -277,6 +277,10 @@ pub fn rotation_of(e: [f32; 3]) -> glam::Quat {
 
 /// The Euler angles of a rotation ([`rotation_of`]'s inverse), degrees.
 pub fn euler_of(q: glam::Quat) -> [f32; 3] {
+    // A turn about +Y reads as one angle (Euler angles give (180, 60, 180) for 120°).
+    if let Some(a) = viscut_core::rotate::yaw_of(q) {
+        return [0.0, (a.to_degrees() * 1e4).round() / 1e4 + 0.0, 0.0];
+    }
     let (z, y, x) = q.to_euler(glam::EulerRot::ZYX);
     // + 0.0 shows −0 as 0.
     [x, y, z].map(|a| (a.to_degrees() * 1e4).round() / 1e4 + 0.0)

@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use eframe::egui;
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use viscut_render::camera::Camera;
 
 use crate::ViewerApp;
@@ -143,20 +143,23 @@ impl Controls<'_> {
             .collect()
     }
 
-    /// Shift held: the grabbed object turns about +Y with the pointer's horizontal
-    /// movement, half a degree per point.
+    /// Shift held: the grabbed object turns about the world's +Y with the pointer's
+    /// horizontal movement, half a degree per point (composed as a quaternion, so a
+    /// tipped object turns about +Y too; the typed angles follow).
     fn turn_by(&mut self, dx: f32) {
         let Some(dr) = &mut self.selection.drag else {
             return;
         };
         let i = dr.object;
         dr.turn.get_or_insert(self.eulers[i][1]);
-        let e = &mut self.eulers[i];
-        e[1] = ((e[1] + 0.5 * dx + 180.0).rem_euclid(360.0)) - 180.0;
-        if dx != 0.0 && e[1].is_finite() {
-            self.worker
-                .send(Command::TurnDrag(i, crate::app::rotation_of(*e)));
+        if dx == 0.0 || !dx.is_finite() {
+            return;
         }
+        let q = Quat::from_rotation_y((0.5 * dx).to_radians())
+            * crate::app::rotation_of(self.eulers[i]);
+        let q = q.normalize();
+        self.eulers[i] = crate::app::euler_of(q);
+        self.worker.send(Command::TurnDrag(i, q));
     }
 
     /// The grabbed object follows the pointer at `p` in its horizontal plane.

@@ -97,13 +97,14 @@ pub(super) fn ground_vertex_frame(
         .map_or(own, |g| objects[g.object].rotation)
 }
 
-/// Whether every object is native to one frame (then no vertex needs a lookup to know
-/// its frame, and nothing is resampled).
-pub(super) fn common_frame(objects: &[Object]) -> Option<Quat> {
+/// The frame every vertex is in, if all are in one to which every object is native
+/// (then no vertex needs a lookup to know its frame, and nothing is resampled): under
+/// `policy`, each object's own frame is that frame and its rotation.
+pub(super) fn common_frame(objects: &[Object], policy: TurnedFrames) -> Option<Quat> {
     let f = objects.first().map_or(Quat::IDENTITY, |o| o.rotation);
     objects
         .iter()
-        .all(|o| o.rotation == f && yaw_of(f).is_some())
+        .all(|o| o.rotation == f && own_frame(o, policy) == f)
         .then_some(f)
 }
 

@@ -113,7 +113,7 @@ impl Engine {
             config: self.config,
             ground_svc: &self.ground.streams,
             grounds: grounds_by_frame(&self.objects, self.config.frames),
-            common: frame::common_frame(&self.objects),
+            common: frame::common_frame(&self.objects, self.config.frames),
             maps: &self.maps,
             dragged,
         };

@@ -150,8 +150,10 @@ impl Engine {
         let cache = MergedCutCache::new(&objects);
         let partials = PartialProducts::new(&objects);
         let maps = LeafMaps::new(&tree);
-        for o in &objects {
+        let mut objects = objects;
+        for o in &mut objects {
             o.check_rotation()?;
+            o.rotation = o.rotation.normalize();
         }
         Ok(Self {
             tree,
