@@ -51,7 +51,6 @@ mod albedo;
 mod cache;
 mod fidelity;
 mod field_group;
-mod foreign;
 mod frame;
 mod ground;
 mod lighting;

@@ -1,5 +1,5 @@
 //! The inputs of a vertex's merge that are not native to its frame (issue 15,
-//! `super::frame`): which they are, and bringing them into the frame.
+//! `super::super::frame`): which they are, and bringing them into the frame.
 //!
 //! In frame F, a field group of an object turned otherwise than F is merged alone (its
 //! weighted sum, no zero skip) and resampled once through the [`LeafMap`] of its
@@ -18,11 +18,11 @@ use viscut_core::merge::{MergeOp, MergedCut};
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::rotate::Resampler;
 
-use super::field_group::{Group, GroupRule, Neighbours, Sources, field_groups};
-use super::frame;
-use super::ground::placed_grounds;
-use super::merge::{First, MergePass, Scratch, traverse};
-use super::object::{Object, ObjectKind, Receiver};
+use super::super::field_group::{Group, GroupRule, Neighbours, Sources, field_groups};
+use super::super::frame;
+use super::super::ground::placed_grounds;
+use super::super::object::{Object, ObjectKind, Receiver};
+use super::{First, MergePass, Scratch, traverse};
 
 /// Per-thread buffers for the inputs brought from other frames.
 #[derive(Default)]

@@ -7,6 +7,8 @@
 //! literal counter merge, or the overlap search of \[2\] on index-coded data; the same
 //! engine runs both sides of the benchmark.
 
+mod foreign;
+
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -23,11 +25,11 @@ use super::Engine;
 use super::cache::MergeWork;
 use super::fidelity::Fidelity;
 use super::field_group::{GroupRule, InsidePoints, Neighbours, Sources, field_groups};
-use super::foreign::{Prepared, grounds_by_frame};
 use super::frame::{self, LeafMaps, TurnedFrames};
 use super::ground::GroundCuts;
 use super::method::MergeMethod;
 use super::object::{Object, ObjectKind, Receiver};
+use foreign::{Prepared, grounds_by_frame};
 
 /// How an engine merges: the traversal, what the field lookup does with points inside
 /// an object, and whether merges are exact or a drag's preview.
@@ -45,7 +47,7 @@ pub(super) struct MergeConfig {
 
 /// Per-thread buffers of a merge.
 #[derive(Default)]
-pub(super) struct Scratch {
+struct Scratch {
     ground: GroundCuts,
     op: MergeOp,
     /// A partial product as merged, before it is filled back to a whole cut.
@@ -59,28 +61,28 @@ pub(super) struct Scratch {
     /// Pieces of a ground's occlusion cut.
     pieces: Cut,
     /// Buffers of the inputs brought from other frames.
-    pub foreign: super::foreign::ForeignScratch,
+    foreign: foreign::ForeignScratch,
 }
 
 /// What every vertex merge of one update reads.
-pub(super) struct MergePass<'a> {
-    pub tree: &'a DirectionTree,
-    pub objects: &'a [Object],
-    pub config: MergeConfig,
-    pub ground_svc: &'a CutStreams,
+struct MergePass<'a> {
+    tree: &'a DirectionTree,
+    objects: &'a [Object],
+    config: MergeConfig,
+    ground_svc: &'a CutStreams,
     /// The grounds where they are now, in every frame a vertex may be merged in.
-    pub grounds: Vec<(Quat, Vec<(usize, PlanarOccluder)>)>,
+    grounds: Vec<(Quat, Vec<(usize, PlanarOccluder)>)>,
     /// The frame of every vertex, if all objects share one.
-    pub common: Option<Quat>,
+    common: Option<Quat>,
     /// Leaf maps between frames.
-    pub maps: &'a LeafMaps,
+    maps: &'a LeafMaps,
     /// The object being dragged, whose partial products the merges keep and use.
-    pub dragged: Option<usize>,
+    dragged: Option<usize>,
 }
 
 /// The first input of a merge: the vertex's SVC, or its partial product.
 #[derive(Clone, Copy)]
-pub(super) enum First<'p> {
+enum First<'p> {
     /// The SVC (a ground's analytic one on a ground).
     Svc,
     /// The partial product of every input but the dragged object's (`super::partial`).
@@ -196,7 +198,7 @@ impl MergePass<'_> {
     }
 
     /// The grounds where they are now, in frame `f`.
-    pub(super) fn grounds_in(&self, f: Quat) -> &[(usize, PlanarOccluder)] {
+    fn grounds_in(&self, f: Quat) -> &[(usize, PlanarOccluder)] {
         self.grounds
             .iter()
             .find(|(g, _)| *g == f)
@@ -325,7 +327,7 @@ impl MergePass<'_> {
 /// Runs `method`'s traversal over `inputs` (all in the coding it reads), in stages when
 /// there are more than one traversal takes (many objects' fields at one vertex:
 /// [`StagedMerge`]).
-pub(super) fn traverse(
+fn traverse(
     method: MergeMethod,
     big_h: u32,
     inputs: &[AnyCutRef<'_>],
