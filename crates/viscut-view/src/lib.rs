@@ -17,11 +17,12 @@
 //!   (a bad map, a missing model) show as messages in the window.
 //!
 //! Modules by concept: `app` ([`ViewerApp`], the state and its frame), `panel` (the side
-//! panel), `view3d` (the 3-D view and its pointer input), `orbit` (the camera),
+//! panel), `view3d` (the 3-D view and its pointer input), `angles` (typed rotations), `orbit` (the camera),
 //! `lighting` (environment and image settings), `menu`, `status`, `save` (the edited
 //! scene), `screenshot`, `measure` (`--measure`), [`message`], [`worker`] (the engine's
 //! thread), [`gpu`] (drawing), [`pick`].
 
+mod angles;
 mod app;
 pub mod gpu;
 mod lighting;

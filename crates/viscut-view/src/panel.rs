@@ -94,7 +94,7 @@ impl ViewerApp {
         if changed && e.iter().all(|a| a.is_finite()) {
             self.edits.eulers[i] = e;
             self.worker
-                .send(Command::Turn(i, crate::app::rotation_of(e)));
+                .send(Command::Turn(i, crate::angles::rotation_of(e)));
         }
     }
 

@@ -139,7 +139,7 @@ impl Controls<'_> {
     fn rotations(&self) -> Vec<glam::Quat> {
         self.eulers
             .iter()
-            .map(|e| crate::app::rotation_of(*e))
+            .map(|e| crate::angles::rotation_of(*e))
             .collect()
     }
 
@@ -156,9 +156,9 @@ impl Controls<'_> {
             return;
         }
         let q = Quat::from_rotation_y((0.5 * dx).to_radians())
-            * crate::app::rotation_of(self.eulers[i]);
+            * crate::angles::rotation_of(self.eulers[i]);
         let q = q.normalize();
-        self.eulers[i] = crate::app::euler_of(q);
+        self.eulers[i] = crate::angles::euler_of(q);
         self.worker.send(Command::TurnDrag(i, q));
     }
 
