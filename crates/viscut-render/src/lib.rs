@@ -9,6 +9,7 @@
 
 #![warn(missing_docs)]
 
+pub mod blocks;
 pub mod camera;
 pub mod compare;
 pub mod contact;
@@ -54,6 +55,12 @@ pub enum RenderError {
         object: String,
         /// What is wrong.
         problem: RotationProblem,
+    },
+    /// A ground's points were asked of an object that is not a ground.
+    #[error("object {object} is not a ground")]
+    NotAGround {
+        /// The object's name.
+        object: String,
     },
     /// Anything else, said in words.
     #[error("{0}")]

@@ -4,11 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
+use viscut_render::blocks::{BlockReport, BlockStats, block_errors};
 use viscut_render::compare::{
     ErrorStats, VertexColors, checked_error_stats, image_heatmap, relative_errors,
 };
 use viscut_render::image_io::Tonemap;
 use viscut_render::image_io::{read_image, write_image};
+use viscut_render::raster::HdrImage;
 
 use super::common::{AllowArgs, SceneArgs, heat_colors_per_object};
 use viscut_render::raster::draw_colors;
@@ -29,6 +31,14 @@ pub struct Args {
     /// Error at full scale of the heat map, in units of the reference's RMS.
     #[arg(long, default_value_t = 0.1)]
     pub scale: f32,
+    /// For images: also the errors of BLOCKS × BLOCKS-pixel blocks (relative RMS each;
+    /// median, 90th and 99th percentile, over all blocks and those at shadow outlines).
+    #[arg(long, value_name = "BLOCKS")]
+    pub blocks: Option<u32>,
+    /// With --blocks: only blocks wholly white in this mask (.png or .exr), such as
+    /// `viscut reference --per-pixel --mask` writes for the ground.
+    #[arg(long, value_name = "FILE", requires = "blocks")]
+    pub mask: Option<PathBuf>,
     /// For vertex colour files: the scene, to draw the heat map on its objects.
     #[arg(long, value_name = "SCENE")]
     pub scene: Option<PathBuf>,
@@ -36,12 +46,15 @@ pub struct Args {
     pub allow: AllowArgs,
 }
 
-/// The comparison: in total and per object (vertex colours only).
+/// The comparison: in total and per object (vertex colours only), and block by block
+/// (images, with `--blocks`).
 #[derive(serde::Serialize)]
 struct Report {
     kind: &'static str,
     total: ErrorStats,
     objects: Vec<(String, ErrorStats)>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    blocks: Option<BlockReport>,
 }
 
 /// The file's extension, lower case.
@@ -132,6 +145,7 @@ fn compare_vertices(a: &Args) -> Result<Report> {
             // An object of zeros (a black one) has no relative error of its own.
             .map(|(x, y)| (x.0.clone(), viscut_render::compare::error_stats(&x.1, &y.1)))
             .collect(),
+        blocks: None,
     })
 }
 
@@ -167,10 +181,43 @@ fn compare_images(a: &Args) -> Result<Report> {
     if let Some(h) = &a.heatmap {
         write_image(h, &image_heatmap(&r, &b, a.scale), 0.0, Tonemap::Clamp)?;
     }
+    let blocks = match a.blocks {
+        Some(size) => Some(compare_blocks(a, &r, &b, size)?),
+        None => None,
+    };
     Ok(Report {
         kind: "pixels",
         total,
         objects: vec![],
+        blocks,
+    })
+}
+
+/// The block errors of `r` against `b`, within `--mask` if given.
+fn compare_blocks(a: &Args, r: &HdrImage, b: &HdrImage, size: u32) -> Result<BlockReport> {
+    let mask = match &a.mask {
+        Some(m) => {
+            let img = read_image(m)?;
+            if (img.width, img.height) != (b.width, b.height) {
+                bail!(
+                    "the mask {} is {}×{}, the images {}×{}",
+                    m.display(),
+                    img.width,
+                    img.height,
+                    b.width,
+                    b.height
+                );
+            }
+            img.pixels.iter().map(|p| p[1] > 0.5).collect()
+        }
+        None => vec![true; b.pixels.len()],
+    };
+    block_errors(r, b, &mask, size).map_err(|e| {
+        anyhow::anyhow!(
+            "cannot compare {} with {} block by block: {e}",
+            a.result.display(),
+            a.reference.display()
+        )
     })
 }
 
@@ -192,6 +239,21 @@ fn print_text(report: &Report) {
             100.0 * s.rel_rms,
             s.max_rel
         );
+    }
+    if let Some(b) = &report.blocks {
+        let line = |what: &str, s: &BlockStats| {
+            println!(
+                "  {what}: {} blocks of {size}×{size}, relative RMS median {:.3}%, 90th {:.3}%, 99th {:.3}%, max {:.3}%",
+                s.blocks,
+                100.0 * s.median,
+                100.0 * s.p90,
+                100.0 * s.p99,
+                100.0 * s.max,
+                size = b.size
+            )
+        };
+        line("blocks", &b.all);
+        line("at shadow outlines", &b.outline);
     }
 }
 

@@ -39,6 +39,9 @@ pub struct Edits {
     /// Image height (replaces the scene's).
     #[arg(long)]
     pub height: Option<u32>,
+    /// Supersamples per side of a pixel, 1..=8 (replaces the scene's).
+    #[arg(long)]
+    pub samples: Option<u32>,
     /// Exposure in EV stops (replaces the scene's).
     #[arg(long, allow_negative_numbers = true)]
     pub exposure: Option<f32>,
@@ -186,13 +189,16 @@ impl Edits {
         if let Some(h) = self.height {
             im.height = h;
         }
+        if let Some(s) = self.samples {
+            im.samples = s;
+        }
         if let Some(e) = self.exposure {
             viscut_scene::scene::check_exposure(e).map_err(|m| anyhow!("--exposure: {m}"))?;
             im.exposure = e;
         }
         im.size()
             .check()
-            .map_err(|m| anyhow!("--width/--height: {m}"))?;
+            .map_err(|m| anyhow!("--width/--height/--samples: {m}"))?;
         Ok(())
     }
 }

@@ -9,7 +9,8 @@ use viscut_render::image_io::write_image;
 use viscut_scene::bake::bake_glb;
 
 use super::common::SceneArgs;
-use viscut_render::raster::draw;
+use viscut_render::engine::PointParallax;
+use viscut_render::raster::{DetailReport, GroundDetail, draw_detailed};
 
 /// Arguments of `viscut render`.
 #[derive(clap::Args, Debug)]
@@ -27,9 +28,51 @@ pub struct Args {
     /// tone mapping, as the PNG shows them) and an unlit material.
     #[arg(long, value_name = "FILE.glb")]
     pub bake: Option<PathBuf>,
+    /// Ground pixels shaded per pixel from the fields: where a ground triangle's vertex
+    /// colours differ (outlines, the default), nowhere (off: every pixel interpolates
+    /// its triangle), or everywhere on the ground (all).
+    #[arg(long, value_enum, default_value_t = DetailArg::Outlines)]
+    pub ground_detail: DetailArg,
+    /// With --ground-detail outlines: the luminance contrast between a triangle's
+    /// vertices above which its pixels are shaded per pixel.
+    #[arg(long, default_value_t = 0.1)]
+    pub detail_contrast: f32,
+    /// Shade the per-pixel ground points with the fields' bilinear blend alone, without
+    /// the parallax correction of the brightest directions (docs/DESIGN.md, "Shadow
+    /// outlines per pixel").
+    #[arg(long)]
+    pub no_parallax: bool,
     /// Print timings as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--ground-detail`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum DetailArg {
+    /// Every ground pixel interpolates its triangle's vertex colours.
+    Off,
+    /// Pixels of triangles whose vertex colours differ by more than the contrast.
+    Outlines,
+    /// Every ground pixel.
+    All,
+}
+
+impl Args {
+    /// The ground detail asked for.
+    fn ground_detail(&self) -> Result<GroundDetail> {
+        Ok(match self.ground_detail {
+            DetailArg::Off => GroundDetail::Off,
+            DetailArg::All => GroundDetail::All,
+            DetailArg::Outlines => {
+                let c = self.detail_contrast;
+                if !(c.is_finite() && c > 0.0) {
+                    bail!("--detail-contrast must be a positive number, got {c}");
+                }
+                GroundDetail::Outlines { contrast: c }
+            }
+        })
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -41,6 +84,7 @@ struct Timings {
     write: f64,
     vertices: usize,
     mean_cut_size: f64,
+    ground_detail: DetailReport,
 }
 
 /// Runs `viscut render`.
@@ -50,11 +94,17 @@ pub fn run(a: Args) -> Result<()> {
     {
         bail!("--bake {}: the baked scene is written as .glb", p.display());
     }
-    let b = a.scene.build()?;
+    let detail = a.ground_detail()?;
+    let mut b = a.scene.build()?;
     let first = b.engine.last_times();
     let im = &b.scene.file.image;
     let t = Instant::now();
-    let img = draw(&b.engine, &b.camera, im.size());
+    let parallax = if a.no_parallax {
+        PointParallax::Off
+    } else {
+        PointParallax::default()
+    };
+    let (img, detailed) = draw_detailed(&mut b.engine, &b.camera, im.size(), detail, parallax)?;
     let draw = t.elapsed().as_secs_f64();
     let t = Instant::now();
     write_image(&a.output, &img, im.exposure, im.tonemap)?;
@@ -77,6 +127,7 @@ pub fn run(a: Args) -> Result<()> {
         write,
         vertices: b.engine.vertex_count(),
         mean_cut_size: b.engine.mean_cut_size(),
+        ground_detail: detailed,
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&tm)?);
@@ -91,6 +142,12 @@ pub fn run(a: Args) -> Result<()> {
             tm.shade,
             tm.draw
         );
+        if detailed.points > 0 {
+            println!(
+                "  ground detail: {} of {} ground samples shaded per pixel in {:.3} s",
+                detailed.points, detailed.ground_samples, detailed.seconds
+            );
+        }
     }
     Ok(())
 }

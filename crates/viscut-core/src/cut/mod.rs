@@ -51,6 +51,7 @@
 
 pub mod height;
 pub mod index;
+pub mod lookup;
 pub mod owned;
 pub mod section;
 pub mod streams;
@@ -58,6 +59,7 @@ pub mod value;
 
 pub use height::{HeightCodec, HeightCutRef};
 pub use index::{IndexCodec, IndexCutRef, IndicesRef, index_width};
+pub use lookup::LeafLookup;
 pub use owned::{Cut, validate_heights};
 pub use section::{CutCoding, section_bytes};
 pub use streams::{AnyCutRef, CutStreamWriter, CutStreams, CutStreamsRef, OffsetsRef};

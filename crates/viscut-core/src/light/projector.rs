@@ -123,8 +123,15 @@ impl EnvProjector {
         let (w, sub) = (self.width, self.sub);
         // Per texel row, the prefix sums over one full turn of sub-columns and a half
         // more, so that any shifted run is one difference.
+        // A few long runs of rows per thread: each fold keeps an accumulator of all N
+        // leaves (768 KiB at N = 2^15), which the reduce then adds up.
+        let rows_per_task = self
+            .height
+            .div_ceil(2 * rayon::current_num_threads())
+            .max(1);
         let leaves = (0..self.height)
             .into_par_iter()
+            .with_min_len(rows_per_task)
             .fold(
                 // The prefix-sum buffer (over 128 KiB, so a fresh allocation would be a
                 // fresh mapping of zeroed pages) is kept from row to row: every entry

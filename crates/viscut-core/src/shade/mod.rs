@@ -209,6 +209,26 @@ impl ShadeContext<'_> {
         })
     }
 
+    /// The sum over a few leaves, given a weight for each (leaf index in leaf order,
+    /// weight): Σ w · l_k · f_r(ω_k), as [`ShadeContext::shade_leaves`] takes Ṽ; the
+    /// weights may be negative (a correction of another sum).
+    pub fn shade_leaf_list(&self, leaves: &[(u32, f32)], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
+        if let Brdf::Unlit(_) = brdf {
+            return Vec3::ZERO;
+        }
+        let first = (self.light.nodes().len() / 2) as u32;
+        each_model!(brdf, m => {
+            let p = m.prepare(n, wo);
+            let light = self.light.nodes();
+            let mut s = Vec3::ZERO;
+            for &(k, w) in leaves {
+                let i = (first + k) as usize;
+                s += (w * Vec3::from(light[i])) * p.eval(self.node_dirs[i]);
+            }
+            s
+        })
+    }
+
     /// The same sum over every leaf, given Ṽ at each leaf (leaf order): the no-cut
     /// discretisation the brute-force reference uses.
     pub fn shade_leaves(&self, vis_cos: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {

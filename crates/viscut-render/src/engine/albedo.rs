@@ -56,12 +56,24 @@ impl VertexShading<'_> {
     /// The colour of vertex `v`, given how to shade it with a material.
     #[inline]
     pub fn color(&self, v: usize, shade: impl Fn(&Brdf) -> Vec3) -> Vec3 {
+        self.color_with(|a| a.values[v], shade)
+    }
+
+    /// The colour of a surface point whose albedo factor is `albedo` (the object's
+    /// per-vertex albedo interpolated there; ignored where the object has none).
+    #[inline]
+    pub fn color_at(&self, albedo: Vec3, shade: impl Fn(&Brdf) -> Vec3) -> Vec3 {
+        self.color_with(|_| albedo, shade)
+    }
+
+    #[inline]
+    fn color_with(&self, albedo: impl Fn(&Albedo) -> Vec3, shade: impl Fn(&Brdf) -> Vec3) -> Vec3 {
         match &self.albedo {
             None => shade(self.brdf),
             Some(a) => {
                 let l0 = a.black.as_ref().map_or(Vec3::ZERO, &shade);
                 let l1 = shade(&a.white);
-                l0 + a.base * a.values[v] * (l1 - l0)
+                l0 + a.base * albedo(a) * (l1 - l0)
             }
         }
     }

@@ -58,7 +58,9 @@ mod merge;
 mod method;
 mod moves;
 mod object;
+mod parallax;
 mod partial;
+mod point;
 mod shade;
 
 use std::sync::Arc;
@@ -78,6 +80,7 @@ pub use lighting::Environment;
 pub use method::MergeMethod;
 pub(crate) use object::world_box;
 pub use object::{Object, ObjectKind, Pose, off_ground_planes};
+pub use point::{GroundPoint, PointParallax};
 pub use shade::NodeDirections;
 
 use crate::RenderError;

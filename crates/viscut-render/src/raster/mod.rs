@@ -8,14 +8,18 @@
 //! edge cover each pixel once. The image is cut into strips of rows rendered in
 //! parallel; each strip rasterises only the triangles whose bounds meet it.
 
+mod detail;
 mod draw;
+mod samples;
 mod triangle;
 
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 use viscut_core::light::EnvMap;
 
+pub use detail::{DetailReport, GroundDetail, draw_detailed};
 pub use draw::{draw, draw_colors};
+pub use samples::SurfaceSamples;
 
 use crate::camera::Camera;
 use triangle::{ScreenTri, Strip, Vert, clip_near, fill, to_screen};
@@ -226,8 +230,9 @@ impl Backdrop<'_> {
     }
 }
 
-/// Box-filters s × s supersamples of `color` down to a `width` × `height` image.
-fn downsample(color: &[[f32; 3]], width: u32, height: u32, s: u32) -> HdrImage {
+/// Box-filters s × s supersamples of `color` (row-major, `width` · s across) down to a
+/// `width` × `height` image.
+pub fn downsample(color: &[[f32; 3]], width: u32, height: u32, s: u32) -> HdrImage {
     let w = width * s;
     let mut out = HdrImage::new(width, height);
     out.pixels.par_iter_mut().enumerate().for_each(|(i, px)| {

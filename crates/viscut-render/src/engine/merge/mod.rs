@@ -47,7 +47,7 @@ pub(super) struct MergeConfig {
 
 /// Per-thread buffers of a merge.
 #[derive(Default)]
-struct Scratch {
+pub(super) struct Scratch {
     ground: GroundCuts,
     op: MergeOp,
     /// A partial product as merged, before it is filled back to a whole cut.
@@ -65,7 +65,7 @@ struct Scratch {
 }
 
 /// What every vertex merge of one update reads.
-struct MergePass<'a> {
+pub(super) struct MergePass<'a> {
     tree: &'a DirectionTree,
     objects: &'a [Object],
     config: MergeConfig,
@@ -109,16 +109,7 @@ impl Engine {
             }
         }
         let count = work.len();
-        let pass = MergePass {
-            tree: &self.tree,
-            objects: &self.objects,
-            config: self.config,
-            ground_svc: &self.ground.streams,
-            grounds: grounds_by_frame(&self.objects, self.config.frames),
-            common: frame::common_frame(&self.objects, self.config.frames),
-            maps: &self.maps,
-            dragged,
-        };
+        let pass = self.merge_pass(dragged);
         let nanos = AtomicU64::new(0);
         work.par_iter_mut()
             .for_each_init(Scratch::default, |scratch, w| {
@@ -134,9 +125,38 @@ impl Engine {
         let threads = rayon::current_num_threads().max(1) as f64;
         (count, nanos.into_inner() as f64 * 1e-9 / threads)
     }
+
+    /// What every merge of the engine's scene as it is now reads; `dragged` is the
+    /// object whose partial products the merges keep.
+    pub(super) fn merge_pass(&self, dragged: Option<usize>) -> MergePass<'_> {
+        MergePass {
+            tree: &self.tree,
+            objects: &self.objects,
+            config: self.config,
+            ground_svc: &self.ground.streams,
+            grounds: grounds_by_frame(&self.objects, self.config.frames),
+            common: frame::common_frame(&self.objects, self.config.frames),
+            maps: &self.maps,
+            dragged,
+        }
+    }
 }
 
 impl MergePass<'_> {
+    /// Merges the cut of `at` from all its inputs into `out`, in its frame, which it
+    /// returns.
+    pub(super) fn merge_all(
+        &self,
+        at: &Receiver<'_>,
+        scratch: &mut Scratch,
+        out: &mut MergedCut,
+    ) -> Quat {
+        let n = self.config.fidelity.neighbours();
+        let f = self.frame_of(at, n);
+        self.merge_inputs((at, f), (First::Svc, Sources::All, n), scratch, out);
+        f
+    }
+
     /// Merges the cut of one stale vertex into its work item (what the cache holds), in
     /// the vertex's frame: from its partial product if another object is being dragged
     /// (made first if the vertex has none yet, or has one of another frame), else from

@@ -2,7 +2,9 @@
 //! directions from every vertex against the whole scene and shade every leaf direction
 //! with the same BRDF and light tree. It is the method's own discretisation without
 //! cuts and without field interpolation, so the difference to the engine's colours is
-//! exactly what the cuts and fields cost.
+//! exactly what the cuts and fields cost. [`reference_image`] does the same at the
+//! surface seen at every supersample of an image (`pixels.rs`), which also measures what
+//! shading per vertex costs.
 //!
 //! A ground that occludes as its whole plane blocks a ray that points towards that
 //! plane, besides its drawn triangles.
@@ -29,6 +31,10 @@ use viscut_render::engine::{Engine, Object, ObjectKind, VertexShading, off_groun
 use viscut_trace::{Backend, Occluder, Ray};
 
 use crate::BuildError;
+
+mod pixels;
+
+pub use pixels::{Culling, PixelReference, reference_image};
 
 /// What a reference run did.
 #[derive(Clone, Debug, Default, serde::Serialize)]
@@ -132,16 +138,7 @@ pub fn reference_colors_over(
     let occ = scene_occluder(engine, backend)?;
     let (tree, light) = dirs;
     let ctx = ShadeContext::new(light, tree.node_dirs(), false);
-    let planes = engine
-        .objects()
-        .iter()
-        .filter_map(|o| match &o.kind {
-            ObjectKind::Ground { occluder } if occluder.is_unbounded() => {
-                Some(occluder.rotated(o.rotation).translated(o.translation))
-            }
-            _ => None,
-        })
-        .collect();
+    let planes = whole_planes(engine);
     let trace = Tracing {
         tree,
         objects: engine.objects(),
@@ -170,6 +167,20 @@ pub fn reference_colors_over(
             backend: backend.name().into(),
         },
     ))
+}
+
+/// The grounds that occlude as whole planes (`occludes = "plane"`), where they are now.
+fn whole_planes(engine: &Engine) -> Vec<PlanarOccluder> {
+    engine
+        .objects()
+        .iter()
+        .filter_map(|o| match &o.kind {
+            ObjectKind::Ground { occluder } if occluder.is_unbounded() => {
+                Some(occluder.rotated(o.rotation).translated(o.translation))
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 /// All objects' triangles where they are now, in one occluder.

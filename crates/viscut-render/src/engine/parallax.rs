@@ -1,0 +1,232 @@
+//! Parallax-corrected visibility of the brightest directions at a point of a ground
+//! (issue 13, "Crisp shadow edges"; docs/DESIGN.md, "Shadow outlines per pixel").
+//!
+//! A ground point x between the sample points p_i of an object's ground field takes
+//! the bilinear blend of their cuts (METHOD.md, "Rendering", step 2):
+//!
+//! ```text
+//!     V(x, ω) ≈ Σ_i w_i V(p_i, ω).
+//! ```
+//!
+//! Where the object's outline crosses the cell, the corners disagree about ω and the
+//! blend is a ramp across the cell: a sharp shadow outline is smeared over a cell
+//! (0.1–0.2 of the object's radius in the far rings). But seen from p_i the object has
+//! only shifted. The part of the object x sees along ω lies near s = x + t ω, the point
+//! of that ray nearest the object's centre c (t = (c − x)·ω), and p_i sees it along
+//! ω_i = (s − p_i)/|s − p_i|. So
+//!
+//! ```text
+//!     V(x, ω) ≈ Σ_i w_i V(p_i, ω_i),
+//! ```
+//!
+//! in which the corners agree and the outline stays sharp where it belongs; what is
+//! left is the parallax of the outline's depth about s, δ · Δ / D² for a cell of size
+//! δ, a depth spread Δ and a distance D. A ray that heads away from the object (t ≤ 0)
+//! or passes outside its bounding sphere cannot meet it and keeps the blend. It is
+//! evaluated for a few directions only — the brightest leaves of the light
+//! ([`BrightLeaves`]: the sun, whose outline is the one seen), each corner's cut read
+//! at the leaf nearest ω_i — and enters the
+//! colour as a correction of the merged cut's value m_k at leaf k: with lin_k and
+//! warp_k the products over the objects of the two blends,
+//!
+//! ```text
+//!     Δ_k = (warp_k − lin_k) · m_k / lin_k        (· 1 for m_k / lin_k when lin_k ≈ 0),
+//! ```
+//!
+//! m_k / lin_k being what the other inputs (the ground's SVC, other grounds, other
+//! objects' spheres) contribute there. Only points merged in the world frame are
+//! corrected (an upright turned object's vertices around it are merged in its frame,
+//! `super::frame`); directions are taken into each object's frame by its rotation.
+
+use glam::{Quat, Vec3};
+use viscut_core::cut::LeafLookup;
+use viscut_core::light::LightTree;
+use viscut_core::merge::MergedCut;
+use viscut_core::sphere::NearestDirection;
+use viscut_core::tree::DirectionTree;
+
+use super::object::{Object, ObjectKind};
+
+/// The leaves whose parallax is corrected: the brightest, by luminance.
+#[derive(Clone, Debug, Default)]
+pub(super) struct BrightLeaves {
+    /// Leaf indices (leaf order).
+    pub leaves: Vec<u32>,
+}
+
+impl BrightLeaves {
+    /// At most `count` leaves of `light`, the brightest first, each at least `fraction`
+    /// of the brightest leaf's luminance.
+    pub fn of(light: &LightTree, count: usize, fraction: f32) -> Self {
+        let nodes = light.nodes();
+        let first = nodes.len() / 2;
+        let lum = |c: &[f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        let mut order: Vec<u32> = (0..(nodes.len() - first) as u32).collect();
+        order.sort_by(|&a, &b| {
+            lum(&nodes[first + b as usize]).total_cmp(&lum(&nodes[first + a as usize]))
+        });
+        let top = order
+            .first()
+            .map_or(0.0, |&k| lum(&nodes[first + k as usize]));
+        order.truncate(count);
+        order.retain(|&k| top > 0.0 && lum(&nodes[first + k as usize]) >= fraction * top);
+        BrightLeaves { leaves: order }
+    }
+}
+
+/// What the corrections read, shared by every point.
+pub(super) struct Parallax<'a> {
+    /// The direction tree.
+    pub tree: &'a DirectionTree,
+    /// The nearest leaf of a direction.
+    pub nearest: &'a NearestDirection,
+    /// The objects where they are now.
+    pub objects: &'a [Object],
+    /// The leaves corrected.
+    pub bright: &'a BrightLeaves,
+    /// Each object's bounding sphere (object frame).
+    pub spheres: &'a [(Vec3, f32)],
+}
+
+/// Per-thread buffers.
+#[derive(Default)]
+pub(super) struct ParallaxScratch {
+    corners: [LeafLookup; 4],
+    merged: LeafLookup,
+    lin: Vec<f32>,
+    warp: Vec<f32>,
+}
+
+/// One object's ground-field lookup at a point: its corners' positions and weights
+/// (object frame), the object's bounding sphere and rotation.
+struct Lookup {
+    corners: [(Vec3, f32); 4],
+    centre: Vec3,
+    radius: f32,
+    at: Vec3,
+    rotation: Quat,
+}
+
+impl Parallax<'_> {
+    /// The corrections (leaf, Δ_k) at point `x` of ground `g` (`at`), whose merged cut in the
+    /// world frame is `merged`, into `out` (empty where nothing is corrected).
+    pub fn corrections(
+        &self,
+        (g, x): (usize, Vec3),
+        merged: &MergedCut,
+        scratch: &mut ParallaxScratch,
+        out: &mut Vec<(u32, f32)>,
+    ) {
+        out.clear();
+        let big_h = self.tree.height();
+        let k_n = self.bright.leaves.len();
+        let ParallaxScratch {
+            corners,
+            merged: m,
+            lin,
+            warp,
+        } = scratch;
+        lin.clear();
+        lin.resize(k_n, 1.0);
+        warp.clear();
+        warp.resize(k_n, 1.0);
+        let dirs = self.tree.leaf_dirs();
+        let mut any = false;
+        for (j, oj) in self.objects.iter().enumerate() {
+            if j == g {
+                continue;
+            }
+            let Some(l) = self.lookup((oj, self.spheres[j]), x, corners) else {
+                continue;
+            };
+            any = true;
+            let inv = l.rotation.inverse();
+            for (slot, &k) in self.bright.leaves.iter().enumerate() {
+                let d = inv * dirs[k as usize];
+                let own = if l.rotation == Quat::IDENTITY {
+                    k
+                } else {
+                    self.nearest.nearest(d)
+                };
+                // The pivot: where the ray from x along d passes nearest the centre; a
+                // ray that heads away from the object or passes outside its bounding
+                // sphere cannot meet it, and keeps the blend.
+                let t = (l.centre - l.at).dot(d);
+                let s = l.at + d * t;
+                let warped = t > 0.0 && (s - l.centre).length() <= l.radius;
+                let (mut a, mut b) = (0.0f32, 0.0f32);
+                for (i, (p, w)) in l.corners.iter().enumerate() {
+                    if *w > 0.0 {
+                        let v = corners[i].value(own);
+                        a += w * v;
+                        b += w * if warped {
+                            corners[i].value(self.nearest.nearest((s - *p).normalize_or(d)))
+                        } else {
+                            v
+                        };
+                    }
+                }
+                lin[slot] *= a;
+                warp[slot] *= b;
+            }
+        }
+        if !any {
+            return;
+        }
+        m.set_sparse(big_h, &merged.indices, &merged.values);
+        for (slot, &k) in self.bright.leaves.iter().enumerate() {
+            let (a, b) = (lin[slot], warp[slot]);
+            if a == b {
+                continue;
+            }
+            let rest = if a > 1e-3 {
+                (m.value(k) / a).max(0.0)
+            } else {
+                1.0
+            };
+            out.push((k, (b - a) * rest));
+        }
+    }
+
+    /// Object `oj`'s ground-field lookup at world point `x`, its corner cuts decoded into
+    /// `corners`; `None` where it has none there (as `super::field_group` decides).
+    fn lookup(
+        &self,
+        object: (&Object, (Vec3, f32)),
+        x: Vec3,
+        corners: &mut [LeafLookup; 4],
+    ) -> Option<Lookup> {
+        let (oj, (centre, radius)) = object;
+        let ObjectKind::Mesh {
+            data,
+            ground: Some(gf),
+            ..
+        } = &oj.kind
+        else {
+            return None;
+        };
+        let pose = oj.pose();
+        viscut_core::rotate::yaw_of(pose.rotation)?;
+        let rel = pose.local(x);
+        if !gf.covers_height(rel.y) {
+            return None;
+        }
+        let l = gf.lookup(rel)?;
+        let cuts = data.ground_streams()?;
+        let big_h = self.tree.height();
+        let mut out = [(Vec3::ZERO, 0.0); 4];
+        for i in 0..4 {
+            out[i] = (gf.point(l.points[i] as usize), l.weights[i]);
+            if l.weights[i] > 0.0 {
+                corners[i].set(big_h, &cuts.cut(l.points[i] as usize));
+            }
+        }
+        Some(Lookup {
+            corners: out,
+            centre,
+            radius,
+            at: rel,
+            rotation: pose.rotation,
+        })
+    }
+}

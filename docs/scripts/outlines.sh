@@ -1,0 +1,78 @@
+#!/bin/sh
+# Shadow outlines per pixel, docs/BENCHMARKS.md §22: the per-pixel reference of the
+# bunny scene (the repository's, at its 2 × 2 supersamples and also at 1) and of the
+# camel of §19 (fetch_thin_models.sh, N = 2^12, ground 257² over 2), our image without
+# and with the ground detail (with and without parallax), and the block errors of each
+# against the reference on the ground.
+#   cargo build --release --features embree -p viscut
+#   docs/scripts/outlines.sh WORKDIR
+set -eu
+here=$(cd "$(dirname "$0")/../.." && pwd)
+w=$(mkdir -p "$1" && cd "$1" && pwd)
+v="$here/target/release/viscut"
+data="$here/../shared/data"
+export VISCUT_ALLOW="$data:$w"
+run() { # NAME SCENE SAMPLES [render options]
+  name=$1 scene=$2 s=$3
+  shift 3
+  "$v" render "$scene" --cache "$w/cache" --samples "$s" "$@" -q -o "$w/$name.exr"
+}
+refs() { # NAME SCENE SAMPLES
+  "$v" reference "$1" --cache "$w/cache" --samples "$3" --per-pixel \
+    -o "$w/$2-ref.exr" --mask "$w/$2-mask.png"
+}
+compare() { # NAME REF
+  echo "== $1"
+  "$v" compare "$w/$1.exr" "$w/$2-ref.exr" --blocks 8 --mask "$w/$2-mask.png"
+}
+for s in 2 1; do
+  refs "$here/scenes/bunny.toml" "bunny$s" "$s"
+  for d in off outlines-flat outlines all; do
+    case $d in
+      outlines-flat) opt="--ground-detail outlines --no-parallax" ;;
+      *) opt="--ground-detail $d" ;;
+    esac
+    # shellcheck disable=SC2086
+    run "bunny$s-$d" "$here/scenes/bunny.toml" "$s" $opt
+    compare "bunny$s-$d" "bunny$s"
+  done
+  "$v" reference "$here/scenes/bunny.toml" --cache "$w/cache" --samples "$s" -q \
+    -o "$w/bunny$s-vertex-ref.exr"
+  compare "bunny$s-vertex-ref" "bunny$s"
+done
+python3 "$here/docs/scripts/thin_shapes.py" "$w" >/dev/null
+"$here/docs/scripts/fetch_thin_models.sh" "$w" >/dev/null
+cat > "$w/camel.toml" <<TOML
+[camera]
+position = [1.4, 0.9, 1.6]
+target = [0.0, 0.3, 0.0]
+fov = 40
+
+[image]
+width = 480
+height = 270
+
+[environment]
+map = "$data/envmaps/sunrise.hdr"
+
+[[object]]
+name = "camel"
+mesh = "camel.obj"
+fit = 1.0
+material = { model = "lambert", albedo = [0.7, 0.7, 0.7] }
+
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 2.0
+resolution = 257
+material = { model = "lambert", albedo = [0.6, 0.6, 0.6] }
+
+[precompute]
+log2_n = 12
+TOML
+refs "$w/camel.toml" camel 2
+for d in off outlines; do
+  run "camel-$d" "$w/camel.toml" 2 --ground-detail "$d"
+  compare "camel-$d" camel
+done
