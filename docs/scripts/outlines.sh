@@ -17,7 +17,7 @@ run() { # NAME SCENE SAMPLES [render options]
   shift 3
   "$v" render "$scene" --cache "$w/cache" --samples "$s" "$@" -q -o "$w/$name.exr"
 }
-refs() { # NAME SCENE SAMPLES
+refs() { # SCENE NAME SAMPLES
   "$v" reference "$1" --cache "$w/cache" --samples "$3" --per-pixel \
     -o "$w/$2-ref.exr" --mask "$w/$2-mask.png"
 }
@@ -40,7 +40,6 @@ for s in 2 1; do
     -o "$w/bunny$s-vertex-ref.exr"
   compare "bunny$s-vertex-ref" "bunny$s"
 done
-python3 "$here/docs/scripts/thin_shapes.py" "$w" >/dev/null
 "$here/docs/scripts/fetch_thin_models.sh" "$w" >/dev/null
 cat > "$w/camel.toml" <<TOML
 [camera]
