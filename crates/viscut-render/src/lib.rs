@@ -56,6 +56,14 @@ pub enum RenderError {
         /// What is wrong.
         problem: RotationProblem,
     },
+    /// An object index out of range.
+    #[error("no object {index}: the scene has {count}")]
+    NoObject {
+        /// The index asked for.
+        index: usize,
+        /// How many objects there are.
+        count: usize,
+    },
     /// A ground's points were asked of an object that is not a ground.
     #[error("object {object} is not a ground")]
     NotAGround {

@@ -315,3 +315,50 @@ fn ground_points_shaded_per_pixel_sharpen_the_outline() {
     assert!(outl < 1.1 * all, "outlines {outl}, all {all}");
     assert!(par < 1.1 * outl, "with parallax {par}, without {outl}");
 }
+
+#[test]
+fn without_an_outline_the_detailed_drawing_is_the_drawing() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scene(d.path());
+    let (mut e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
+    let cam = scene_camera(&s, &e);
+    e.update(cam.position);
+    let size = ImageSize {
+        width: 64,
+        height: 48,
+        samples: 2,
+    };
+    let plain = viscut_render::raster::draw(&e, &cam, size);
+    // Off, and a contrast no triangle reaches: the same pixels, nothing shaded per point.
+    for detail in [GroundDetail::Off, GroundDetail::Outlines { contrast: 1e9 }] {
+        let (img, rep) =
+            draw_detailed(&mut e, &cam, size, detail, PointParallax::default()).unwrap();
+        assert_eq!(rep.points, 0);
+        assert_eq!(img, plain);
+    }
+    // With outlines, the pixels that differ lie on the ground.
+    let (img, rep) = draw_detailed(
+        &mut e,
+        &cam,
+        size,
+        GroundDetail::DEFAULT,
+        PointParallax::default(),
+    )
+    .unwrap();
+    assert!(rep.points > 0);
+    let samples = viscut_render::raster::SurfaceSamples::of(&e, &cam, size);
+    let g = ground_index(&e);
+    let mut changed = 0;
+    for (i, (a, b)) in img.pixels.iter().zip(&plain.pixels).enumerate() {
+        if a != b {
+            changed += 1;
+            let (x, y) = (i as u32 % 64, i as u32 / 64);
+            let any_ground = (0..4).any(|k| {
+                let j = ((y * 2 + k / 2) * samples.width + x * 2 + k % 2) as usize;
+                samples.objects[j] == Some(g)
+            });
+            assert!(any_ground, "pixel {i} changed and shows no ground");
+        }
+    }
+    assert!(changed > 0);
+}

@@ -260,6 +260,12 @@ fn print_text(report: &Report) {
 /// Runs `viscut compare`.
 pub fn run(a: Args) -> Result<()> {
     let report = if ext(&a.result) == "vcol" {
+        if a.blocks.is_some() {
+            bail!(
+                "--blocks compares images; {} holds vertex colours",
+                a.result.display()
+            );
+        }
         compare_vertices(&a)?
     } else {
         compare_images(&a)?

@@ -67,13 +67,10 @@ pub fn run(a: Args) -> Result<()> {
     }
     if !a.scene.quiet {
         println!(
-            "{}: reference of {} vertices, {:.0} Mrays in {:.1} s ({:.1} Mrays/s, {})",
+            "{}: reference of {} vertices, {}",
             a.output.display(),
             b.engine.vertex_count(),
-            rep.rays as f64 / 1e6,
-            rep.seconds,
-            rep.rays as f64 / rep.seconds / 1e6,
-            rep.backend
+            rep.summary()
         );
     }
     Ok(())
@@ -101,15 +98,11 @@ fn per_pixel(a: &Args, b: &super::common::Built, opts: &ReferenceOptions) -> Res
         write_image(m, &img, 0.0, viscut_render::image_io::Tonemap::Clamp)?;
     }
     if !a.scene.quiet {
-        let rep = &r.report;
         let (w, h) = (r.surfaces.width, r.surfaces.height);
         println!(
-            "{}: per-pixel reference of {w} × {h} samples, {:.0} Mrays in {:.1} s ({:.1} Mrays/s, {})",
+            "{}: per-pixel reference of {w} × {h} samples, {}",
             a.output.display(),
-            rep.rays as f64 / 1e6,
-            rep.seconds,
-            rep.rays as f64 / rep.seconds / 1e6,
-            rep.backend
+            r.report.summary()
         );
     }
     Ok(())

@@ -35,7 +35,7 @@ pub struct Args {
     pub ground_detail: DetailArg,
     /// With --ground-detail outlines: the luminance contrast between a triangle's
     /// vertices above which its pixels are shaded per pixel.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = GroundDetail::DEFAULT_CONTRAST, allow_negative_numbers = true)]
     pub detail_contrast: f32,
     /// Shade the per-pixel ground points with the fields' bilinear blend alone, without
     /// the parallax correction of the brightest directions (docs/DESIGN.md, "Shadow

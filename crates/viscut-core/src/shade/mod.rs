@@ -211,41 +211,45 @@ impl ShadeContext<'_> {
 
     /// The sum over a few leaves, given a weight for each (leaf index in leaf order,
     /// weight): Σ w · l_k · f_r(ω_k), as [`ShadeContext::shade_leaves`] takes Ṽ; the
-    /// weights may be negative (a correction of another sum).
+    /// weights may be negative (a correction of another sum). An unlit material adds
+    /// nothing.
     pub fn shade_leaf_list(&self, leaves: &[(u32, f32)], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
         if let Brdf::Unlit(_) = brdf {
             return Vec3::ZERO;
         }
-        let first = (self.light.nodes().len() / 2) as u32;
-        each_model!(brdf, m => {
-            let p = m.prepare(n, wo);
-            let light = self.light.nodes();
-            let mut s = Vec3::ZERO;
-            for &(k, w) in leaves {
-                let i = (first + k) as usize;
-                s += (w * Vec3::from(light[i])) * p.eval(self.node_dirs[i]);
-            }
-            s
-        })
+        self.sum_leaves(leaves.iter().copied(), brdf, n, wo)
     }
 
     /// The same sum over every leaf, given Ṽ at each leaf (leaf order): the no-cut
     /// discretisation the brute-force reference uses.
     pub fn shade_leaves(&self, vis_cos: &[f32], brdf: &Brdf, n: Vec3, wo: Vec3) -> Vec3 {
-        let count = vis_cos.len();
-        let first = (count - 1) as u32;
         if let Brdf::Unlit(u) = brdf {
             return Vec3::from(u.color);
         }
+        let nonzero = vis_cos
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| **v != 0.0)
+            .map(|(k, v)| (k as u32, *v));
+        self.sum_leaves(nonzero, brdf, n, wo)
+    }
+
+    /// Σ w · l_k · f_r(ω_k) over (leaf, w).
+    fn sum_leaves(
+        &self,
+        leaves: impl Iterator<Item = (u32, f32)>,
+        brdf: &Brdf,
+        n: Vec3,
+        wo: Vec3,
+    ) -> Vec3 {
+        let first = (self.light.nodes().len() / 2) as u32;
         each_model!(brdf, m => {
             let p = m.prepare(n, wo);
             let light = self.light.nodes();
             let mut s = Vec3::ZERO;
-            for (k, &v) in vis_cos.iter().enumerate() {
-                if v != 0.0 {
-                    let i = (first + k as u32) as usize;
-                    s += (v * Vec3::from(light[i])) * p.eval(self.node_dirs[i]);
-                }
+            for (k, w) in leaves {
+                let i = (first + k) as usize;
+                s += (w * Vec3::from(light[i])) * p.eval(self.node_dirs[i]);
             }
             s
         })

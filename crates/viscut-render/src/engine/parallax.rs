@@ -34,7 +34,8 @@
 //! ```
 //!
 //! m_k / lin_k being what the other inputs (the ground's SVC, other grounds, other
-//! objects' spheres) contribute there. Only points merged in the world frame are
+//! objects' spheres) contribute there; where lin_k ≈ 0 that is unknown and the ground's
+//! SVC unoccluded stands for it (1, or max(0, n·ω_k) for an SVC of V · cos). Only points merged in the world frame are
 //! corrected (an upright turned object's vertices around it are merged in its frame,
 //! `super::frame`); directions are taken into each object's frame by its rotation.
 
@@ -86,6 +87,10 @@ pub(super) struct Parallax<'a> {
     pub bright: &'a BrightLeaves,
     /// Each object's bounding sphere (object frame).
     pub spheres: &'a [(Vec3, f32)],
+    /// Where the ground's SVC holds V · max(0, n·ω) (`SvcFunction::VisibilityCosine`),
+    /// its normal n: what an unoccluded leaf's value is then; `None` where it holds
+    /// visibility alone (1 unoccluded, the cosine applied at shading).
+    pub cosine_in_cut: Option<Vec3>,
 }
 
 /// Per-thread buffers.
@@ -182,7 +187,9 @@ impl Parallax<'_> {
             let rest = if a > 1e-3 {
                 (m.value(k) / a).max(0.0)
             } else {
-                1.0
+                // Unknown where the blend is 0: the ground's own SVC, unoccluded.
+                self.cosine_in_cut
+                    .map_or(1.0, |n| n.dot(dirs[k as usize]).max(0.0))
             };
             out.push((k, (b - a) * rest));
         }
@@ -228,5 +235,27 @@ impl Parallax<'_> {
             at: rel,
             rotation: pose.rotation,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_brightest_leaves_come_first_and_dim_ones_are_left_out() {
+        // 8 leaves (H = 3) of luminances 0.5, 9, 0, 3, 100, 0.05, 2, 7 (grey).
+        let lum = [0.5, 9.0, 0.0, 3.0, 100.0, 0.05, 2.0, 7.0];
+        let leaves: Vec<[f64; 3]> = lum.iter().map(|&l| [l; 3]).collect();
+        let dirs: Vec<Vec3> = (0..8)
+            .map(|k| Vec3::new((k as f32).cos(), 0.0, (k as f32).sin()))
+            .collect();
+        let light = LightTree::from_leaves(3, &leaves, &dirs);
+        let b = BrightLeaves::of(&light, 4, 0.01);
+        assert_eq!(b.leaves, vec![4, 1, 7, 3]);
+        // At least 5% of the brightest: 100, 9, 7.
+        assert_eq!(BrightLeaves::of(&light, 8, 0.05).leaves, vec![4, 1, 7]);
+        let dark = LightTree::from_leaves(3, &[[0.0; 3]; 8], &dirs);
+        assert!(BrightLeaves::of(&dark, 8, 0.01).leaves.is_empty());
     }
 }

@@ -61,11 +61,19 @@ impl Engine {
         eye: Vec3,
         parallax: PointParallax,
     ) -> Result<Vec<Vec3>, RenderError> {
-        let obj = &self.objects[g];
+        let Some(obj) = self.objects.get(g) else {
+            return Err(RenderError::NoObject {
+                index: g,
+                count: self.objects.len(),
+            });
+        };
         if !matches!(obj.kind, ObjectKind::Ground { .. }) {
             return Err(RenderError::NotAGround {
                 object: obj.name.clone(),
             });
+        }
+        if points.is_empty() {
+            return Ok(Vec::new());
         }
         let merged: Vec<(MergedCut, Quat)> = self.merge_points(g, points);
         let mut frames: Vec<Quat> = Vec::new();
@@ -96,6 +104,7 @@ impl Engine {
             objects: &self.objects,
             bright: &bright,
             spheres: &spheres,
+            cosine_in_cut: (!cosine).then(|| self.objects[g].world_normal(0)),
         };
         let shader = PointShader {
             obj: &self.objects[g],

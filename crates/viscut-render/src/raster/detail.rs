@@ -34,8 +34,12 @@ pub enum GroundDetail {
 }
 
 impl GroundDetail {
+    /// The default contrast of [`GroundDetail::Outlines`]: 10%.
+    pub const DEFAULT_CONTRAST: f32 = 0.1;
     /// The default: triangles whose vertices differ by more than 10%.
-    pub const DEFAULT: GroundDetail = GroundDetail::Outlines { contrast: 0.1 };
+    pub const DEFAULT: GroundDetail = GroundDetail::Outlines {
+        contrast: Self::DEFAULT_CONTRAST,
+    };
 }
 
 impl Default for GroundDetail {
@@ -60,7 +64,9 @@ fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
-/// Per vertex of every object: 1 where a ground triangle around it is to be refined.
+/// Per vertex of every object: 1 where a ground triangle around it is to be refined
+/// (its shading, the colour over the albedo factor, differs by more than the contrast
+/// across the triangle).
 fn refine_flags(engine: &Engine, detail: GroundDetail) -> Vec<Vec<Vec3>> {
     let colors = engine.all_colors();
     engine
@@ -77,8 +83,16 @@ fn refine_flags(engine: &Engine, detail: GroundDetail) -> Vec<Vec<Vec3>> {
                 GroundDetail::All => return vec![Vec3::ONE; flags.len()],
                 GroundDetail::Outlines { contrast } => contrast,
             };
+            // Shading, not texture: a vertex's colour over its albedo factor.
+            let shade = |v: u32| {
+                let c = colors[i][v as usize];
+                match o.albedo.as_deref() {
+                    Some(a) => c / a[v as usize].max(Vec3::splat(1e-3)),
+                    None => c,
+                }
+            };
             for t in &o.mesh.triangles {
-                let l = t.map(|v| luminance(colors[i][v as usize]));
+                let l = t.map(|v| luminance(shade(v)));
                 let (lo, hi) = (l[0].min(l[1]).min(l[2]), l[0].max(l[1]).max(l[2]));
                 if hi > (1.0 + contrast) * lo {
                     for v in t {
@@ -101,7 +115,9 @@ pub fn draw_detailed(
     detail: GroundDetail,
     parallax: PointParallax,
 ) -> Result<(HdrImage, DetailReport), RenderError> {
-    if detail == GroundDetail::Off {
+    let flags = refine_flags(engine, detail);
+    if !flags.iter().flatten().any(|f| f.x > 0.0) {
+        // No ground, or no outline on any: the drawing as it was.
         return Ok((super::draw(engine, camera, size), DetailReport::default()));
     }
     let s = size.samples.max(1);
@@ -112,7 +128,6 @@ pub fn draw_detailed(
     };
     let mut color = draw_colors(engine, camera, engine.all_colors(), fine);
     let surfaces = SurfaceSamples::of(engine, camera, size);
-    let flags = refine_flags(engine, detail);
     let worlds: Vec<Vec<Vec3>> = engine
         .objects()
         .iter()

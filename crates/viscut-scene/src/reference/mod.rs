@@ -47,6 +47,19 @@ pub struct ReferenceReport {
     pub backend: String,
 }
 
+impl ReferenceReport {
+    /// "R Mrays in T s (S Mrays/s, BACKEND)", for messages.
+    pub fn summary(&self) -> String {
+        format!(
+            "{:.0} Mrays in {:.1} s ({:.1} Mrays/s, {})",
+            self.rays as f64 / 1e6,
+            self.seconds,
+            self.rays as f64 / self.seconds.max(1e-9) / 1e6,
+            self.backend
+        )
+    }
+}
+
 /// How the reference traces.
 #[derive(Clone, Copy, Debug)]
 pub struct ReferenceOptions {
@@ -231,6 +244,16 @@ struct TracedObject<'a> {
 /// slots, their hits, and the visibility-cosine of every leaf.
 type Scratch = (Vec<Vec3>, Vec<u32>, Vec<bool>, Vec<f32>);
 
+/// Empty buffers for `tree`'s leaves.
+fn new_scratch(tree: &DirectionTree) -> Scratch {
+    (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        vec![0.0; tree.leaf_count()],
+    )
+}
+
 impl Tracing<'_> {
     /// The reference colours of object `i`'s vertices.
     fn object_colors(&self, i: usize, ray_offset: f32) -> Vec<Vec3> {
@@ -245,14 +268,7 @@ impl Tracing<'_> {
         (0..o.mesh.positions.len())
             .into_par_iter()
             .map_init(
-                || {
-                    (
-                        Vec::<Vec3>::new(),
-                        Vec::<u32>::new(),
-                        Vec::<bool>::new(),
-                        vec![0.0f32; self.tree.leaf_count()],
-                    )
-                },
+                || new_scratch(self.tree),
                 |scratch, v| self.vertex_color(&at, scratch, v),
             )
             .collect()
@@ -294,36 +310,61 @@ impl Tracing<'_> {
     /// Traces all leaf directions above vertex `v` and shades the leaves.
     #[inline]
     fn vertex_color(&self, at: &TracedObject, scratch: &mut Scratch, v: usize) -> Vec3 {
-        let (dirs, slots, hits, f) = scratch;
-        let (o, eps) = (at.o, at.eps);
+        let o = at.o;
         let n = o.world_normal(v);
         // A vertex on a ground's plane is taken on its object's side of it, as the
         // engine takes it (`off_ground_planes`).
         let x = off_ground_planes(self.objects, at.index, o.to_world(o.mesh.positions[v]));
-        dirs.clear();
-        slots.clear();
-        for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
-            let c = n.dot(*d);
-            f[s] = c.max(0.0);
-            if c > 0.0 {
-                dirs.push(*d);
-                slots.push(s as u32);
-            }
-        }
-        hits.resize(dirs.len(), false);
-        let (offset, tnear) = self.offset_at(x, n, eps);
-        self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
-        self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
-        for ((&s, &h), d) in slots.iter().zip(hits.iter()).zip(dirs.iter()) {
-            if h || self.planes.iter().any(|p| p.blocks(x, *d)) {
-                f[s as usize] = 0.0;
-            }
-        }
+        self.visible_leaves((x, n), at.eps, None, scratch);
         let d = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         if self.progress && d.is_multiple_of(4096) {
             eprint!("\rreference: {d}/{total} vertices", total = self.total);
         }
         let wo = (self.eye - x).normalize_or(n);
-        at.shading.color(v, |b| self.ctx.shade_leaves(f, b, n, wo))
+        at.shading
+            .color(v, |b| self.ctx.shade_leaves(&scratch.3, b, n, wo))
+    }
+
+    /// Fills the leaf values of `scratch` with Ṽ = V · max(0, n·ω) at every leaf for the
+    /// point x with normal n (`at`): each direction above x is traced from the offset
+    /// origin (`offset_at`, ray offset `eps`), or only those within one of `cones`
+    /// ((axis, cosine of the half-angle): the directions that may hit something) when
+    /// given, the others counted visible; grounds that occlude as planes test their
+    /// plane.
+    fn visible_leaves(
+        &self,
+        (x, n): (Vec3, Vec3),
+        eps: f32,
+        cones: Option<&[(Vec3, f32)]>,
+        scratch: &mut Scratch,
+    ) {
+        let (dirs, slots, hits, f) = scratch;
+        dirs.clear();
+        slots.clear();
+        for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
+            let c = n.dot(*d);
+            f[s] = c.max(0.0);
+            if c <= 0.0 {
+                continue;
+            }
+            if self.planes.iter().any(|pl| pl.blocks(x, *d)) {
+                f[s] = 0.0;
+            } else if cones.is_none_or(|cs| cs.iter().any(|(a, cm)| a.dot(*d) >= *cm)) {
+                dirs.push(*d);
+                slots.push(s as u32);
+            }
+        }
+        if dirs.is_empty() {
+            return;
+        }
+        hits.resize(dirs.len(), false);
+        let (offset, tnear) = self.offset_at(x, n, eps);
+        self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
+        self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
+        for (&s, &h) in slots.iter().zip(hits.iter()) {
+            if h {
+                f[s as usize] = 0.0;
+            }
+        }
     }
 }

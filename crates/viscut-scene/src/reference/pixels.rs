@@ -12,8 +12,9 @@
 //! the triangle; this resolves it per pixel, as a path tracer would.
 //!
 //! Every direction is traced, except those that cannot hit anything: a ray misses an
-//! object whose bounding sphere (padded by 10⁻³ of its radius and the ray offset) it
-//! misses, and a ground's own plane never occludes a point on it, so from a ground
+//! object whose bounding sphere (padded by 10⁻³ of its radius and the ray offset times
+//! it, and by twice the receiving object's ray offset ε, since rays start up to 2ε off
+//! the surface) it misses, and a ground's own plane never occludes a point on it, so from a ground
 //! point only the directions into the other objects' spheres are traced (a few
 //! percent of the hemisphere beside a small object), the rest counted visible. The
 //! result is the same as tracing them all (`culling_changes_nothing` checks it).
@@ -99,14 +100,7 @@ pub fn reference_image(
     let colors: Vec<[f32; 3]> = (0..surfaces.objects.len())
         .into_par_iter()
         .map_init(
-            || {
-                (
-                    Vec::<Vec3>::new(),
-                    Vec::<u32>::new(),
-                    Vec::<bool>::new(),
-                    vec![0.0f32; tree.leaf_count()],
-                )
-            },
+            || super::new_scratch(tree),
             |scratch, j| match surfaces.objects[j] {
                 None => surfaces.background[j],
                 Some(i) => {
@@ -181,7 +175,6 @@ impl Tracing<'_> {
         cull: Option<&[Bound]>,
         scratch: &mut Scratch,
     ) -> Vec3 {
-        let (dirs, slots, hits, f) = scratch;
         let n = p.n;
         let x = off_ground_planes(self.objects, at.index, p.x);
         // The cones of directions from x into each sphere that may occlude it: (axis,
@@ -205,38 +198,10 @@ impl Tracing<'_> {
                 })
                 .collect()
         });
-        dirs.clear();
-        slots.clear();
-        for (s, d) in self.tree.leaf_dirs().iter().enumerate() {
-            let c = n.dot(*d);
-            f[s] = c.max(0.0);
-            if c <= 0.0 {
-                continue;
-            }
-            if self.planes.iter().any(|pl| pl.blocks(x, *d)) {
-                f[s] = 0.0;
-            } else if cones
-                .as_ref()
-                .is_none_or(|cs| cs.iter().any(|(a, cm)| a.dot(*d) >= *cm))
-            {
-                dirs.push(*d);
-                slots.push(s as u32);
-            }
-        }
-        if !dirs.is_empty() {
-            hits.resize(dirs.len(), false);
-            let (offset, tnear) = self.offset_at(x, n, at.eps);
-            self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
-            self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
-            for (&s, &h) in slots.iter().zip(hits.iter()) {
-                if h {
-                    f[s as usize] = 0.0;
-                }
-            }
-        }
+        self.visible_leaves((x, n), at.eps, cones.as_deref(), scratch);
         let wo = (self.eye - x).normalize_or(n);
         at.shading
-            .color_at(p.albedo, |b| self.ctx.shade_leaves(f, b, n, wo))
+            .color_at(p.albedo, |b| self.ctx.shade_leaves(&scratch.3, b, n, wo))
     }
 }
 
