@@ -27,9 +27,9 @@
 
 use glam::{Quat, Vec3};
 
-use crate::cut::{AnyCutRef, Cut};
+use crate::cut::{AnyCutRef, Cut, LeafLookup};
 use crate::sphere::NearestDirection;
-use crate::tree::{DirectionTree, index_first_leaf, index_height};
+use crate::tree::DirectionTree;
 
 /// For a rotation Q, the leaf of the source frame nearest to Q ω_l, for every leaf l of
 /// the target frame (both over one direction tree's leaves, in leaf order), and the
@@ -114,17 +114,15 @@ impl LeafMap {
 /// it from all N values; a test checks that both agree node for node).
 #[derive(Clone, Debug, Default)]
 pub struct Resampler {
-    /// The source's nodes in leaf order, gaps as nodes of value 0: (first leaf, leaves,
-    /// value).
-    nodes: Vec<(u32, u32, f32)>,
+    /// The source's nodes in leaf order, gaps as nodes of value 0, and the height of its
+    /// largest node (gaps aside): no node of the result is larger, so that a source made
+    /// under a solid-angle threshold (an SVC, whose nodes bound the one-point rule of
+    /// shading) keeps it.
+    decoded: LeafLookup,
     /// Which target leaves' values are not the prevailing one, one bit each.
     marks: Vec<u64>,
     /// Their values (only marked entries are meaningful).
     values: Vec<f32>,
-    /// The height of the source's largest node (gaps of a sparse source aside): no node
-    /// of the result is larger, so that a source made under a solid-angle threshold (an
-    /// SVC, whose nodes bound the one-point rule of shading) keeps it.
-    max_height: u32,
     /// Dense buffers of [`Resampler::resample_dense`].
     source: Vec<f32>,
     target: Vec<f32>,
@@ -139,51 +137,13 @@ impl Resampler {
 
     /// Sets the source to a cut (height- or index-coded).
     pub fn set_source(&mut self, big_h: u32, cut: &AnyCutRef<'_>) {
-        self.nodes.clear();
-        self.max_height = 0;
-        match cut {
-            AnyCutRef::Height(c) => {
-                let mut at = 0u32;
-                for i in 0..c.len() {
-                    let n = 1u32 << c.height(i);
-                    self.max_height = self.max_height.max(c.height(i));
-                    self.nodes.push((at, n, c.value(i)));
-                    at += n;
-                }
-            }
-            AnyCutRef::Index(c) => {
-                for i in 0..c.len() {
-                    let x = c.index(i);
-                    let h = index_height(big_h, x);
-                    self.max_height = self.max_height.max(h);
-                    self.nodes
-                        .push((index_first_leaf(big_h, x), 1u32 << h, c.value(i)));
-                }
-            }
-        }
+        self.decoded.set(big_h, cut);
     }
 
     /// Sets the source to a sparse list of nodes (level-order indices in leaf order, as
     /// a merge that drops zeros leaves them); leaves no node covers are 0.
     pub fn set_sparse_source(&mut self, big_h: u32, indices: &[u32], values: &[f32]) {
-        self.nodes.clear();
-        self.max_height = 0;
-        let mut at = 0u32;
-        for (&i, &v) in indices.iter().zip(values) {
-            let first = index_first_leaf(big_h, i);
-            if first > at {
-                self.nodes.push((at, first - at, 0.0));
-            }
-            let h = index_height(big_h, i);
-            self.max_height = self.max_height.max(h);
-            let n = 1u32 << h;
-            self.nodes.push((first, n, v));
-            at = first + n;
-        }
-        let total = 1u32 << big_h;
-        if at < total {
-            self.nodes.push((at, total - at, 0.0));
-        }
+        self.decoded.set_sparse(big_h, indices, values);
     }
 
     /// The source brought through `map` into `out`: the zero-threshold cut of the
@@ -192,13 +152,13 @@ impl Resampler {
         let n = 1usize << big_h;
         assert_eq!(map.map.len(), n, "a leaf map of this tree");
         let prevailing = self.prevailing();
-        let cap = self.max_height.min(big_h);
+        let cap = self.decoded.max_height().min(big_h);
         // The changed target leaves as a bit set (in leaf order without sorting) and
         // their values; only marked entries of `values` are read.
         self.marks.clear();
         self.marks.resize(n.div_ceil(64), 0);
         self.values.resize(n, 0.0);
-        for &(first, len, v) in &self.nodes {
+        for &(first, len, v) in self.decoded.nodes() {
             if v.to_bits() == prevailing.to_bits() {
                 continue;
             }
@@ -243,7 +203,8 @@ impl Resampler {
     /// (for a field group, "visible", which a weighted sum gives as 1 to within rounding
     /// rather than 1.0 itself).
     fn prevailing(&self) -> f32 {
-        self.nodes
+        self.decoded
+            .nodes()
             .iter()
             .fold(
                 (0u32, 0.0f32),
@@ -258,14 +219,14 @@ impl Resampler {
         let n = 1usize << big_h;
         self.source.clear();
         self.source.resize(n, 0.0);
-        for &(first, len, v) in &self.nodes {
+        for &(first, len, v) in self.decoded.nodes() {
             self.source[first as usize..(first + len) as usize].fill(v);
         }
         self.target.clear();
         self.target
             .extend(map.map.iter().map(|&m| self.source[m as usize]));
         cut_of_leaf_values(big_h, &self.target, &mut self.run, out);
-        if self.max_height < big_h {
+        if self.decoded.max_height() < big_h {
             // The same cap, node by node.
             let mut capped = Cut::default();
             let mut at = 0u64;
@@ -273,7 +234,7 @@ impl Resampler {
                 debug_assert_eq!(u64::from(s), at);
                 fill(
                     &mut capped,
-                    self.max_height,
+                    self.decoded.max_height(),
                     (&mut at, u64::from(s) + (1u64 << h)),
                     v,
                 );

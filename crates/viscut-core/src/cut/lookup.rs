@@ -8,44 +8,72 @@
 use super::AnyCutRef;
 use crate::tree::{index_first_leaf, index_height};
 
-/// A decoded cut: its nodes' first leaves, run lengths and values, in leaf order.
+/// A decoded cut: its nodes' first leaves, run lengths and values, in leaf order, with
+/// the gaps of a sparse cut as nodes of value 0, and the height of its largest node
+/// (gaps aside).
 #[derive(Clone, Debug, Default)]
 pub struct LeafLookup {
     nodes: Vec<(u32, u32, f32)>,
+    max_height: u32,
 }
 
 impl LeafLookup {
     /// Decodes `cut` (a tree of height `big_h`), keeping the buffer.
     pub fn set(&mut self, big_h: u32, cut: &AnyCutRef<'_>) {
         self.nodes.clear();
+        self.max_height = 0;
         match cut {
             AnyCutRef::Height(c) => {
                 let mut at = 0u32;
                 for i in 0..c.len() {
-                    let n = 1u32 << c.height(i);
-                    self.nodes.push((at, n, c.value(i)));
-                    at += n;
+                    let h = c.height(i);
+                    self.max_height = self.max_height.max(h);
+                    self.nodes.push((at, 1u32 << h, c.value(i)));
+                    at += 1u32 << h;
                 }
             }
             AnyCutRef::Index(c) => {
                 for i in 0..c.len() {
                     let x = c.index(i);
-                    let first = index_first_leaf(big_h, x);
+                    let h = index_height(big_h, x);
+                    self.max_height = self.max_height.max(h);
                     self.nodes
-                        .push((first, 1u32 << index_height(big_h, x), c.value(i)));
+                        .push((index_first_leaf(big_h, x), 1u32 << h, c.value(i)));
                 }
             }
         }
     }
 
     /// Decodes a sparse list of nodes (level-order indices in leaf order, as a merge
-    /// that drops zeros leaves them); leaves no node covers are 0.
+    /// that drops zeros leaves them); the leaves no node covers are 0.
     pub fn set_sparse(&mut self, big_h: u32, indices: &[u32], values: &[f32]) {
         self.nodes.clear();
+        self.max_height = 0;
+        let mut at = 0u32;
         for (&i, &v) in indices.iter().zip(values) {
             let first = index_first_leaf(big_h, i);
-            self.nodes.push((first, 1u32 << index_height(big_h, i), v));
+            if first > at {
+                self.nodes.push((at, first - at, 0.0));
+            }
+            let h = index_height(big_h, i);
+            self.max_height = self.max_height.max(h);
+            self.nodes.push((first, 1u32 << h, v));
+            at = first + (1u32 << h);
         }
+        let total = 1u32 << big_h;
+        if at < total {
+            self.nodes.push((at, total - at, 0.0));
+        }
+    }
+
+    /// The nodes in leaf order: (first leaf, leaves, value).
+    pub fn nodes(&self) -> &[(u32, u32, f32)] {
+        &self.nodes
+    }
+
+    /// The height of the largest node decoded (the gaps of a sparse cut aside).
+    pub fn max_height(&self) -> u32 {
+        self.max_height
     }
 
     /// The value at leaf `leaf` (leaf order): the covering node's, 0 where none covers it.
@@ -89,6 +117,12 @@ mod tests {
         let mut l = LeafLookup::default();
         l.set_sparse(big_h, &[8, 24], &[0.5, 0.75]);
         let got: Vec<f32> = (0..16).map(|k| l.value(k)).collect();
+        assert_eq!(l.max_height(), 1);
+        assert_eq!(
+            l.nodes().iter().map(|n| n.1).sum::<u32>(),
+            16,
+            "gaps filled"
+        );
         let mut want = vec![0.0; 16];
         want[2] = 0.5;
         want[3] = 0.5;

@@ -12,7 +12,7 @@
 
 use glam::Vec3;
 
-use super::{DrawMesh, HdrImage, ImageSize, SurfaceSamples, downsample, draw_colors, rasterise};
+use super::{HdrImage, ImageSize, SurfaceSamples, downsample, draw_colors};
 use crate::RenderError;
 use crate::camera::Camera;
 use crate::engine::{Engine, GroundPoint, ObjectKind, PointParallax};
@@ -128,26 +128,11 @@ pub fn draw_detailed(
     };
     let mut color = draw_colors(engine, camera, engine.all_colors(), fine);
     let surfaces = SurfaceSamples::of(engine, camera, size);
-    let worlds: Vec<Vec<Vec3>> = engine
-        .objects()
-        .iter()
-        .map(|o| o.world_positions())
-        .collect();
-    let meshes: Vec<DrawMesh<'_>> = engine
-        .objects()
-        .iter()
-        .enumerate()
-        .map(|(i, o)| DrawMesh {
-            positions: &worlds[i],
-            colors: &flags[i],
-            triangles: &o.mesh.triangles,
-        })
-        .collect();
-    let refine = rasterise(
+    let refine = super::draw::draw_with(
+        engine,
         camera,
+        &flags,
         fine,
-        engine.scene_radius(),
-        &meshes,
         super::Background::Solid([0.0; 3]),
     );
     let t = std::time::Instant::now();

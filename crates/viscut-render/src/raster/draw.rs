@@ -23,6 +23,18 @@ pub fn draw_colors(
     colors: &[Vec<Vec3>],
     size: ImageSize,
 ) -> HdrImage {
+    draw_with(engine, camera, colors, size, background(engine))
+}
+
+/// Draws the engine's objects with `colors` (one list per object, any per-vertex
+/// attribute) over `bg`.
+pub(super) fn draw_with(
+    engine: &Engine,
+    camera: &Camera,
+    colors: &[Vec<Vec3>],
+    size: ImageSize,
+    bg: Background<'_>,
+) -> HdrImage {
     let objects = engine.objects();
     let worlds: Vec<Vec<Vec3>> = objects.iter().map(|o| o.world_positions()).collect();
     let meshes: Vec<DrawMesh<'_>> = objects
@@ -34,11 +46,15 @@ pub fn draw_colors(
             triangles: &o.mesh.triangles,
         })
         .collect();
+    rasterise(camera, size, engine.scene_radius(), &meshes, bg)
+}
+
+/// What shows behind the engine's objects: its environment map, or a grey.
+pub(super) fn background(engine: &Engine) -> Background<'_> {
     let env = engine.environment();
-    let bg = if env.background {
+    if env.background {
         Background::Env(&env.map, env.rotation, env.intensity)
     } else {
         Background::Solid([0.18; 3])
-    };
-    rasterise(camera, size, engine.scene_radius(), &meshes, bg)
+    }
 }

@@ -8,7 +8,8 @@
 
 use glam::Vec3;
 
-use super::{Background, DrawMesh, HdrImage, ImageSize, rasterise};
+use super::draw::draw_with;
+use super::{Background, HdrImage, ImageSize};
 use crate::camera::Camera;
 use crate::engine::Engine;
 
@@ -48,16 +49,7 @@ impl SurfaceSamples {
         let worlds: Vec<Vec<Vec3>> = objects.iter().map(|o| o.world_positions()).collect();
         let pass = |attr: &dyn Fn(usize) -> Vec<Vec3>, bg: Background<'_>| -> HdrImage {
             let attrs: Vec<Vec<Vec3>> = (0..objects.len()).map(attr).collect();
-            let meshes: Vec<DrawMesh<'_>> = objects
-                .iter()
-                .enumerate()
-                .map(|(i, o)| DrawMesh {
-                    positions: &worlds[i],
-                    colors: &attrs[i],
-                    triangles: &o.mesh.triangles,
-                })
-                .collect();
-            rasterise(camera, fine, engine.scene_radius(), &meshes, bg)
+            draw_with(engine, camera, &attrs, fine, bg)
         };
         let none = Background::Solid([0.0; 3]);
         // Object i + 1 as a constant colour: interpolated, it rounds back to itself.
@@ -81,13 +73,10 @@ impl SurfaceSamples {
             },
             none,
         );
-        let env = engine.environment();
-        let bg = if env.background {
-            Background::Env(&env.map, env.rotation, env.intensity)
-        } else {
-            Background::Solid([0.18; 3])
-        };
-        let background = pass(&|i| vec![Vec3::ZERO; worlds[i].len()], bg);
+        let background = pass(
+            &|i| vec![Vec3::ZERO; worlds[i].len()],
+            super::draw::background(engine),
+        );
         let count = objects.len();
         SurfaceSamples {
             width: fine.width,
