@@ -154,6 +154,25 @@ fn outputs_go_only_to_regular_files_in_existing_folders() {
         ],
         &["unknown mesh format"],
     );
+    // A second output that cannot be written is refused before any work: the first
+    // is not left written.
+    let (img, bad) = (d.path().join("r.exr"), deep.replace("t.vcut", "m.png"));
+    let (scene, img) = (scene.display().to_string(), img.display().to_string());
+    for args in [
+        vec![
+            "reference",
+            &scene,
+            "--per-pixel",
+            "-o",
+            &img,
+            "--mask",
+            &bad,
+        ],
+        vec!["render", &scene, "-o", &img, "--vertex-colors", &bad],
+    ] {
+        fails(&args, &["no/such/folder", "does not exist"]);
+        assert!(!d.path().join("r.exr").exists(), "{args:?}");
+    }
 }
 
 #[test]

@@ -228,6 +228,16 @@ pub fn heat_colors_per_object(
         .collect()
 }
 
+/// Refuses, before any work, outputs that could not be written (not a regular file, or
+/// no folder to hold them), so that a command never leaves some of its files written
+/// and fails on the others.
+pub fn check_outputs<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+    for p in paths {
+        viscut_core::atomic::check_output(p)?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

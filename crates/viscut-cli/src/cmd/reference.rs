@@ -39,6 +39,8 @@ pub struct Args {
 
 /// Runs `viscut reference`.
 pub fn run(a: Args) -> Result<()> {
+    let outputs = [Some(&a.output), a.vertex_colors.as_ref(), a.mask.as_ref()];
+    super::common::check_outputs(outputs.into_iter().flatten().map(|p| p.as_path()))?;
     let b = a.scene.build()?;
     let backend = a.scene.backend.unwrap_or_else(Backend::best);
     let opts = ReferenceOptions {

@@ -95,6 +95,8 @@ pub fn run(a: Args) -> Result<()> {
         bail!("--bake {}: the baked scene is written as .glb", p.display());
     }
     let detail = a.ground_detail()?;
+    let outputs = [Some(&a.output), a.vertex_colors.as_ref(), a.bake.as_ref()];
+    super::common::check_outputs(outputs.into_iter().flatten().map(|p| p.as_path()))?;
     let mut b = a.scene.build()?;
     let first = b.engine.last_times();
     let im = &b.scene.file.image;

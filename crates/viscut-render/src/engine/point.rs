@@ -97,22 +97,22 @@ impl Engine {
                 )
             })
             .collect();
-        let (bright, nearest, spheres) = self.parallax_inputs(parallax);
-        let par = Parallax {
+        let inputs = self.parallax_inputs(parallax);
+        let par = inputs.as_ref().map(|(bright, nearest, spheres)| Parallax {
             tree: &self.tree,
-            nearest: &nearest,
+            nearest,
             objects: &self.objects,
-            bright: &bright,
-            spheres: &spheres,
+            bright,
+            spheres,
             cosine_in_cut: (!cosine).then(|| self.objects[g].world_normal(0)),
-        };
+        });
         let shader = PointShader {
             obj: &self.objects[g],
             g,
             eye,
             cosine,
             contexts: &contexts,
-            par: &par,
+            par: par.as_ref(),
             first: self.tree.leaf_count() - 1,
         };
         Ok(merged
@@ -126,26 +126,26 @@ impl Engine {
     }
 
     /// What the parallax correction reads: the leaves it corrects, a nearest-leaf
-    /// lookup, and every object's bounding sphere (none for [`PointParallax::Off`]).
-    fn parallax_inputs(
-        &self,
-        parallax: PointParallax,
-    ) -> (BrightLeaves, NearestDirection, Vec<(Vec3, f32)>) {
-        match parallax {
-            PointParallax::Off => (
-                BrightLeaves::default(),
-                NearestDirection::new(&[]),
-                Vec::new(),
-            ),
-            PointParallax::Bright { count } => (
-                BrightLeaves::of(&self.lighting.light, count, 0.01),
-                NearestDirection::new(self.tree.leaf_dirs()),
-                self.objects
-                    .iter()
-                    .map(|o| o.mesh.bounding_sphere())
-                    .collect(),
-            ),
+    /// lookup, and every object's bounding sphere; `None` for [`PointParallax::Off`] or
+    /// a light with no leaf to correct.
+    fn parallax_inputs(&self, parallax: PointParallax) -> Option<ParallaxInputs> {
+        let PointParallax::Bright { count } = parallax else {
+            return None;
+        };
+        let bright = BrightLeaves::of(&self.lighting.light, count, 0.01);
+        if bright.leaves.is_empty() {
+            return None;
         }
+        let spheres = self
+            .objects
+            .iter()
+            .map(|o| o.mesh.bounding_sphere())
+            .collect();
+        Some((
+            bright,
+            NearestDirection::new(self.tree.leaf_dirs()),
+            spheres,
+        ))
     }
 
     /// The merged cut of each point of ground `g`, and its frame.
@@ -170,6 +170,10 @@ impl Engine {
     }
 }
 
+/// What [`Parallax`] borrows: the leaves corrected, a nearest-leaf lookup, the objects'
+/// bounding spheres.
+type ParallaxInputs = (BrightLeaves, NearestDirection, Vec<(Vec3, f32)>);
+
 /// Shades merged points of one ground.
 struct PointShader<'a> {
     obj: &'a super::Object,
@@ -177,7 +181,8 @@ struct PointShader<'a> {
     eye: Vec3,
     cosine: bool,
     contexts: &'a [(Quat, ShadeContext<'a>)],
-    par: &'a Parallax<'a>,
+    /// The parallax correction, if any.
+    par: Option<&'a Parallax<'a>>,
     /// The first leaf's level-order index.
     first: usize,
 }
@@ -201,8 +206,8 @@ impl PointShader<'_> {
         let inv = f.inverse();
         let (nf, wof) = (inv * n, inv * wo);
         deltas.clear();
-        if *f == Quat::IDENTITY && !self.par.bright.leaves.is_empty() {
-            self.par.corrections((self.g, p.x), m, scratch, deltas);
+        if let (Some(par), true) = (self.par, *f == Quat::IDENTITY) {
+            par.corrections((self.g, p.x), m, scratch, deltas);
             if self.cosine {
                 for (k, d) in deltas.iter_mut() {
                     *d *= nf.dot(ctx.node_dirs[self.first + *k as usize]).max(0.0);
