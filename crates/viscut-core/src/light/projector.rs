@@ -20,6 +20,73 @@ struct Run {
     leaf: u32,
 }
 
+/// One texel row read twice over (a full turn and more), with its prefix sums.
+#[derive(Clone, Debug)]
+struct RowSums {
+    /// t[c]: texel c mod w.
+    texel: Vec<[f64; 3]>,
+    /// Q[c] = Σ_{c' < c} t[c'].
+    prefix: Vec<[f64; 3]>,
+}
+
+impl RowSums {
+    fn new(len: usize) -> Self {
+        Self {
+            texel: vec![[0.0; 3]; len],
+            prefix: vec![[0.0; 3]; len + 1],
+        }
+    }
+
+    /// Reads texel row `tr` of `map` (width `w`) twice over.
+    fn fill(&mut self, map: &EnvMap, tr: usize, w: usize) {
+        for c in 0..self.texel.len() {
+            let t = map.texel(tr, if c < w { c } else { c - w });
+            let t = [t[0] as f64, t[1] as f64, t[2] as f64];
+            self.texel[c] = t;
+            for k in 0..3 {
+                self.prefix[c + 1][k] = self.prefix[c][k] + t[k];
+            }
+        }
+    }
+
+    /// The sum over sub-columns [0, j) with `sub` sub-columns per texel.
+    #[inline]
+    fn upto(&self, j: usize, sub: SubColumns) -> [f64; 3] {
+        let (c, r) = sub.split(j);
+        let (q, s) = (self.prefix[c], sub.count as f64);
+        if r == 0 {
+            // Also the end of the row, where texel c does not exist.
+            return q.map(|v| v * s);
+        }
+        let (t, r) = (self.texel[c], r as f64);
+        std::array::from_fn(|k| q[k] * s + r * t[k])
+    }
+}
+
+/// Sub-columns per texel column, split by a shift where a power of two (the default):
+/// two divisions per run were a third of the projection's time.
+#[derive(Clone, Copy, Debug)]
+struct SubColumns {
+    count: usize,
+    log2: Option<u32>,
+}
+
+impl SubColumns {
+    fn new(count: usize) -> Self {
+        let log2 = count.is_power_of_two().then(|| count.trailing_zeros());
+        Self { count, log2 }
+    }
+
+    /// Sub-column j as (texel column, sub-column within it).
+    #[inline]
+    fn split(self, j: usize) -> (usize, usize) {
+        match self.log2 {
+            Some(b) => (j >> b, j & (self.count - 1)),
+            None => (j / self.count, j % self.count),
+        }
+    }
+}
+
 /// The precomputed assignment of a W × H map's sub-texels to the leaves of a direction
 /// tree (see the module docs).
 #[derive(Clone, Debug)]
@@ -121,8 +188,12 @@ impl EnvProjector {
         // shift by −ψ in the direction of growing φ.
         let shift = ((-rotation / self.rotation_step()).round() as i64).rem_euclid(sw);
         let (w, sub) = (self.width, self.sub);
-        // Per texel row, the prefix sums over one full turn of sub-columns and a half
-        // more, so that any shifted run is one difference.
+        let cols = SubColumns::new(sub);
+        // Per texel row, the prefix sums over two turns of texels, so that any shifted
+        // run is one difference. A run's ends fall inside texels:
+        // sub-column j = c·sub + r shows texel c, so the sum over sub-columns [0, j) is
+        // sub·Q[c] + r·t[c] with Q the texels' prefix sums. (One add per texel rather
+        // than one per sub-texel: the chain of adds was the projection's cost.)
         // A few long runs of rows per thread: each fold keeps an accumulator of all N
         // leaves (768 KiB at N = 2^15), which the reduce then adds up.
         let rows_per_task = self
@@ -133,23 +204,15 @@ impl EnvProjector {
             .into_par_iter()
             .with_min_len(rows_per_task)
             .fold(
-                // The prefix-sum buffer (over 128 KiB, so a fresh allocation would be a
-                // fresh mapping of zeroed pages) is kept from row to row: every entry
-                // but the first (0) is rewritten for each row.
-                || (vec![[0.0f64; 3]; n], vec![[0.0f64; 3]; 2 * w * sub + 1]),
-                |(mut acc, mut prefix), tr| {
-                    // Sub-column j shows texel column (j / sub) mod w: each texel is
-                    // read once and added `sub` times (no division per entry).
-                    let mut j = 0;
-                    for c in 0..2 * w {
-                        let t = map.texel(tr, if c < w { c } else { c - w });
-                        for _ in 0..sub {
-                            for k in 0..3 {
-                                prefix[j + 1][k] = prefix[j][k] + t[k] as f64;
-                            }
-                            j += 1;
-                        }
-                    }
+                // The row buffers (over 128 KiB together, so a fresh allocation would be
+                // a fresh mapping of zeroed pages) are kept from row to row: every entry
+                // but the first prefix (0) is rewritten for each row.
+                || {
+                    let row = RowSums::new(2 * w);
+                    (vec![[0.0f64; 3]; n], row)
+                },
+                |(mut acc, mut row), tr| {
+                    row.fill(map, tr, w);
                     for sr in tr * sub..(tr + 1) * sub {
                         let (a, b) = (self.row_start[sr] as usize, self.row_start[sr + 1] as usize);
                         let band = self.band[sr];
@@ -165,13 +228,14 @@ impl EnvProjector {
                             let s0 = run.start as i64 - shift;
                             let s0 = if s0 < 0 { s0 + sw } else { s0 } as usize;
                             let len = (end - run.start as i64) as usize;
+                            let (hi, lo) = (row.upto(s0 + len, cols), row.upto(s0, cols));
                             let acc_leaf = &mut acc[run.leaf as usize];
                             for k in 0..3 {
-                                acc_leaf[k] += (prefix[s0 + len][k] - prefix[s0][k]) * band;
+                                acc_leaf[k] += (hi[k] - lo[k]) * band;
                             }
                         }
                     }
-                    (acc, prefix)
+                    (acc, row)
                 },
             )
             .map(|(acc, _)| acc)

@@ -83,3 +83,60 @@ fn rotation_moves_the_sun() {
     let q = glam::Mat3::from_rotation_y(90f32.to_radians()) * glam::Vec3::X;
     assert!(q.distance(-glam::Vec3::Z) < 1e-6);
 }
+
+/// The projection against its definition, sub-texel by sub-texel: each sub-texel's
+/// radiance times its solid angle goes whole to the leaf nearest its centre, the map
+/// turned by whole sub-columns. Both the shift path (4 sub-texels per edge) and the
+/// division path (3) of the run sums, at rotations that wrap around the seam.
+#[test]
+fn projection_equals_the_sub_texel_sum() {
+    use crate::sphere::NearestDirection;
+    let t = tree(9);
+    let (w, h) = (48, 24);
+    let texels: Vec<[f32; 3]> = (0..w * h)
+        .map(|i| {
+            let (r, c) = (i / w, i % w);
+            let v = 1.0 + ((r * 7 + c * 3) % 11) as f32 * 0.25;
+            [v, v * 0.5 + c as f32 * 0.01, 2.0 - r as f32 * 0.03]
+        })
+        .collect();
+    let map = EnvMap::new(w, h, texels).unwrap().0;
+    let nearest = NearestDirection::new(t.leaf_dirs());
+    for sub in [4usize, 3] {
+        let p = EnvProjector::new(&t, w, h, sub).unwrap();
+        let (sw, sh) = (w * sub, h * sub);
+        for rot in [0.0f32, 0.77, -2.9] {
+            let shift = ((-rot / p.rotation_step()).round() as i64).rem_euclid(sw as i64);
+            let mut want = vec![[0.0f64; 3]; t.leaf_dirs().len()];
+            for sr in 0..sh {
+                let theta = std::f32::consts::PI * (sr as f32 + 0.5) / sh as f32;
+                let (t0, t1) = (
+                    std::f64::consts::PI * sr as f64 / sh as f64,
+                    std::f64::consts::PI * (sr + 1) as f64 / sh as f64,
+                );
+                let band = std::f64::consts::TAU / sw as f64 * (t0.cos() - t1.cos());
+                for j in 0..sw {
+                    let phi = std::f32::consts::TAU * (j as f32 + 0.5) / sw as f32;
+                    let leaf = nearest.nearest(spherical_direction(theta, phi)) as usize;
+                    let shown = (j as i64 - shift).rem_euclid(sw as i64) as usize / sub;
+                    let tx = map.texel(sr / sub, shown);
+                    for k in 0..3 {
+                        want[leaf][k] += tx[k] as f64 * band;
+                    }
+                }
+            }
+            let got = p.project(&map, rot).unwrap();
+            for (s, (g, e)) in got.leaves().iter().zip(&want).enumerate() {
+                for k in 0..3 {
+                    let err = (g[k] as f64 - e[k]).abs();
+                    assert!(
+                        err <= 1e-6 * e[k].abs() + 1e-12,
+                        "sub {sub}, rotation {rot}, leaf {s}: {} vs {}",
+                        g[k],
+                        e[k]
+                    );
+                }
+            }
+        }
+    }
+}

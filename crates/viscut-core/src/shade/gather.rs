@@ -36,8 +36,14 @@ unsafe fn halves(recs: &[NodeRecord], i: u32) -> (__m128, __m128) {
 /// reads nothing and has no effect on results).
 #[inline(always)]
 pub(super) fn prefetch(r: *const NodeRecord) {
+    prefetch_bytes(r.cast::<u8>());
+}
+
+/// Asks for the cache line holding byte pointer `p` (a hint, as [`prefetch`]).
+#[inline(always)]
+pub(super) fn prefetch_bytes(p: *const u8) {
     // SAFETY: SSE is part of x86-64; a prefetch never faults.
-    unsafe { _mm_prefetch::<_MM_HINT_T0>(r.cast::<i8>()) };
+    unsafe { _mm_prefetch::<_MM_HINT_T0>(p.cast::<i8>()) };
 }
 
 /// SSE2: four records at a time.

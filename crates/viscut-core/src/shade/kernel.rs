@@ -113,6 +113,40 @@ pub(super) struct CutRef<'a> {
 /// over a tree larger than the L2 cache, and a block's arithmetic is short.
 const PREFETCH_BLOCKS: usize = 4;
 
+/// How far ahead of the block being summed the cut's own arrays (indices and values)
+/// are prefetched, in elements: a merged cut is a few kilobytes in a heap of hundreds
+/// of megabytes, read once per shading, so its lines come from memory. Asking for the
+/// lines ahead at once overlaps their latencies instead of taking one line at a time;
+/// the first [`STREAM_AHEAD`] elements are asked for before the first block.
+const STREAM_AHEAD: usize = 256;
+
+/// Bytes per cache line (x86-64 and most others).
+const LINE: usize = 64;
+
+/// Asks for the cache lines of `s[from..to]` (a hint, no effect on results).
+#[inline(always)]
+fn prefetch_stream<T>(s: &[T], from: usize, to: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let bytes = std::mem::size_of_val(s);
+        let size = std::mem::size_of::<T>();
+        let (from, to) = (from * size, (to * size).min(bytes));
+        let base = s.as_ptr().cast::<u8>();
+        for off in (from..to).step_by(LINE) {
+            super::gather::prefetch_bytes(base.wrapping_add(off));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (s, from, to);
+}
+
+/// Asks for the first [`STREAM_AHEAD`] elements of a cut's arrays (a hint).
+#[inline(always)]
+pub(super) fn prefetch_cut(indices: &[u32], values: &[f32]) {
+    prefetch_stream(indices, 0, STREAM_AHEAD);
+    prefetch_stream(values, 0, STREAM_AHEAD);
+}
+
 /// Per-lane sums of the three channels.
 type Acc = [Lanes; 3];
 
@@ -162,7 +196,11 @@ fn sum<S: Source, P: PreparedBrdf, const COS: bool, const EVAL: bool, const AVX:
     let val = cut.values.chunks_exact(LANES);
     let (idx_tail, val_tail) = (idx.remainder(), val.remainder());
     let mut ahead = cut.indices.chunks(LANES).skip(PREFETCH_BLOCKS);
-    for (ic, vc) in idx.zip(val) {
+    prefetch_cut(cut.indices, cut.values);
+    for (k, (ic, vc)) in idx.zip(val).enumerate() {
+        let far = k * LANES + STREAM_AHEAD;
+        prefetch_stream(cut.indices, far, far + LANES);
+        prefetch_stream(cut.values, far, far + LANES);
         if let Some(next) = ahead.next() {
             src.prefetch(next);
         }

@@ -42,7 +42,10 @@
 //!   arrays; with [`ShadeContext::records`] a node's direction and lighting are one
 //!   [`NodeRecord`](crate::light::NodeRecord), read with two loads and transposed into
 //!   the lanes in registers (`gather.rs`), and the records of a later block are
-//!   prefetched;
+//!   prefetched; so are the cut's own indices and values, 256 elements
+//!   ahead, and the start of the next vertex's cut ([`prefetch`]): a merged cut is
+//!   read once per shading and comes from memory, and asking for its lines early
+//!   overlaps their latencies (BENCHMARKS.md §24);
 //! - the cosine and f_r are evaluated over the block without branches per node
 //!   ([`PreparedBrdf::eval_lanes`]), with [`crate::lanes::pow`] and
 //!   [`crate::lanes::exp`] in place of libm; a block where no node reaches a lobe skips
@@ -108,6 +111,15 @@ fn avx2() -> bool {
     {
         false
     }
+}
+
+/// Asks the memory system for the first lines of `cut`'s arrays, which a later
+/// [`ShadeContext::shade`] reads: a hint with no effect on any result. Shading a run of
+/// vertices, call it for the next vertex's cut before shading this one, so that the
+/// next cut's first lines arrive while this one is summed.
+#[inline]
+pub fn prefetch(cut: &MergedCut) {
+    kernel::prefetch_cut(&cut.indices, &cut.values);
 }
 
 /// What shading reads besides the cut: the light tree and the node directions.

@@ -77,6 +77,9 @@ impl Engine {
                     let wo = (eye - x).normalize_or(n);
                     let inv = f.inverse();
                     let (n, wo) = (inv * n, inv * wo);
+                    if let Some(next) = merged.get(v + 1) {
+                        viscut_core::shade::prefetch(next);
+                    }
                     let m = &merged[v];
                     *c = shading.color(v, |b| ctx.shade(m, b, n, wo));
                     1usize
