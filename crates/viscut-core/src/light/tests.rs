@@ -140,3 +140,62 @@ fn projection_equals_the_sub_texel_sum() {
         }
     }
 }
+
+/// The light tree against its definition node by node: every inner node the sum of its
+/// two children in f64 (bit for bit, the same additions), its direction the normalised
+/// luminance-weighted sum of its leaves' directions, or their mean where it has no
+/// light; leaves keep their own direction.
+#[test]
+fn light_tree_nodes_are_their_childrens_sums() {
+    let t = tree(13);
+    let n = t.leaf_dirs().len();
+    let leaves: Vec<[f64; 3]> = (0..n)
+        .map(|s| {
+            let v = ((s * 37) % 101) as f64 * 0.013;
+            // A dark quarter, to reach the fallback to mean directions.
+            if s < n / 4 {
+                [0.0; 3]
+            } else {
+                [v, 0.5 * v + 1e-3, 2.0 - v]
+            }
+        })
+        .collect();
+    let lt = LightTree::from_leaves(13, &leaves, t.leaf_dirs());
+    let total = 2 * n - 1;
+    let (mut sums, mut lit, mut mean, mut weight) = (
+        vec![[0.0f64; 3]; total],
+        vec![glam::DVec3::ZERO; total],
+        vec![glam::DVec3::ZERO; total],
+        vec![0.0f64; total],
+    );
+    for s in 0..n {
+        let l = leaves[s];
+        let y = (0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2]).max(0.0);
+        let d = t.leaf_dirs()[s].as_dvec3();
+        (
+            sums[n - 1 + s],
+            lit[n - 1 + s],
+            mean[n - 1 + s],
+            weight[n - 1 + s],
+        ) = (l, d * y, d, y);
+    }
+    for i in (0..n - 1).rev() {
+        let (a, b) = (2 * i + 1, 2 * i + 2);
+        sums[i] = std::array::from_fn(|k| sums[a][k] + sums[b][k]);
+        (lit[i], mean[i], weight[i]) = (lit[a] + lit[b], mean[a] + mean[b], weight[a] + weight[b]);
+    }
+    let mut fallbacks = 0;
+    for i in 0..total {
+        assert_eq!(lt.nodes()[i], sums[i].map(|c| c as f32), "node {i}");
+        let want = if i >= n - 1 {
+            t.leaf_dirs()[i - (n - 1)]
+        } else if weight[i] > 0.0 && lit[i].length() > 1e-6 * weight[i] {
+            (lit[i] / lit[i].length()).as_vec3()
+        } else {
+            fallbacks += 1;
+            mean[i].normalize_or(glam::DVec3::Y).as_vec3()
+        };
+        assert_eq!(lt.dirs()[i], want, "direction of node {i}");
+    }
+    assert!(fallbacks > 100, "the dark nodes take their mean direction");
+}

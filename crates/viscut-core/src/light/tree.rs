@@ -28,6 +28,51 @@ pub struct LightTree {
     dirs: Vec<Vec3>,
 }
 
+/// What a node's light and direction are made from, summed over its leaves in f64.
+#[derive(Clone, Copy, Debug, Default)]
+struct NodeSums {
+    /// Σ l (RGB).
+    rgb: [f64; 3],
+    /// Σ Y(l) ω.
+    lit: glam::DVec3,
+    /// Σ ω.
+    mean: glam::DVec3,
+    /// Σ Y(l).
+    weight: f64,
+}
+
+impl NodeSums {
+    fn leaf(l: [f64; 3], d: Vec3) -> Self {
+        let y = (0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2]).max(0.0);
+        let d = d.as_dvec3();
+        Self {
+            rgb: l,
+            lit: d * y,
+            mean: d,
+            weight: y,
+        }
+    }
+
+    fn plus(&self, b: &Self) -> Self {
+        Self {
+            rgb: std::array::from_fn(|k| self.rgb[k] + b.rgb[k]),
+            lit: self.lit + b.lit,
+            mean: self.mean + b.mean,
+            weight: self.weight + b.weight,
+        }
+    }
+
+    /// The light-weighted direction, or the mean one where the node has no light.
+    fn direction(&self) -> Vec3 {
+        let l = self.lit.length();
+        if self.weight > 0.0 && l > 1e-6 * self.weight {
+            (self.lit / l).as_vec3()
+        } else {
+            self.mean.normalize_or(glam::DVec3::Y).as_vec3()
+        }
+    }
+}
+
 impl LightTree {
     /// Builds the tree from leaf values (leaf order) and leaf directions, summing
     /// bottom-up in f64.
@@ -35,52 +80,43 @@ impl LightTree {
         let n = 1usize << big_h;
         assert_eq!(leaves.len(), n);
         assert_eq!(leaf_dirs.len(), n);
-        let mut sums = vec![[0.0f64; 3]; 2 * n - 1];
-        let mut lit = vec![glam::DVec3::ZERO; 2 * n - 1];
-        let mut mean = vec![glam::DVec3::ZERO; 2 * n - 1];
-        let mut weight = vec![0.0f64; 2 * n - 1];
-        for s in 0..n {
-            let l = leaves[s];
-            let y = (0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2]).max(0.0);
-            let d = leaf_dirs[s].as_dvec3();
-            sums[n - 1 + s] = l;
-            lit[n - 1 + s] = d * y;
-            mean[n - 1 + s] = d;
-            weight[n - 1 + s] = y;
-        }
-        for i in (0..n - 1).rev() {
-            let (a, b) = (2 * i + 1, 2 * i + 2);
-            for k in 0..3 {
-                sums[i][k] = sums[a][k] + sums[b][k];
+        let mut sums = vec![NodeSums::default(); 2 * n - 1];
+        sums[n - 1..]
+            .par_iter_mut()
+            .zip(leaves.par_iter().zip(leaf_dirs))
+            .for_each(|(s, (l, d))| *s = NodeSums::leaf(*l, *d));
+        // Level by level from the leaves up: node i of level h sums nodes 2i + 1 and
+        // 2i + 2, which lie in level h + 1 (the same additions, in the same order, as a
+        // node at a time; the large levels in parallel).
+        for h in (0..big_h as usize).rev() {
+            let (upper, lower) = sums.split_at_mut((1 << (h + 1)) - 1);
+            let level = &mut upper[(1 << h) - 1..];
+            let children = &lower[..2 << h];
+            let sum = |(s, c): (&mut NodeSums, &[NodeSums])| *s = c[0].plus(&c[1]);
+            if level.len() >= 4096 {
+                level
+                    .par_iter_mut()
+                    .zip(children.par_chunks(2))
+                    .for_each(sum);
+            } else {
+                level.iter_mut().zip(children.chunks(2)).for_each(sum);
             }
-            lit[i] = lit[a] + lit[b];
-            mean[i] = mean[a] + mean[b];
-            weight[i] = weight[a] + weight[b];
         }
         // Each direction and lighting value depends on its own node's sums alone, so
         // computing them in parallel gives the same values.
-        let dirs = (0..2 * n - 1)
-            .into_par_iter()
-            .map(|i| {
-                if i >= n - 1 {
-                    return leaf_dirs[i - (n - 1)];
-                }
-                let l = lit[i].length();
-                if weight[i] > 0.0 && l > 1e-6 * weight[i] {
-                    (lit[i] / l).as_vec3()
+        let (nodes, dirs) = sums
+            .par_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let dir = if i >= n - 1 {
+                    leaf_dirs[i - (n - 1)]
                 } else {
-                    mean[i].normalize_or(glam::DVec3::Y).as_vec3()
-                }
+                    s.direction()
+                };
+                (s.rgb.map(|c| c as f32), dir)
             })
-            .collect();
-        Self {
-            big_h,
-            nodes: sums
-                .par_iter()
-                .map(|s| [s[0] as f32, s[1] as f32, s[2] as f32])
-                .collect(),
-            dirs,
-        }
+            .unzip();
+        Self { big_h, nodes, dirs }
     }
 
     /// Light-weighted mean direction of every node, by level-order index.
