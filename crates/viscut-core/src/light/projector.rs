@@ -39,13 +39,17 @@ impl RowSums {
 
     /// Reads texel row `tr` of `map` (width `w`) twice over.
     fn fill(&mut self, map: &EnvMap, tr: usize, w: usize) {
+        // The running sum stays in registers: read back from the array, each add
+        // waited for the store before it.
+        let mut sum = [0.0f64; 3];
         for c in 0..self.texel.len() {
             let t = map.texel(tr, if c < w { c } else { c - w });
             let t = [t[0] as f64, t[1] as f64, t[2] as f64];
             self.texel[c] = t;
             for k in 0..3 {
-                self.prefix[c + 1][k] = self.prefix[c][k] + t[k];
+                sum[k] += t[k];
             }
+            self.prefix[c + 1] = sum;
         }
     }
 
