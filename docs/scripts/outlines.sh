@@ -1,7 +1,7 @@
 #!/bin/sh
 # Shadow outlines per pixel, docs/BENCHMARKS.md §22: the per-pixel reference of the
 # bunny scene (the repository's, at its 2 × 2 supersamples and also at 1) and of the
-# camel of §19 (fetch_thin_models.sh, N = 2^12, ground 257² over 2), our image without
+# camel of §19 (fetch_thin_models.sh, N = 2^12 and, for §25, 2^15; ground 257² over 2), our image without
 # and with the ground detail (with and without parallax), and the block errors of each
 # against the reference on the ground.
 #   cargo build --release --features embree -p viscut
@@ -74,4 +74,15 @@ refs "$w/camel.toml" camel 2
 for d in off outlines; do
   run "camel-$d" "$w/camel.toml" 2 --ground-detail "$d"
   compare "camel-$d" camel
+done
+# §25: the same camel over the bunny's 2^15 directions (ground field sectors as by
+# default, 512 since §25; and 256, as before it).
+sed 's/^log2_n = 12$/log2_n = 15/' "$w/camel.toml" > "$w/camel15.toml"
+sed 's/^log2_n = 12$/log2_n = 15\nground_sectors = 256/' "$w/camel.toml" > "$w/camel15-256.toml"
+refs "$w/camel15.toml" camel15 2
+for c in camel15 camel15-256; do
+  for d in off outlines; do
+    run "$c-$d" "$w/$c.toml" 2 --ground-detail "$d"
+    compare "$c-$d" camel15
+  done
 done

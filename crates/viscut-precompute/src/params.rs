@@ -10,7 +10,7 @@
 //! | `vcf.max_error` | 0 | VCF error threshold: only regions of equal visibility merge (METHOD.md: "under 0.25") |
 //! | `vcf.max_solid_angle` | none | METHOD.md: no solid-angle threshold for VCFs |
 //! | `field` | 32 spheres, 6 × 32 × 32, 0.2 r .. 10 r, linear | VCF sample points |
-//! | `ground_field` | 96 + 32 rings × 256 sectors, even to 2 r | ground-field points (only with a `ground_height`) |
+//! | `ground_field` | 96 + 32 rings × 512 sectors, even to 2 r | ground-field points (only with a `ground_height`) |
 //! | `ground_height` | none | the ground plane's height in the object's frame; a scene sets it for every object over a ground |
 //! | `coding` | height | cut positions: 4-bit heights (the paper), or indices (the baseline) |
 //! | `svc_values` | bit | SVC values: 1 bit (binary visibility); u8 (a step of 1/255) for V_s · cos |

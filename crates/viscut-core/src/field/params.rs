@@ -97,16 +97,19 @@ impl FieldParams {
 /// | `enabled` | true | whether objects over a ground keep a ground field |
 /// | `near_rings` | 96 | rings evenly spaced out to ρ_near |
 /// | `far_rings` | 32 | rings geometrically spaced from ρ_near to the field's range |
-/// | `sectors` | 256 | points per ring |
+/// | `sectors` | 512 | points per ring |
 /// | `near` | 2 | ρ_near / r |
 /// | `contact` | 0.03 | refinement near contact: cells within this many r of the surface may be split (0: none) |
 /// | `contact_cell` | 0.002 | smallest refined cell edge / r |
 /// | `contact_budget` | 1 | at most this many refinement points per base point |
 /// | `contact_spread` | 0.001 | a cell is split when its corner cuts spread over more than this cosine-weighted fraction of the sky |
 ///
-/// The defaults put rings 0.021 r apart and points 0.025 r apart along the ring at
+/// The defaults put rings 0.021 r apart and points 0.012 r apart along the ring at
 /// ρ = r, where an object's base meets the ground, against 0.32 r between the spheres
-/// (linear) there: 32,768 points, a sixth of the spheres' 196,608.
+/// (linear) there: 65,536 points, a third of the spheres' 196,608. The sectors were 256
+/// until the per-pixel reference showed that a low sun's long shadow, whose outlines run
+/// along the rays from the object and so across the sectors, needs 512 in the far rings
+/// (docs/BENCHMARKS.md §25).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GroundFieldParams {
@@ -139,7 +142,7 @@ impl Default for GroundFieldParams {
             enabled: true,
             near_rings: 96,
             far_rings: 32,
-            sectors: 256,
+            sectors: 512,
             near: 2.0,
             contact: 0.03,
             contact_cell: 0.002,
