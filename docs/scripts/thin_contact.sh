@@ -42,6 +42,8 @@ material = { model = "lambert", albedo = [0.6, 0.6, 0.6] }
 [precompute]
 log2_n = 12
 ground_contact = $c
+# The sectors of §19's time (512 by default since §25).
+ground_sectors = 256
 cache = "cache"
 TOML
     echo "== $m, ground_contact = $c"

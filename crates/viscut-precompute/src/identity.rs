@@ -17,6 +17,21 @@ use viscut_mesh::Mesh;
 
 use crate::PrecomputeParams;
 
+/// What stands for the ground-field parameters in the identity of an object without a
+/// ground field: the defaults until the sectors became 512 (issue 13), kept fixed so
+/// that those objects' identities, and their data files, stay as they were.
+const GROUNDLESS: GroundFieldParams = GroundFieldParams {
+    enabled: true,
+    near_rings: 96,
+    far_rings: 32,
+    sectors: 256,
+    near: 2.0,
+    contact: 0.03,
+    contact_cell: 0.002,
+    contact_spread: 0.001,
+    contact_budget: 1.0,
+};
+
 /// The hash that identifies an object's data: its geometry and every parameter that
 /// decides the cuts. The codings are left out: they decide how the cuts are stored, not
 /// what they are, so a file re-encoded losslessly (`viscut convert`) keeps its identity.
@@ -33,12 +48,14 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
         coding: PrecomputeParams::default().coding,
         svc_values: PrecomputeParams::default().svc_values,
         vcf_values: PrecomputeParams::default().vcf_values,
-        // Without a ground field its parameters decide nothing.
+        // Without a ground field its parameters decide nothing: a fixed set stands for
+        // them (not the current defaults, so that changing a default recomputes no
+        // object without a ground field).
         ground_height: height,
         ground_field: if height.is_some() {
             params.ground_field
         } else {
-            GroundFieldParams::default()
+            GROUNDLESS
         },
         ..params.clone()
     };

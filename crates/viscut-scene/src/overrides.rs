@@ -95,7 +95,7 @@ precompute_overrides! {
     ground_rings: u32 [long] => |p, v| p.ground_field.near_rings = v,
     /// Ground-field rings geometrically spaced beyond (default 32).
     ground_far_rings: u32 [long] => |p, v| p.ground_field.far_rings = v,
-    /// Ground-field points per ring (default 256).
+    /// Ground-field points per ring (default 512).
     ground_sectors: u32 [long] => |p, v| p.ground_field.sectors = v,
     /// Radius of the evenly spaced rings in bounding radii (default 2).
     ground_near: f32 [long] => |p, v| p.ground_field.near = v,

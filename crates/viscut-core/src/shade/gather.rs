@@ -14,7 +14,8 @@ use std::arch::x86_64::{
     _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
 };
 
-use crate::lanes::{LANES, Lanes};
+use super::kernel::Block;
+use crate::lanes::LANES;
 use crate::light::NodeRecord;
 
 /// Record `i` of `recs` as (ω_x, ω_y, ω_z, r) and (g, b, 0, 0).
@@ -115,15 +116,4 @@ pub(super) unsafe fn records_avx2(recs: &[NodeRecord], idx: &[u32], b: &mut Bloc
             _mm256_storeu_ps(b.l[2][o..].as_mut_ptr(), _mm256_shuffle_ps::<0xee>(u0, u1));
         }
     }
-}
-
-/// [`LANES`] nodes, one array per component.
-#[derive(Clone, Copy, Default)]
-pub(super) struct Block {
-    /// ω_k: x, y, z lanes.
-    pub w: [Lanes; 3],
-    /// l_k: r, g, b lanes.
-    pub l: [Lanes; 3],
-    /// The cut's values.
-    pub v: Lanes,
 }

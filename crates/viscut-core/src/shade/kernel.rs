@@ -13,10 +13,20 @@
 
 use glam::Vec3;
 
-pub(super) use super::gather::Block;
 use crate::brdf::PreparedBrdf;
 use crate::lanes::{LANES, Lanes};
 use crate::light::{NodeRecord, Rgb};
+
+/// [`LANES`] nodes, one array per component.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Block {
+    /// ω_k: x, y, z lanes.
+    pub w: [Lanes; 3],
+    /// l_k: r, g, b lanes.
+    pub l: [Lanes; 3],
+    /// The cut's values.
+    pub v: Lanes,
+}
 
 /// Where a node's direction and lighting are read from, by level-order index.
 pub(super) trait Source {
@@ -120,7 +130,8 @@ const PREFETCH_BLOCKS: usize = 4;
 /// the first [`STREAM_AHEAD`] elements are asked for before the first block.
 const STREAM_AHEAD: usize = 256;
 
-/// Bytes per cache line (x86-64 and most others).
+/// Bytes per cache line (x86-64).
+#[cfg(target_arch = "x86_64")]
 const LINE: usize = 64;
 
 /// Asks for the cache lines of `s[from..to]` (a hint, no effect on results).
