@@ -14,7 +14,7 @@ use std::arch::x86_64::{
     _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
 };
 
-use super::kernel::Block;
+use super::block::Block;
 use crate::lanes::LANES;
 use crate::light::NodeRecord;
 

@@ -13,20 +13,11 @@
 
 use glam::Vec3;
 
+use super::block::Block;
+
 use crate::brdf::PreparedBrdf;
 use crate::lanes::{LANES, Lanes};
 use crate::light::{NodeRecord, Rgb};
-
-/// [`LANES`] nodes, one array per component.
-#[derive(Clone, Copy, Default)]
-pub(super) struct Block {
-    /// ω_k: x, y, z lanes.
-    pub w: [Lanes; 3],
-    /// l_k: r, g, b lanes.
-    pub l: [Lanes; 3],
-    /// The cut's values.
-    pub v: Lanes,
-}
 
 /// Where a node's direction and lighting are read from, by level-order index.
 pub(super) trait Source {

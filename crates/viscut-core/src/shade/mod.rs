@@ -63,6 +63,7 @@
 //! 10⁻⁵ of the colour's largest channel (1.3·10⁻⁶ at most in them, Blinn-Phong and
 //! Phong exponents up to 1,000 included).
 
+mod block;
 mod gather;
 mod kernel;
 mod scalar;
