@@ -37,8 +37,10 @@ impl RowSums {
         }
     }
 
-    /// Reads texel row `tr` of `map` (width `w`) twice over.
-    fn fill(&mut self, map: &EnvMap, tr: usize, w: usize) {
+    /// Reads texel row `tr` of `map` twice over (the buffers hold two of its rows).
+    fn fill(&mut self, map: &EnvMap, tr: usize) {
+        let w = map.width();
+        debug_assert_eq!(self.texel.len(), 2 * w);
         // The running sum stays in registers: read back from the array, each add
         // waited for the store before it.
         let mut sum = [0.0f64; 3];
@@ -216,7 +218,7 @@ impl EnvProjector {
                     (vec![[0.0f64; 3]; n], row)
                 },
                 |(mut acc, mut row), tr| {
-                    row.fill(map, tr, w);
+                    row.fill(map, tr);
                     for sr in tr * sub..(tr + 1) * sub {
                         let (a, b) = (self.row_start[sr] as usize, self.row_start[sr + 1] as usize);
                         let band = self.band[sr];

@@ -98,12 +98,12 @@ impl Engine {
             })
             .collect();
         let inputs = self.parallax_inputs(parallax);
-        let par = inputs.as_ref().map(|(bright, nearest, spheres)| Parallax {
+        let par = inputs.as_ref().map(|i| Parallax {
             tree: &self.tree,
-            nearest,
+            nearest: &i.nearest,
             objects: &self.objects,
-            bright,
-            spheres,
+            bright: &i.bright,
+            spheres: &i.spheres,
             cosine_in_cut: (!cosine).then(|| self.objects[g].world_normal(0)),
         });
         let shader = PointShader {
@@ -141,11 +141,11 @@ impl Engine {
             .iter()
             .map(|o| o.mesh.bounding_sphere())
             .collect();
-        Some((
+        Some(ParallaxInputs {
             bright,
-            NearestDirection::new(self.tree.leaf_dirs()),
+            nearest: NearestDirection::new(self.tree.leaf_dirs()),
             spheres,
-        ))
+        })
     }
 
     /// The merged cut of each point of ground `g`, and its frame.
@@ -170,9 +170,15 @@ impl Engine {
     }
 }
 
-/// What [`Parallax`] borrows: the leaves corrected, a nearest-leaf lookup, the objects'
-/// bounding spheres.
-type ParallaxInputs = (BrightLeaves, NearestDirection, Vec<(Vec3, f32)>);
+/// What [`Parallax`] borrows.
+struct ParallaxInputs {
+    /// The leaves corrected.
+    bright: BrightLeaves,
+    /// A nearest-leaf lookup.
+    nearest: NearestDirection,
+    /// Every object's bounding sphere (centre, radius).
+    spheres: Vec<(Vec3, f32)>,
+}
 
 /// Shades merged points of one ground.
 struct PointShader<'a> {
