@@ -1,13 +1,21 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside]`
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [points|outline]`
+//!
+//! With `points` or `outline`, each ground's vertices are coloured as ground points
+//! (`Engine::ground_point_colors`) with the parallax correction of their brightest
+//! leaves through the centre pivot or the outline's signed distances, and the vertices
+//! whose error grew most are listed (docs/BENCHMARKS.md §26).
 use viscut_render::contact::{
     contact_by_object, contact_distances, contact_errors_at, near_contact_by_object,
 };
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
+
+use glam::Vec3;
+use viscut_render::engine::{Engine, GroundPoint, PointParallax};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -39,7 +47,12 @@ fn main() {
     .expect("a reference");
     let deltas = [delta, 2.5 * delta, 5.0 * delta];
     let dist = contact_distances(e.objects(), deltas[2]);
-    let ours = e.all_colors();
+    let mode = point_mode(&flags);
+    let ours = point_colors(&mut e, cam.position, mode);
+    let ours = &ours;
+    if mode.is_some() {
+        print_worsened(&e, (ours, &r), &dist);
+    }
     let flat = |c: &[Vec<glam::Vec3>]| c.iter().flatten().copied().collect::<Vec<_>>();
     let s = viscut_render::compare::error_stats(&flat(ours), &flat(&r));
     println!("rel RMS error, all vertices: {:.3}%", 100.0 * s.rel_rms);
@@ -137,5 +150,61 @@ fn print_worst(
             "  v{v}: error {err:.4} at {x:.3} normal {:.2} dist {:.4}; ours {:.3} reference {:.3}",
             o.mesh.normals[*v], dist[*v], c[*v], r[*v]
         );
+    }
+}
+
+/// Which point colouring the flags ask for: `outline` (the outline's signed
+/// distances), `points` (the centre pivot), or none (the engine's vertex colours).
+fn point_mode(flags: &[String]) -> Option<PointParallax> {
+    if flags.iter().any(|a| a == "outline") {
+        Some(PointParallax::Outline { count: 64 })
+    } else if flags.iter().any(|a| a == "points") {
+        Some(PointParallax::default())
+    } else {
+        None
+    }
+}
+
+/// The engine's colours, each ground's vertices coloured instead as ground points
+/// with their brightest leaves corrected as `mode` says (`Engine::ground_point_colors`).
+fn point_colors(e: &mut Engine, eye: Vec3, mode: Option<PointParallax>) -> Vec<Vec<Vec3>> {
+    let mut ours = e.all_colors().to_vec();
+    let Some(mode) = mode else {
+        return ours;
+    };
+    for g in 0..e.objects().len() {
+        let pts: Vec<GroundPoint> = e.objects()[g]
+            .world_positions()
+            .into_iter()
+            .map(|x| GroundPoint {
+                x,
+                albedo: Vec3::ONE,
+            })
+            .collect();
+        if let Ok(c) = e.ground_point_colors(g, &pts, eye, mode) {
+            ours[g] = c;
+        }
+    }
+    ours
+}
+
+/// The vertices whose error grew most from the engine's vertex colours to `ours`.
+fn print_worsened(e: &Engine, (ours, r): (&[Vec<Vec3>], &[Vec<Vec3>]), dist: &[Vec<f32>]) {
+    let plain = e.all_colors();
+    for g in 0..ours.len() {
+        let mut worse: Vec<(f32, usize)> = (0..ours[g].len())
+            .map(|v| {
+                let d = (ours[g][v] - r[g][v]).length() - (plain[g][v] - r[g][v]).length();
+                (d, v)
+            })
+            .collect();
+        worse.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let at = e.objects()[g].world_positions();
+        for &(d, v) in worse.iter().take(6).filter(|w| w.0 > 0.0) {
+            println!(
+                "worse {g} v{v} by {d:.4}: at {:.3} dist {:.4} ours {:.3} plain {:.3} ref {:.3}",
+                at[v], dist[g][v], ours[g][v], plain[g][v], r[g][v]
+            );
+        }
     }
 }

@@ -306,6 +306,11 @@ fn ground_points_shaded_per_pixel_sharpen_the_outline() {
     let (all, n_all) = p99(GroundDetail::All, PointParallax::Off, &mut e);
     let (outl, n_outl) = p99(GroundDetail::DEFAULT, PointParallax::Off, &mut e);
     let (par, _) = p99(GroundDetail::DEFAULT, PointParallax::default(), &mut e);
+    let (signed, _) = p99(
+        GroundDetail::DEFAULT,
+        PointParallax::Outline { count: 64 },
+        &mut e,
+    );
     assert_eq!(n_off, 0);
     assert!(n_outl > 0 && n_outl < n_all / 2, "{n_outl} of {n_all}");
     // Interpolated over ground cells 0.19 wide, the outline errs; per pixel less (these
@@ -314,6 +319,10 @@ fn ground_points_shaded_per_pixel_sharpen_the_outline() {
     assert!(all < 0.75 * off, "99th percentile: all {all}, off {off}");
     assert!(outl < 1.1 * all, "outlines {outl}, all {all}");
     assert!(par < 1.1 * outl, "with parallax {par}, without {outl}");
+    assert!(
+        signed < 1.1 * outl,
+        "with the outline's signed distances {signed}, without {outl}"
+    );
 }
 
 #[test]

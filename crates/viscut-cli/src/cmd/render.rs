@@ -42,9 +42,23 @@ pub struct Args {
     /// outlines per pixel").
     #[arg(long)]
     pub no_parallax: bool,
+    /// How the parallax correction takes a field corner's view to a ground point:
+    /// through the point of the ray nearest the object's centre (centre), or by
+    /// interpolating the corners' signed distances to the outline (outline).
+    #[arg(long, value_enum, default_value_t = PivotArg::Centre)]
+    pub parallax: PivotArg,
     /// Print timings as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--parallax`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PivotArg {
+    /// Through the point of the ray nearest the object's centre.
+    Centre,
+    /// The corners' signed distances to the outline, interpolated.
+    Outline,
 }
 
 /// `--ground-detail`.
@@ -101,10 +115,10 @@ pub fn run(a: Args) -> Result<()> {
     let first = b.engine.last_times();
     let im = &b.scene.file.image;
     let t = Instant::now();
-    let parallax = if a.no_parallax {
-        PointParallax::Off
-    } else {
-        PointParallax::default()
+    let parallax = match (a.no_parallax, a.parallax) {
+        (true, _) => PointParallax::Off,
+        (false, PivotArg::Centre) => PointParallax::default(),
+        (false, PivotArg::Outline) => PointParallax::Outline { count: 64 },
     };
     let (img, detailed) = draw_detailed(&mut b.engine, &b.camera, im.size(), detail, parallax)?;
     let draw = t.elapsed().as_secs_f64();

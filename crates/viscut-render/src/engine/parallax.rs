@@ -75,6 +75,91 @@ impl BrightLeaves {
     }
 }
 
+/// The width of the ramp that makes an interpolated signed distance a visibility, as
+/// a fraction of the corners' spread of distances: a sharp step where the corners see
+/// the outline at nearly the same place, a soft one where they disagree, so that a
+/// wrong guess costs part of the leaf rather than all of it (BENCHMARKS §26).
+const OUTLINE_SOFTNESS: f32 = 0.5;
+
+/// How far from a bright leaf its outline is looked for, in mean leaf spacings: the
+/// signed distance saturates there.
+const OUTLINE_REACH: f64 = 6.0;
+
+/// The leaves around each bright leaf, for the signed angular distance of a corner's
+/// outline (`Pivot::Outline`): their union (`ring`), and for each bright leaf the
+/// others within reach of it, nearest first, as (slot in `ring`, half the angle).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Outline {
+    ring: Vec<u32>,
+    own: Vec<u32>,
+    near: Vec<Vec<(u32, f32)>>,
+    reach: f32,
+}
+
+impl Outline {
+    /// The neighbourhoods of `bright`'s leaves in `tree`.
+    pub fn of(tree: &DirectionTree, bright: &BrightLeaves) -> Self {
+        let dirs = tree.leaf_dirs();
+        let reach = OUTLINE_REACH * viscut_core::sphere::mean_spacing(dirs.len());
+        let grid = viscut_core::sphere::SphereGrid::new(dirs, 2.0 * (reach / 2.0).sin());
+        let cos_reach = reach.cos() as f32;
+        let mut ring: Vec<u32> = Vec::new();
+        let mut slot_of = std::collections::HashMap::new();
+        let mut slot = |l: u32, ring: &mut Vec<u32>| {
+            *slot_of.entry(l).or_insert_with(|| {
+                ring.push(l);
+                ring.len() as u32 - 1
+            })
+        };
+        let mut own = Vec::new();
+        let mut near = Vec::new();
+        for &k in &bright.leaves {
+            let d = dirs[k as usize];
+            own.push(slot(k, &mut ring));
+            let mut list = Vec::new();
+            grid.for_each_near(d, |j| {
+                let c = d.dot(dirs[j as usize]);
+                if j != k && c >= cos_reach {
+                    list.push((j, 0.5 * c.clamp(-1.0, 1.0).acos()));
+                }
+            });
+            list.sort_by(|a, b| a.1.total_cmp(&b.1));
+            near.push(
+                list.into_iter()
+                    .map(|(j, a)| (slot(j, &mut ring), a))
+                    .collect(),
+            );
+        }
+        Self {
+            ring,
+            own,
+            near,
+            reach: 0.5 * reach as f32,
+        }
+    }
+
+    /// Bright leaf `slot`'s signed distance to the outline in a corner whose values over
+    /// the ring are `vals`: half the angle to the nearest leaf of the other value,
+    /// positive where the leaf is visible (saturated at the reach).
+    fn signed(&self, slot: usize, vals: &[f32]) -> f32 {
+        let lit = vals[self.own[slot] as usize] >= 0.5;
+        let d = self.near[slot]
+            .iter()
+            .find(|(u, _)| (vals[*u as usize] >= 0.5) != lit)
+            .map_or(self.reach, |(_, a)| *a);
+        if lit { d } else { -d }
+    }
+}
+
+/// Where a corner's view is taken to the point's.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Pivot<'a> {
+    /// Through the point of the ray nearest the object's centre.
+    Centre,
+    /// By interpolating the corners' signed angular distances to the outline.
+    Outline(&'a Outline),
+}
+
 /// What the corrections read, shared by every point.
 pub(super) struct Parallax<'a> {
     /// The direction tree.
@@ -91,6 +176,8 @@ pub(super) struct Parallax<'a> {
     /// its normal n: what an unoccluded leaf's value is then; `None` where it holds
     /// visibility alone (1 unoccluded, the cosine applied at shading).
     pub cosine_in_cut: Option<Vec3>,
+    /// How a corner's view is taken to the point's.
+    pub pivot: Pivot<'a>,
 }
 
 /// Per-thread buffers.
@@ -100,6 +187,7 @@ pub(super) struct ParallaxScratch {
     merged: LeafLookup,
     lin: Vec<f32>,
     warp: Vec<f32>,
+    vals: [Vec<f32>; 4],
 }
 
 /// One object's ground-field lookup at a point: its corners' positions and weights
@@ -130,6 +218,7 @@ impl Parallax<'_> {
             merged: m,
             lin,
             warp,
+            vals,
         } = scratch;
         lin.clear();
         lin.resize(k_n, 1.0);
@@ -145,6 +234,13 @@ impl Parallax<'_> {
                 continue;
             };
             any = true;
+            if let Pivot::Outline(o) = self.pivot {
+                if l.rotation == Quat::IDENTITY {
+                    Self::outline(o, (&l, corners), vals, (lin, warp));
+                }
+                continue;
+            }
+
             let inv = l.rotation.inverse();
             for (slot, &k) in self.bright.leaves.iter().enumerate() {
                 let d = inv * dirs[k as usize];
@@ -192,6 +288,58 @@ impl Parallax<'_> {
                     .map_or(1.0, |n| n.dot(dirs[k as usize]).max(0.0))
             };
             out.push((k, (b - a) * rest));
+        }
+    }
+
+    /// One object's factor of `lin` and `warp` at the bright leaves through
+    /// [`Pivot::Outline`]: the blend of the corners' values, and the blend of their
+    /// signed distances to the outline made a visibility by a ramp as wide as
+    /// [`OUTLINE_SOFTNESS`] times the corners' spread.
+    fn outline(
+        o: &Outline,
+        (l, corners): (&Lookup, &[LeafLookup; 4]),
+        vals: &mut [Vec<f32>; 4],
+        (lin, warp): (&mut [f32], &mut [f32]),
+    ) {
+        for (i, (_, w)) in l.corners.iter().enumerate() {
+            vals[i].clear();
+            if *w > 0.0 {
+                vals[i].extend(o.ring.iter().map(|&r| corners[i].value(r)));
+            }
+        }
+        for slot in 0..o.own.len() {
+            let (mut a, mut sd, mut wsum) = (0.0f32, 0.0f32, 0.0f32);
+            let mut saturated = false;
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for (i, (_, w)) in l.corners.iter().enumerate() {
+                if *w > 0.0 {
+                    a += w * vals[i][o.own[slot] as usize];
+                    let d = o.signed(slot, &vals[i]);
+                    saturated |= d.abs() >= o.reach;
+                    lo = lo.min(d);
+                    hi = hi.max(d);
+                    sd += w * d;
+                    wsum += w;
+                }
+            }
+            lin[slot] *= a;
+            // Where the corners agree, or a corner sees no outline within reach while
+            // another does (the outline is then not the smooth edge the interpolation
+            // assumes: a contact, an enclosure), the blend stays.
+            let mixed = a > 0.0 && a < wsum;
+            warp[slot] *= if !mixed || saturated {
+                a
+            } else {
+                let m = sd / wsum;
+                let width = OUTLINE_SOFTNESS * (hi - lo);
+                if width > 0.0 {
+                    wsum * (0.5 + m / width).clamp(0.0, 1.0)
+                } else if m > 0.0 {
+                    wsum
+                } else {
+                    0.0
+                }
+            };
         }
     }
 
@@ -257,5 +405,47 @@ mod tests {
         assert_eq!(BrightLeaves::of(&light, 8, 0.05).leaves, vec![4, 1, 7]);
         let dark = LightTree::from_leaves(3, &[[0.0; 3]; 8], &dirs);
         assert!(BrightLeaves::of(&dark, 8, 0.01).leaves.is_empty());
+    }
+
+    /// The signed distance of a bright leaf to a corner's outline is half the angle to
+    /// the nearest leaf of the other value within reach (brute force over every leaf),
+    /// positive on the visible side, and saturates at half the reach.
+    #[test]
+    fn signed_distances_to_the_outline_match_a_search_over_every_leaf() {
+        use viscut_core::sphere::{RepulsionParams, generate_directions};
+        use viscut_core::tree::LeafOrdering;
+        let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
+        let tree = DirectionTree::build(&dirs, LeafOrdering::MedianSplit).unwrap();
+        let leaf = tree.leaf_dirs();
+        let bright = BrightLeaves {
+            leaves: vec![3, 100, 517, 900, 1023],
+        };
+        let o = Outline::of(&tree, &bright);
+        let reach = (OUTLINE_REACH * viscut_core::sphere::mean_spacing(leaf.len())) as f32;
+        for (edge, offset) in [
+            (Vec3::X, 0.0),
+            (Vec3::new(0.3, 0.8, -0.5), 0.2),
+            (Vec3::Y, -2.0),
+        ] {
+            let edge = edge.normalize();
+            let f = |j: usize| if edge.dot(leaf[j]) > offset { 1.0 } else { 0.0 };
+            let vals: Vec<f32> = o.ring.iter().map(|&j| f(j as usize)).collect();
+            for (slot, &k) in bright.leaves.iter().enumerate() {
+                let lit = f(k as usize) >= 0.5;
+                let want = (0..leaf.len())
+                    .filter(|&j| j != k as usize && (f(j) >= 0.5) != lit)
+                    .map(|j| leaf[k as usize].dot(leaf[j]))
+                    .filter(|&c| c >= reach.cos())
+                    .map(|c| 0.5 * c.clamp(-1.0, 1.0).acos())
+                    .fold(f32::INFINITY, f32::min);
+                let want = if want.is_finite() { want } else { o.reach };
+                let want = if lit { want } else { -want };
+                let got = o.signed(slot, &vals);
+                assert!(
+                    (got - want).abs() <= 1e-6,
+                    "leaf {k}, edge {edge}: {got} against {want}"
+                );
+            }
+        }
     }
 }

@@ -14,7 +14,7 @@ use viscut_core::svc::SvcFunction;
 
 use super::Engine;
 use super::object::{ObjectKind, Receiver};
-use super::parallax::{BrightLeaves, Parallax, ParallaxScratch};
+use super::parallax::{BrightLeaves, Outline, Parallax, ParallaxScratch, Pivot};
 use crate::RenderError;
 use viscut_core::sphere::NearestDirection;
 
@@ -28,6 +28,12 @@ pub enum PointParallax {
     /// The `count` brightest leaves (those with at least 1% of the brightest's
     /// luminance) read through each corner's parallax.
     Bright {
+        /// How many leaves at most.
+        count: usize,
+    },
+    /// The same leaves, each corner's signed angular distance to the outline
+    /// interpolated instead of its visibility.
+    Outline {
         /// How many leaves at most.
         count: usize,
     },
@@ -105,6 +111,7 @@ impl Engine {
             bright: &i.bright,
             spheres: &i.spheres,
             cosine_in_cut: (!cosine).then(|| self.objects[g].world_normal(0)),
+            pivot: i.outline.as_ref().map_or(Pivot::Centre, Pivot::Outline),
         });
         let shader = PointShader {
             obj: &self.objects[g],
@@ -129,8 +136,10 @@ impl Engine {
     /// lookup, and every object's bounding sphere; `None` for [`PointParallax::Off`] or
     /// a light with no leaf to correct.
     fn parallax_inputs(&self, parallax: PointParallax) -> Option<ParallaxInputs> {
-        let PointParallax::Bright { count } = parallax else {
-            return None;
+        let (count, outline) = match parallax {
+            PointParallax::Off => return None,
+            PointParallax::Bright { count } => (count, false),
+            PointParallax::Outline { count } => (count, true),
         };
         let bright = BrightLeaves::of(&self.lighting.light, count, 0.01);
         if bright.leaves.is_empty() {
@@ -141,7 +150,9 @@ impl Engine {
             .iter()
             .map(|o| o.mesh.bounding_sphere())
             .collect();
+        let outline = outline.then(|| Outline::of(&self.tree, &bright));
         Some(ParallaxInputs {
+            outline,
             bright,
             nearest: NearestDirection::new(self.tree.leaf_dirs()),
             spheres,
@@ -178,6 +189,8 @@ struct ParallaxInputs {
     nearest: NearestDirection,
     /// Every object's bounding sphere (centre, radius).
     spheres: Vec<(Vec3, f32)>,
+    /// The bright leaves' neighbourhoods, for [`Pivot::Outline`].
+    outline: Option<Outline>,
 }
 
 /// Shades merged points of one ground.
