@@ -94,6 +94,7 @@ pub struct DirectionTree {
     node_dirs: Vec<Vec3>,
     node_cone_cos: Vec<f32>,
     node_cone_sin: Vec<f32>,
+    node_cone_bounds: Vec<[f32; 4]>,
 }
 
 impl DirectionTree {
@@ -156,10 +157,11 @@ impl DirectionTree {
                 (min - 1e-6).max(-1.0)
             })
             .collect();
-        let node_cone_sin = node_cone_cos
+        let node_cone_sin: Vec<f32> = node_cone_cos
             .iter()
             .map(|c| (1.0 - c * c).max(0.0).sqrt())
             .collect();
+        let node_cone_bounds = cone_bounds(&node_dirs, &node_cone_cos, &node_cone_sin);
         Ok(Self {
             height,
             ordering,
@@ -168,6 +170,7 @@ impl DirectionTree {
             node_dirs,
             node_cone_cos,
             node_cone_sin,
+            node_cone_bounds,
         })
     }
 
@@ -207,6 +210,14 @@ impl DirectionTree {
     /// Normalised mean directions of all nodes, by level-order index.
     pub fn node_dirs(&self) -> &[Vec3] {
         &self.node_dirs
+    }
+
+    /// Each node's axis and the bound a classifier compares a plane's distance with, in
+    /// one record (one cache line's access per node where three arrays cost three):
+    /// [a.x, a.y, a.z, sin β + 10⁻⁶], and ∞ for the bound of a cone wider than a
+    /// hemisphere (cos β ≤ 0), which no plane can leave wholly on one side.
+    pub fn node_cone_bounds(&self) -> &[[f32; 4]] {
+        &self.node_cone_bounds
     }
 
     /// Cosines of the bounding-cone half-angles of all nodes, by level-order index.
@@ -289,6 +300,17 @@ impl DirectionTree {
 }
 
 /// Recursive balanced median split along the widest extent of the bounding box.
+/// [`DirectionTree::node_cone_bounds`] from the axes and cones.
+fn cone_bounds(dirs: &[Vec3], cos: &[f32], sin: &[f32]) -> Vec<[f32; 4]> {
+    dirs.iter()
+        .zip(cos.iter().zip(sin))
+        .map(|(a, (&c, &s))| {
+            let bound = if c <= 0.0 { f32::INFINITY } else { s + 1e-6 };
+            [a.x, a.y, a.z, bound]
+        })
+        .collect()
+}
+
 fn median_split(dirs: &[Vec3], order: &mut [u32]) {
     if order.len() <= 1 {
         return;

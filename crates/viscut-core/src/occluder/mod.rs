@@ -32,6 +32,10 @@ pub struct PlanarOccluder {
     corners: Vec<Vec3>,
     normal: Vec3,
     offset: f32,
+    /// Per edge (a, b): e = N × (b − a) and e·a, so that (b − a) × (p − a) · N, the side
+    /// of the edge a point p of the plane is on, is e·p − e·a (the scalar triple
+    /// product), without a cross product per test.
+    edges: Vec<(Vec3, f32)>,
 }
 
 /// What the occlusion cut of a [`PlanarOccluder`] at a point depends on
@@ -65,10 +69,12 @@ impl PlanarOccluder {
         }
         let normal = normal.try_normalize()?;
         let offset = normal.dot(corners[0]);
+        let edges = Self::edge_planes(&corners, normal);
         Some(Self {
             corners,
             normal,
             offset,
+            edges,
         })
     }
 
@@ -94,7 +100,19 @@ impl PlanarOccluder {
             corners: Vec::new(),
             normal: Vec3::Y,
             offset: height,
+            edges: Vec::new(),
         }
+    }
+
+    /// [`PlanarOccluder::edges`]'s planes of a polygon with unit normal `normal`.
+    fn edge_planes(corners: &[Vec3], normal: Vec3) -> Vec<(Vec3, f32)> {
+        (0..corners.len())
+            .map(|i| {
+                let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+                let e = normal.cross(b - a);
+                (e, e.dot(a))
+            })
+            .collect()
     }
 
     /// Whether this is a whole plane ([`PlanarOccluder::plane`]) rather than a polygon.
@@ -109,6 +127,7 @@ impl PlanarOccluder {
                 corners: Vec::new(),
                 normal: self.normal,
                 offset: self.offset + self.normal.dot(t),
+                edges: Vec::new(),
             };
         }
         Self::new(self.corners.iter().map(|c| *c + t).collect())
@@ -122,6 +141,7 @@ impl PlanarOccluder {
                 corners: Vec::new(),
                 normal: (q * self.normal).normalize(),
                 offset: self.offset,
+                edges: Vec::new(),
             };
         }
         Self::new(self.corners.iter().map(|c| q * *c).collect())
@@ -178,11 +198,9 @@ impl PlanarOccluder {
         let t = -dist / denom;
         let p = x + w * t;
         // Inside test: p on the inner side of every edge.
-        let n = self.corners.len();
         let mut sign = 0.0f32;
-        for i in 0..n {
-            let (a, b) = (self.corners[i], self.corners[(i + 1) % n]);
-            let s = (b - a).cross(p - a).dot(self.normal);
+        for (e, ea) in &self.edges {
+            let s = e.dot(p) - ea;
             if s != 0.0 {
                 if sign == 0.0 {
                     sign = s.signum();

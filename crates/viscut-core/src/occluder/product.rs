@@ -80,12 +80,17 @@ struct Walk<'w, 's, 'c> {
 }
 
 impl Walk<'_, '_, '_> {
+    /// Appends node i unless its value is 0. Written without a branch on the value:
+    /// the node is pushed, then dropped again when it is 0, since SVC values alternate
+    /// between 0 and nonzero too irregularly for a branch to be predicted (BENCHMARKS
+    /// §27); the truncation's own test never fires.
     #[inline]
     fn emit(&mut self, i: u32, value: f32) {
-        if value != 0.0 {
-            self.out.indices.push(i);
-            self.out.values.push(value);
-        }
+        self.out.indices.push(i);
+        self.out.values.push(value);
+        let keep = self.out.values.len() - usize::from(value == 0.0);
+        self.out.indices.truncate(keep);
+        self.out.values.truncate(keep);
     }
 
     /// Tree node i (height h, first leaf s), where the SVC's current node starts at s
@@ -132,11 +137,15 @@ impl Walk<'_, '_, '_> {
 
     /// The SVC's nodes up to leaf `end`, times g.
     fn copy_span(&mut self, end: u32, g: f32) {
+        if g == 0.0 {
+            while self.cur.start < end {
+                self.cur.advance();
+            }
+            return;
+        }
         while self.cur.start < end {
             let (h, start, v) = (self.cur.h, self.cur.start, self.cur.v);
-            if v != 0.0 && g != 0.0 {
-                self.emit(node_index(self.big_h, h, start), v * g);
-            }
+            self.emit(node_index(self.big_h, h, start), v * g);
             self.cur.advance();
         }
     }

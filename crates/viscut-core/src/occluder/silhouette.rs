@@ -94,25 +94,22 @@ impl<'a> Silhouette<'a> {
     /// (inside every edge), or mixed.
     #[inline]
     pub(super) fn classify(&self, i: u32) -> NodeClass {
-        let a = self.tree.node_dirs()[i as usize];
-        if self.tree.node_cone_cos()[i as usize] <= 0.0 {
-            return NodeClass::Mixed;
-        }
-        let sin_b = self.tree.node_cone_sin()[i as usize];
+        // The node's axis a and bound s = sin β + 10⁻⁶ (∞ for a cone wider than a
+        // hemisphere, which stays mixed): one record per node.
+        let [ax, ay, az, s] = self.tree.node_cone_bounds()[i as usize];
+        let a = Vec3::new(ax, ay, az);
         // Wholly on the far side of the plane's direction, or below the tangent plane
         // (don't care): visible.
-        if self.towards.dot(a) <= -sin_b - 1e-6
-            || self.normal.is_some_and(|n| n.dot(a) <= -sin_b - 1e-6)
-        {
+        if self.towards.dot(a) <= -s || self.normal.is_some_and(|n| n.dot(a) <= -s) {
             return NodeClass::Uniform(1.0);
         }
         let mut all_in = true;
         for m in &self.edges {
             let d = m.dot(a);
-            if d <= -sin_b - 1e-6 {
+            if d <= -s {
                 return NodeClass::Uniform(1.0);
             }
-            if d < sin_b + 1e-6 {
+            if d < s {
                 all_in = false;
             }
         }
