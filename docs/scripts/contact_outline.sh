@@ -15,7 +15,7 @@ export VISCUT_ALLOW="${VISCUT_ALLOW:+$VISCUT_ALLOW:}$here/../shared/data:$w"
 # TEAPOT and BUNNY may name copies of the scenes whose `cache` holds their data.
 for s in "${TEAPOT:-$here/scenes/teapot.toml}" "${BUNNY:-$here/scenes/bunny.toml}" "$w/table-0.03.toml" \
   "$w/camel-0.03.toml" "$w/triceratops-0.03.toml"; do
-  for mode in vertices points outline; do
+  for mode in vertices centre outline; do
     echo "== $(basename "$s") $mode"
     "$r" "$s" 0.02 "$mode" | grep -E "rel RMS error, all|^  ground|^ground" || true
   done

@@ -299,7 +299,6 @@ impl DirectionTree {
     }
 }
 
-/// Recursive balanced median split along the widest extent of the bounding box.
 /// [`DirectionTree::node_cone_bounds`] from the axes and cones.
 fn cone_bounds(dirs: &[Vec3], cos: &[f32], sin: &[f32]) -> Vec<[f32; 4]> {
     dirs.iter()
@@ -311,6 +310,7 @@ fn cone_bounds(dirs: &[Vec3], cos: &[f32], sin: &[f32]) -> Vec<[f32; 4]> {
         .collect()
 }
 
+/// Recursive balanced median split along the widest extent of the bounding box.
 fn median_split(dirs: &[Vec3], order: &mut [u32]) {
     if order.len() <= 1 {
         return;

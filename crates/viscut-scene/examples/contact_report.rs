@@ -1,9 +1,9 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [points|outline]`
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [centre|outline]`
 //!
-//! With `points` or `outline`, each ground's vertices are coloured as ground points
+//! With `centre` or `outline`, each ground's vertices are coloured as ground points
 //! (`Engine::ground_point_colors`) with the parallax correction of their brightest
 //! leaves through the centre pivot or the outline's signed distances, and the vertices
 //! whose error grew most are listed (docs/BENCHMARKS.md §26).
@@ -154,11 +154,11 @@ fn print_worst(
 }
 
 /// Which point colouring the flags ask for: `outline` (the outline's signed
-/// distances), `points` (the centre pivot), or none (the engine's vertex colours).
+/// distances), `centre` (the centre pivot), or none (the engine's vertex colours).
 fn point_mode(flags: &[String]) -> Option<PointParallax> {
     if flags.iter().any(|a| a == "outline") {
-        Some(PointParallax::Outline { count: 64 })
-    } else if flags.iter().any(|a| a == "points") {
+        Some(PointParallax::outline())
+    } else if flags.iter().any(|a| a == "centre") {
         Some(PointParallax::default())
     } else {
         None

@@ -306,11 +306,7 @@ fn ground_points_shaded_per_pixel_sharpen_the_outline() {
     let (all, n_all) = p99(GroundDetail::All, PointParallax::Off, &mut e);
     let (outl, n_outl) = p99(GroundDetail::DEFAULT, PointParallax::Off, &mut e);
     let (par, _) = p99(GroundDetail::DEFAULT, PointParallax::default(), &mut e);
-    let (signed, _) = p99(
-        GroundDetail::DEFAULT,
-        PointParallax::Outline { count: 64 },
-        &mut e,
-    );
+    let (signed, _) = p99(GroundDetail::DEFAULT, PointParallax::outline(), &mut e);
     assert_eq!(n_off, 0);
     assert!(n_outl > 0 && n_outl < n_all / 2, "{n_outl} of {n_all}");
     // Interpolated over ground cells 0.19 wide, the outline errs; per pixel less (these

@@ -45,7 +45,7 @@ pub struct Args {
     /// How the parallax correction takes a field corner's view to a ground point:
     /// through the point of the ray nearest the object's centre (centre), or by
     /// interpolating the corners' signed distances to the outline (outline).
-    #[arg(long, value_enum, default_value_t = PivotArg::Centre)]
+    #[arg(long, value_enum, default_value_t = PivotArg::Centre, conflicts_with = "no_parallax")]
     pub parallax: PivotArg,
     /// Print timings as JSON.
     #[arg(long)]
@@ -118,7 +118,7 @@ pub fn run(a: Args) -> Result<()> {
     let parallax = match (a.no_parallax, a.parallax) {
         (true, _) => PointParallax::Off,
         (false, PivotArg::Centre) => PointParallax::default(),
-        (false, PivotArg::Outline) => PointParallax::Outline { count: 64 },
+        (false, PivotArg::Outline) => PointParallax::outline(),
     };
     let (img, detailed) = draw_detailed(&mut b.engine, &b.camera, im.size(), detail, parallax)?;
     let draw = t.elapsed().as_secs_f64();

@@ -32,10 +32,11 @@ pub struct PlanarOccluder {
     corners: Vec<Vec3>,
     normal: Vec3,
     offset: f32,
-    /// Per edge (a, b): e = N × (b − a) and e·a, so that (b − a) × (p − a) · N, the side
-    /// of the edge a point p of the plane is on, is e·p − e·a (the scalar triple
-    /// product), without a cross product per test.
-    edges: Vec<(Vec3, f32)>,
+    /// Per edge (a, b): e = N × (b − a) and a, so that (b − a) × (p − a) · N, the side
+    /// of the edge a point p of the plane is on, is e·(p − a) (the scalar triple
+    /// product), without a cross product per test. It rounds differently from the cross
+    /// product only for a point within rounding of the edge.
+    edges: Vec<(Vec3, Vec3)>,
 }
 
 /// What the occlusion cut of a [`PlanarOccluder`] at a point depends on
@@ -105,12 +106,11 @@ impl PlanarOccluder {
     }
 
     /// [`PlanarOccluder::edges`]'s planes of a polygon with unit normal `normal`.
-    fn edge_planes(corners: &[Vec3], normal: Vec3) -> Vec<(Vec3, f32)> {
+    fn edge_planes(corners: &[Vec3], normal: Vec3) -> Vec<(Vec3, Vec3)> {
         (0..corners.len())
             .map(|i| {
                 let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
-                let e = normal.cross(b - a);
-                (e, e.dot(a))
+                (normal.cross(b - a), a)
             })
             .collect()
     }
@@ -199,8 +199,8 @@ impl PlanarOccluder {
         let p = x + w * t;
         // Inside test: p on the inner side of every edge.
         let mut sign = 0.0f32;
-        for (e, ea) in &self.edges {
-            let s = e.dot(p) - ea;
+        for (e, a) in &self.edges {
+            let s = e.dot(p - *a);
             if s != 0.0 {
                 if sign == 0.0 {
                     sign = s.signum();

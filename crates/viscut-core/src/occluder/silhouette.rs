@@ -103,6 +103,9 @@ impl<'a> Silhouette<'a> {
         if self.towards.dot(a) <= -s || self.normal.is_some_and(|n| n.dot(a) <= -s) {
             return NodeClass::Uniform(1.0);
         }
+        // A cone wider than a hemisphere (s = ∞) comes out mixed through the edges:
+        // every d < ∞. There is always one (a whole plane's horizon) or more.
+        debug_assert!(!self.edges.is_empty());
         let mut all_in = true;
         for m in &self.edges {
             let d = m.dot(a);

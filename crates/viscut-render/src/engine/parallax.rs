@@ -38,6 +38,13 @@
 //! SVC unoccluded stands for it (1, or max(0, n·ω_k) for an SVC of V · cos). Only points merged in the world frame are
 //! corrected (an upright turned object's vertices around it are merged in its frame,
 //! `super::frame`); directions are taken into each object's frame by its rotation.
+//!
+//! That is [`Pivot::Centre`]. [`Pivot::Outline`] needs no pivot: each corner's
+//! signed angular distance to its outline at leaf k (half the angle to the nearest
+//! leaf of the other value, positive where k is visible) is close to linear across a
+//! cell where the outline's depth is large next to the cell, so its blend Σ w_i s_i(k)
+//! places the outline inside the cell; a ramp of it is the visibility (docs/DESIGN.md,
+//! "Signed distances to the outline").
 
 use glam::{Quat, Vec3};
 use viscut_core::cut::LeafLookup;
@@ -86,14 +93,16 @@ const OUTLINE_SOFTNESS: f32 = 0.5;
 const OUTLINE_REACH: f64 = 6.0;
 
 /// The leaves around each bright leaf, for the signed angular distance of a corner's
-/// outline (`Pivot::Outline`): their union (`ring`), and for each bright leaf the
-/// others within reach of it, nearest first, as (slot in `ring`, half the angle).
-#[derive(Clone, Debug, Default)]
+/// outline (`Pivot::Outline`): their union (`ring`), each bright leaf's slot in it
+/// (`own`), and for each bright leaf the others within reach of it, nearest first, as
+/// (slot in `ring`, half the angle).
+#[derive(Clone, Debug)]
 pub(super) struct Outline {
     ring: Vec<u32>,
     own: Vec<u32>,
     near: Vec<Vec<(u32, f32)>>,
-    reach: f32,
+    /// Half the reach: the distance a corner with no outline within reach is given.
+    half_reach: f32,
 }
 
 impl Outline {
@@ -134,7 +143,7 @@ impl Outline {
             ring,
             own,
             near,
-            reach: 0.5 * reach as f32,
+            half_reach: 0.5 * reach as f32,
         }
     }
 
@@ -146,7 +155,7 @@ impl Outline {
         let d = self.near[slot]
             .iter()
             .find(|(u, _)| (vals[*u as usize] >= 0.5) != lit)
-            .map_or(self.reach, |(_, a)| *a);
+            .map_or(self.half_reach, |(_, a)| *a);
         if lit { d } else { -d }
     }
 }
@@ -234,41 +243,9 @@ impl Parallax<'_> {
                 continue;
             };
             any = true;
-            if let Pivot::Outline(o) = self.pivot {
-                if l.rotation == Quat::IDENTITY {
-                    Self::outline(o, (&l, corners), vals, (lin, warp));
-                }
-                continue;
-            }
-
-            let inv = l.rotation.inverse();
-            for (slot, &k) in self.bright.leaves.iter().enumerate() {
-                let d = inv * dirs[k as usize];
-                let own = if l.rotation == Quat::IDENTITY {
-                    k
-                } else {
-                    self.nearest.nearest(d)
-                };
-                // The pivot: where the ray from x along d passes nearest the centre; a
-                // ray that heads away from the object or passes outside its bounding
-                // sphere cannot meet it, and keeps the blend.
-                let t = (l.centre - l.at).dot(d);
-                let s = l.at + d * t;
-                let warped = t > 0.0 && (s - l.centre).length() <= l.radius;
-                let (mut a, mut b) = (0.0f32, 0.0f32);
-                for (i, (p, w)) in l.corners.iter().enumerate() {
-                    if *w > 0.0 {
-                        let v = corners[i].value(own);
-                        a += w * v;
-                        b += w * if warped {
-                            corners[i].value(self.nearest.nearest((s - *p).normalize_or(d)))
-                        } else {
-                            v
-                        };
-                    }
-                }
-                lin[slot] *= a;
-                warp[slot] *= b;
+            match self.pivot {
+                Pivot::Outline(o) => self.outline(o, (&l, corners), vals, (lin, warp)),
+                Pivot::Centre => self.centre((&l, corners), (lin, warp)),
             }
         }
         if !any {
@@ -292,19 +269,71 @@ impl Parallax<'_> {
     }
 
     /// One object's factor of `lin` and `warp` at the bright leaves through
+    /// [`Pivot::Centre`]: each corner's cut read at the leaf itself and at the direction
+    /// towards the pivot.
+    fn centre(
+        &self,
+        (l, corners): (&Lookup, &[LeafLookup; 4]),
+        (lin, warp): (&mut [f32], &mut [f32]),
+    ) {
+        let dirs = self.tree.leaf_dirs();
+        let inv = l.rotation.inverse();
+        for (slot, &k) in self.bright.leaves.iter().enumerate() {
+            let d = inv * dirs[k as usize];
+            let own = if l.rotation == Quat::IDENTITY {
+                k
+            } else {
+                self.nearest.nearest(d)
+            };
+            // The pivot: where the ray from x along d passes nearest the centre; a
+            // ray that heads away from the object or passes outside its bounding
+            // sphere cannot meet it, and keeps the blend.
+            let t = (l.centre - l.at).dot(d);
+            let s = l.at + d * t;
+            let warped = t > 0.0 && (s - l.centre).length() <= l.radius;
+            let (mut a, mut b) = (0.0f32, 0.0f32);
+            for (i, (p, w)) in l.corners.iter().enumerate() {
+                if *w > 0.0 {
+                    let v = corners[i].value(own);
+                    a += w * v;
+                    b += w * if warped {
+                        corners[i].value(self.nearest.nearest((s - *p).normalize_or(d)))
+                    } else {
+                        v
+                    };
+                }
+            }
+            lin[slot] *= a;
+            warp[slot] *= b;
+        }
+    }
+
+    /// One object's factor of `lin` and `warp` at the bright leaves through
     /// [`Pivot::Outline`]: the blend of the corners' values, and the blend of their
     /// signed distances to the outline made a visibility by a ramp as wide as
     /// [`OUTLINE_SOFTNESS`] times the corners' spread.
     fn outline(
+        &self,
         o: &Outline,
         (l, corners): (&Lookup, &[LeafLookup; 4]),
         vals: &mut [Vec<f32>; 4],
         (lin, warp): (&mut [f32], &mut [f32]),
     ) {
+        // The ring's leaves in the object's frame: themselves, or the nearest leaf of
+        // the direction turned into it.
+        let dirs = self.tree.leaf_dirs();
+        let inv = l.rotation.inverse();
+        let own = |r: u32| {
+            if l.rotation == Quat::IDENTITY {
+                r
+            } else {
+                self.nearest.nearest(inv * dirs[r as usize])
+            }
+        };
         for (i, (_, w)) in l.corners.iter().enumerate() {
             vals[i].clear();
             if *w > 0.0 {
-                vals[i].extend(o.ring.iter().map(|&r| corners[i].value(r)));
+                vals[i].extend(o.ring.iter().map(|&r| corners[i].value(own(r))));
             }
         }
         for slot in 0..o.own.len() {
@@ -315,7 +344,7 @@ impl Parallax<'_> {
                 if *w > 0.0 {
                     a += w * vals[i][o.own[slot] as usize];
                     let d = o.signed(slot, &vals[i]);
-                    saturated |= d.abs() >= o.reach;
+                    saturated |= d.abs() >= o.half_reach;
                     lo = lo.min(d);
                     hi = hi.max(d);
                     sd += w * d;
@@ -323,22 +352,16 @@ impl Parallax<'_> {
                 }
             }
             lin[slot] *= a;
-            // Where the corners agree, or a corner sees no outline within reach while
-            // another does (the outline is then not the smooth edge the interpolation
-            // assumes: a contact, an enclosure), the blend stays.
-            let mixed = a > 0.0 && a < wsum;
+            // Where the corners agree (their distances have one sign), or a corner sees
+            // no outline within reach while another does (the outline is then not the
+            // smooth edge the interpolation assumes: a contact, an enclosure), the
+            // blend stays. Otherwise lo < 0 < hi, so the ramp has a width.
+            let mixed = lo < 0.0 && hi > 0.0;
             warp[slot] *= if !mixed || saturated {
                 a
             } else {
-                let m = sd / wsum;
                 let width = OUTLINE_SOFTNESS * (hi - lo);
-                if width > 0.0 {
-                    wsum * (0.5 + m / width).clamp(0.0, 1.0)
-                } else if m > 0.0 {
-                    wsum
-                } else {
-                    0.0
-                }
+                wsum * (0.5 + sd / wsum / width).clamp(0.0, 1.0)
             };
         }
     }
@@ -438,7 +461,7 @@ mod tests {
                     .filter(|&c| c >= reach.cos())
                     .map(|c| 0.5 * c.clamp(-1.0, 1.0).acos())
                     .fold(f32::INFINITY, f32::min);
-                let want = if want.is_finite() { want } else { o.reach };
+                let want = if want.is_finite() { want } else { o.half_reach };
                 let want = if lit { want } else { -want };
                 let got = o.signed(slot, &vals);
                 assert!(
@@ -447,5 +470,90 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Across a cell that a straight outline crosses, the blend of the corners' signed
+    /// distances puts the outline nearer where it is than the blend of their values
+    /// does; corners that agree, and a corner that sees no outline within reach, keep
+    /// the blend.
+    #[test]
+    fn the_outline_pivot_moves_the_blend_towards_the_outline_and_keeps_it_elsewhere() {
+        use viscut_core::sphere::{RepulsionParams, generate_directions};
+        use viscut_core::tree::LeafOrdering;
+        let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
+        let tree = DirectionTree::build(&dirs, LeafOrdering::MedianSplit).unwrap();
+        let leaf = tree.leaf_dirs();
+        let n = leaf.len();
+        let e = Vec3::new(1.0, 0.3, 0.2).normalize();
+        // The leaves nearest e·ω = 0.05 and 0.15: dark and lit where the outline is at
+        // 0.1, the corners' mean offset.
+        let near = |t: f32| {
+            (0..n as u32)
+                .min_by(|&a, &b| {
+                    let (da, db) = (e.dot(leaf[a as usize]) - t, e.dot(leaf[b as usize]) - t);
+                    da.abs().total_cmp(&db.abs())
+                })
+                .unwrap()
+        };
+        let (dark, lit) = (near(0.05), near(0.15));
+        let bright = BrightLeaves {
+            leaves: vec![dark, lit],
+        };
+        let o = Outline::of(&tree, &bright);
+        let nearest = NearestDirection::new(leaf);
+        let par = Parallax {
+            tree: &tree,
+            nearest: &nearest,
+            objects: &[],
+            bright: &bright,
+            spheres: &[],
+            cosine_in_cut: None,
+            pivot: Pivot::Outline(&o),
+        };
+        let run = |offsets: [f32; 4]| {
+            let mut corners: [LeafLookup; 4] = Default::default();
+            let indices: Vec<u32> = (0..n as u32).map(|s| (n as u32 - 1) + s).collect();
+            for (c, off) in corners.iter_mut().zip(offsets) {
+                let v: Vec<f32> = leaf
+                    .iter()
+                    .map(|w| if e.dot(*w) > off { 1.0 } else { 0.0 })
+                    .collect();
+                c.set_sparse(tree.height(), &indices, &v);
+            }
+            let l = Lookup {
+                corners: [(Vec3::ZERO, 0.25); 4],
+                centre: Vec3::ZERO,
+                radius: 1.0,
+                at: Vec3::ZERO,
+                rotation: Quat::IDENTITY,
+            };
+            let (mut lin, mut warp) = (vec![1.0; 2], vec![1.0; 2]);
+            let mut vals: [Vec<f32>; 4] = Default::default();
+            par.outline(&o, (&l, &corners), &mut vals, (&mut lin, &mut warp));
+            (lin, warp)
+        };
+        // The outline at 0, 0.1, 0.1 and 0.2 in the corners; at 0.1 at the point.
+        let (lin, warp) = run([0.0, 0.1, 0.1, 0.2]);
+        assert_eq!(lin, vec![0.25, 0.75]);
+        assert!(
+            warp[0] < lin[0],
+            "the dark leaf: {} against {}",
+            warp[0],
+            lin[0]
+        );
+        assert!(
+            warp[1] > lin[1],
+            "the lit leaf: {} against {}",
+            warp[1],
+            lin[1]
+        );
+        // Corners that agree keep the blend.
+        let (lin, warp) = run([0.1; 4]);
+        assert_eq!(warp, lin);
+        // A corner that sees no outline within reach (the next lit leaf is over a
+        // radian away) keeps the blend where the corners disagree.
+        let (lin, warp) = run([-0.5, 0.9, 0.9, 0.9]);
+        assert_eq!(lin[0], 0.25);
+        assert_eq!(warp, lin);
     }
 }

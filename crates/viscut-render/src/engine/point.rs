@@ -32,16 +32,31 @@ pub enum PointParallax {
         count: usize,
     },
     /// The same leaves, each corner's signed angular distance to the outline
-    /// interpolated instead of its visibility.
+    /// interpolated instead of its visibility; for a turned object, each corner's cut
+    /// is read at the nearest leaf of the direction turned into its frame.
     Outline {
         /// How many leaves at most.
         count: usize,
     },
 }
 
+impl PointParallax {
+    /// How many of the brightest leaves are corrected by default.
+    pub const BRIGHT_LEAVES: usize = 64;
+
+    /// [`PointParallax::Outline`] with the default count.
+    pub fn outline() -> Self {
+        PointParallax::Outline {
+            count: Self::BRIGHT_LEAVES,
+        }
+    }
+}
+
 impl Default for PointParallax {
     fn default() -> Self {
-        PointParallax::Bright { count: 64 }
+        PointParallax::Bright {
+            count: Self::BRIGHT_LEAVES,
+        }
     }
 }
 
