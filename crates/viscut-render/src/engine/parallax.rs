@@ -268,6 +268,17 @@ impl Parallax<'_> {
         }
     }
 
+    /// The leaf of an object turned by `rotation` that stands for world leaf `k`, whose
+    /// direction turned into the object's frame is `d`: `k` itself for an unturned
+    /// object, else the leaf nearest `d`.
+    fn own_leaf(&self, rotation: Quat, k: u32, d: Vec3) -> u32 {
+        if rotation == Quat::IDENTITY {
+            k
+        } else {
+            self.nearest.nearest(d)
+        }
+    }
+
     /// One object's factor of `lin` and `warp` at the bright leaves through
     /// [`Pivot::Centre`]: each corner's cut read at the leaf itself and at the direction
     /// towards the pivot.
@@ -280,11 +291,7 @@ impl Parallax<'_> {
         let inv = l.rotation.inverse();
         for (slot, &k) in self.bright.leaves.iter().enumerate() {
             let d = inv * dirs[k as usize];
-            let own = if l.rotation == Quat::IDENTITY {
-                k
-            } else {
-                self.nearest.nearest(d)
-            };
+            let own = self.own_leaf(l.rotation, k, d);
             // The pivot: where the ray from x along d passes nearest the centre; a
             // ray that heads away from the object or passes outside its bounding
             // sphere cannot meet it, and keeps the blend.
@@ -323,13 +330,7 @@ impl Parallax<'_> {
         // the direction turned into it.
         let dirs = self.tree.leaf_dirs();
         let inv = l.rotation.inverse();
-        let own = |r: u32| {
-            if l.rotation == Quat::IDENTITY {
-                r
-            } else {
-                self.nearest.nearest(inv * dirs[r as usize])
-            }
-        };
+        let own = |r: u32| self.own_leaf(l.rotation, r, inv * dirs[r as usize]);
         for (i, (_, w)) in l.corners.iter().enumerate() {
             vals[i].clear();
             if *w > 0.0 {
@@ -430,15 +431,20 @@ mod tests {
         assert!(BrightLeaves::of(&dark, 8, 0.01).leaves.is_empty());
     }
 
+    /// A direction tree of 2^10 leaves.
+    fn tree_of_1024() -> DirectionTree {
+        use viscut_core::sphere::{RepulsionParams, generate_directions};
+        use viscut_core::tree::LeafOrdering;
+        let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
+        DirectionTree::build(&dirs, LeafOrdering::MedianSplit).unwrap()
+    }
+
     /// The signed distance of a bright leaf to a corner's outline is half the angle to
     /// the nearest leaf of the other value within reach (brute force over every leaf),
     /// positive on the visible side, and saturates at half the reach.
     #[test]
     fn signed_distances_to_the_outline_match_a_search_over_every_leaf() {
-        use viscut_core::sphere::{RepulsionParams, generate_directions};
-        use viscut_core::tree::LeafOrdering;
-        let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
-        let tree = DirectionTree::build(&dirs, LeafOrdering::MedianSplit).unwrap();
+        let tree = tree_of_1024();
         let leaf = tree.leaf_dirs();
         let bright = BrightLeaves {
             leaves: vec![3, 100, 517, 900, 1023],
@@ -478,10 +484,7 @@ mod tests {
     /// the blend.
     #[test]
     fn the_outline_pivot_moves_the_blend_towards_the_outline_and_keeps_it_elsewhere() {
-        use viscut_core::sphere::{RepulsionParams, generate_directions};
-        use viscut_core::tree::LeafOrdering;
-        let dirs = generate_directions(&RepulsionParams::with_log2_n(10)).unwrap();
-        let tree = DirectionTree::build(&dirs, LeafOrdering::MedianSplit).unwrap();
+        let tree = tree_of_1024();
         let leaf = tree.leaf_dirs();
         let n = leaf.len();
         let e = Vec3::new(1.0, 0.3, 0.2).normalize();
