@@ -3,8 +3,10 @@
 //! then through the bench's BRDF, view and lighting edits, and prints medians: the
 //! driver of `docs/scripts/move-breakdown.sh` (docs/BENCHMARKS.md, sections 15 and 16).
 //!
-//! Usage: `move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap] [plane]`
-//! (`plane`: the ground occludes as its whole plane). With
+//! Usage: `move_driver teapot|bunny OUT MOVES EDITS [ours|paper|overlap] [plane]
+//! [no-footprints]` (`plane`: the ground occludes as its whole plane; `no-footprints`:
+//! ground-field lookups blend across the objects' footprints, `BuildOptions::footprints`
+//! off). With
 //! `PERF_CTL=fifo` (and optionally `PERF_ACK`), perf record is enabled only around the
 //! timed moves (`perf record --control=fifo:ctl,ack -D -1`).
 
@@ -93,6 +95,7 @@ fn main() {
         progress: false,
         method,
         force: false,
+        footprints: !a.iter().any(|x| x == "no-footprints"),
         ..BuildOptions::default()
     };
     let (mut e, _) = build_engine(&scene, &build).expect("engine");

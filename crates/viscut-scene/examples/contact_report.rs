@@ -1,7 +1,11 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [centre|outline]`
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [centre|outline] [no-footprints] [dump=CSV]`
+//!
+//! `no-footprints` builds the engine with `BuildOptions::footprints` off (ground-field
+//! lookups blend across the objects' footprints); `dump=CSV` writes every vertex near
+//! contact (position, distance, ours and the reference) to CSV.
 //!
 //! With `centre` or `outline`, each ground's vertices are coloured as ground points
 //! (`Engine::ground_point_colors`) with the parallax correction of their brightest
@@ -29,7 +33,11 @@ fn main() {
         viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
             .expect("the data folder");
     let scene = Scene::load(std::path::Path::new(&path), &folders).expect("a scene");
-    let (mut e, built) = build_engine(&scene, &BuildOptions::default()).expect("an engine");
+    let opts = BuildOptions {
+        footprints: !flags.iter().any(|a| a == "no-footprints"),
+        ..BuildOptions::default()
+    };
+    let (mut e, built) = build_engine(&scene, &opts).expect("an engine");
     print_precomputed(&built);
     e.set_skip_inside(skip_inside);
     let cam = scene_camera(&scene, &e);
@@ -91,6 +99,33 @@ fn main() {
         print_bands(&near_rel, &dist[i], c, &r[i], delta);
         print_worst(o, &dist[i], c, &r[i], delta);
     }
+    if let Some(path) = flags.iter().find_map(|a| a.strip_prefix("dump=")) {
+        dump(path, (&e, &dist, delta), ours, &r);
+    }
+}
+
+/// Every vertex near contact as one CSV line: object, vertex, position, distance,
+/// ours and the reference (red, green, blue).
+fn dump(
+    path: &str,
+    (e, dist, delta): (&Engine, &[Vec<f32>], f32),
+    ours: &[Vec<Vec3>],
+    r: &[Vec<Vec3>],
+) {
+    use std::fmt::Write as _;
+    let mut s = String::from("object,vertex,x,y,z,dist,our_r,our_g,our_b,ref_r,ref_g,ref_b\n");
+    for (i, o) in e.objects().iter().enumerate() {
+        let at = o.world_positions();
+        for v in (0..at.len()).filter(|&v| dist[i][v] < delta) {
+            let (x, c, f) = (at[v], ours[i][v], r[i][v]);
+            let _ = writeln!(
+                s,
+                "{i},{v},{},{},{},{},{},{},{},{},{},{}",
+                x.x, x.y, x.z, dist[i][v], c.x, c.y, c.z, f.x, f.y, f.z
+            );
+        }
+    }
+    std::fs::write(path, s).expect("the dump file");
 }
 
 /// The relative RMS error of the vertices `near` in bands of distance (fractions of

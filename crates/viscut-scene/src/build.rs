@@ -7,6 +7,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use glam::Vec3;
+use viscut_core::field::Footprint;
 use viscut_core::light::EnvProjector;
 use viscut_core::occluder::PlanarOccluder;
 use viscut_core::tree::{DirectionTree, build_direction_tree};
@@ -298,7 +299,17 @@ impl ObjectBuild<'_> {
             .as_ref()
             .expect("mesh data has a field")
             .geometry()?;
-        let ground = data.ground_field()?;
+        // Where the mesh stands on the ground field's plane (derived from the mesh, not
+        // stored: see `Footprint`).
+        let footprints = self.data.options().footprints;
+        let ground = data.ground_field()?.map(|g| {
+            let (h, r) = (g.height(), g.radius());
+            if footprints {
+                g.with_footprint(Footprint::of_mesh(&mesh.positions, &mesh.triangles, h, r))
+            } else {
+                g
+            }
+        });
         Ok(ObjectKind::Mesh {
             data,
             field,

@@ -48,6 +48,9 @@ pub struct BuildOptions {
     /// What a precomputation's estimated memory and disk are checked against
     /// ([`viscut_precompute::estimate`]).
     pub resources: ResourceCheck,
+    /// Whether ground-field lookups keep to one side of each object's footprint on the
+    /// plane (`viscut_core::field::Footprint`; run time only, not part of the data).
+    pub footprints: bool,
 }
 
 impl Default for BuildOptions {
@@ -58,6 +61,7 @@ impl Default for BuildOptions {
             method: MergeMethod::Counter,
             force: false,
             resources: ResourceCheck::Machine,
+            footprints: true,
         }
     }
 }
@@ -103,6 +107,11 @@ pub struct DataFiles<'a> {
 }
 
 impl<'a> DataFiles<'a> {
+    /// The options they are built with.
+    pub fn options(&self) -> &BuildOptions {
+        self.opts
+    }
+
     /// The data files in `dir`, precomputed (when needed) as `opts` says on `tree`.
     pub fn new(dir: PathBuf, opts: &'a BuildOptions, tree: &'a DirectionTree) -> Self {
         Self {

@@ -1,6 +1,7 @@
 //! The ground next to thin contacts (issue 13): a table on legs 0.02 wide under a sun,
 //! its ground vertices near the legs against the brute-force reference, with the
-//! ground field refined near contact and without.
+//! ground field refined near contact and without, and with its lookups kept to one
+//! side of the legs' footprints and without.
 
 use std::path::Path;
 
@@ -53,9 +54,9 @@ fn table_obj() -> String {
     s
 }
 
-/// The table on a ground of 161² vertices over 1.6 under a low sun; the refinement
-/// near contact as `contact` (bounding radii; 0: none).
-fn scene(dir: &Path, contact: f32) -> Scene {
+/// The table on a ground of 161² vertices over 1.6 under a low sun, moved by `shift`;
+/// the refinement near contact as `contact` (bounding radii; 0: none).
+fn scene(dir: &Path, contact: f32, shift: [f32; 2]) -> Scene {
     std::fs::write(dir.join("table.obj"), table_obj()).unwrap();
     let text = format!(
         r#"
@@ -72,8 +73,7 @@ sky = {{ sun_elevation = 35.0, sun_azimuth = 40.0, sun_radius = 4.0, sun_radianc
 [[object]]
 name = "table"
 mesh = "table.obj"
-# Off the ground's grid, so that no ground vertex lies exactly on a leg's face.
-translation = [0.00317, 0.0, 0.00213]
+translation = [{}, 0.0, {}]
 material = {{ model = "lambert", albedo = [0.8, 0.8, 0.8] }}
 
 [[object]]
@@ -83,7 +83,9 @@ size = 1.6
 resolution = 161
 material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 "#,
-        dir.join("cache").display()
+        dir.join("cache").display(),
+        shift[0],
+        shift[1]
     );
     let folders = Folders::allowing([dir]).unwrap();
     Scene::parse(&text, &dir.join("contact.toml"), dir, &folders).unwrap()
@@ -111,17 +113,45 @@ fn near_contact_error(e: &Engine) -> (f64, usize) {
 #[test]
 fn the_ground_beside_thin_legs_is_accurate_with_the_refinement() {
     let d = tempfile::tempdir().unwrap();
-    let run = |contact: f32| {
-        let (mut e, _) = build_engine(&scene(d.path(), contact), &BuildOptions::default()).unwrap();
+    let run = |contact: f32, footprints: bool, shift: [f32; 2]| {
+        let opts = BuildOptions {
+            footprints,
+            ..BuildOptions::default()
+        };
+        let (mut e, _) = build_engine(&scene(d.path(), contact, shift), &opts).unwrap();
         e.update(Vec3::new(2.0, 2.0, 2.0));
         e
     };
-    let (refined, plain) = (run(0.03), run(0.0));
-    let (with, n) = near_contact_error(&refined);
-    let (without, _) = near_contact_error(&plain);
+    // Off the ground's grid, so that no ground vertex lies on a leg's face.
+    let off = [0.00317, 0.00213];
+    let (with, n) = near_contact_error(&run(0.03, true, off));
+    let (without, _) = near_contact_error(&run(0.0, true, off));
     assert!(n >= 100, "{n} ground vertices near the legs");
     assert!(
         with < 0.02 && with < 0.4 * without,
         "near contact: {with} refined, {without} not"
+    );
+}
+
+#[test]
+fn ground_vertices_just_under_and_beside_a_leg_keep_to_their_side_of_it() {
+    let d = tempfile::tempdir().unwrap();
+    // The legs' faces 2·10⁻⁴ from rows and columns of ground vertices, some under the
+    // legs and some beside them: cells there have corners on both sides.
+    let shift = [0.0098, 0.0002];
+    let run = |footprints: bool| {
+        let opts = BuildOptions {
+            footprints,
+            ..BuildOptions::default()
+        };
+        let (mut e, _) = build_engine(&scene(d.path(), 0.03, shift), &opts).unwrap();
+        e.update(Vec3::new(2.0, 2.0, 2.0));
+        near_contact_error(&e).0
+    };
+    let (kept, blended) = (run(true), run(false));
+    eprintln!("near contact: {kept} with footprints, {blended} without");
+    assert!(
+        kept < 0.8 * blended,
+        "near contact: {kept} with footprints, {blended} without"
     );
 }

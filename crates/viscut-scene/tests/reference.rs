@@ -1,5 +1,6 @@
 //! The brute-force reference where rays start next to another surface (issue 13, item
-//! 4): a vertex just above the ground, facing it, is in the ground's shadow.
+//! 4): a vertex just above the ground, facing it, is in the ground's shadow; a ground
+//! vertex just inside a box standing on it is in the dark.
 
 use std::path::Path;
 
@@ -96,6 +97,106 @@ fn a_vertex_just_above_the_ground_facing_it_is_in_its_shadow() {
             "gap {gap}: {c} at the lowest vertex (0.4 unshadowed)"
         );
     }
+}
+
+/// A closed box standing on a ground whose grid vertex at the origin lies `inset` inside
+/// the box's +x face (outside it where `inset` is negative), under a uniform sky.
+fn box_scene(dir: &Path, inset: f32) -> Scene {
+    let (lo, hi) = (Vec3::new(-0.2, 0.0, -0.1), Vec3::new(inset, 0.3, 0.1));
+    let mut obj = String::new();
+    for i in 0..8 {
+        let c = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
+        obj += &format!(
+            "v {} {} {}\n",
+            c(1, lo.x, hi.x),
+            c(2, lo.y, hi.y),
+            c(4, lo.z, hi.z)
+        );
+    }
+    for q in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        obj += &format!(
+            "f {} {} {}\nf {} {} {}\n",
+            q[0], q[1], q[2], q[0], q[2], q[3]
+        );
+    }
+    let mesh = dir.join(format!("box{inset}.obj"));
+    std::fs::write(&mesh, obj).unwrap();
+    let text = format!(
+        r#"
+[precompute]
+log2_n = 10
+spheres = 4
+grid = 4
+ground_rings = 8
+ground_far_rings = 4
+ground_sectors = 16
+cache = "{}"
+
+[environment]
+sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 2.0, sun_radiance = 0.01, sun_color = [1.0, 1.0, 1.0], zenith = [1.0, 1.0, 1.0], horizon = [1.0, 1.0, 1.0], ground = [0.0, 0.0, 0.0], width = 256 }}
+
+[[object]]
+name = "box"
+mesh = "{}"
+material = {{ model = "lambert", albedo = [0.8, 0.8, 0.8] }}
+
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 4.0
+resolution = 9
+material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
+"#,
+        dir.display(),
+        mesh.display()
+    );
+    let folders = Folders::allowing([dir]).unwrap();
+    Scene::parse(&text, Path::new("box-test.toml"), Path::new("."), &folders).unwrap()
+}
+
+#[test]
+fn a_ground_vertex_just_inside_a_standing_box_is_dark_and_one_just_outside_is_not() {
+    let d = tempfile::tempdir().unwrap();
+    // 5·10⁻⁵ from the face, under the ray offset of the ground's vertices (10⁻⁴ of its
+    // radius 2.83): rays from inside leave through the face within t_near unless a
+    // ground's t_near stays at rounding.
+    let mut seen = Vec::new();
+    for inset in [5e-5f32, -5e-5] {
+        let s = box_scene(d.path(), inset);
+        let (e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
+        let ground = &e.objects()[1];
+        let v = ground
+            .world_positions()
+            .iter()
+            .position(|p| p.length() < 1e-6)
+            .expect("a ground vertex at the origin");
+        let opts = ReferenceOptions {
+            backend: viscut_trace::Backend::best(),
+            ray_offset: 1e-4,
+            progress: false,
+        };
+        let (r, _) = reference_colors(&e, Vec3::new(2.0, 1.0, 2.0), &opts).unwrap();
+        seen.push(r[1][v].x);
+    }
+    // Unshadowed, the uniform sky gives albedo × 1 = 0.5; beside the box's face half
+    // the sky is left, less what the box's top hides.
+    assert!(
+        seen[0] < 2e-3,
+        "inside the box: {} (0.5 unshadowed)",
+        seen[0]
+    );
+    assert!(
+        seen[1] > 0.15 && seen[1] < 0.3,
+        "beside the box: {} (0.5 unshadowed)",
+        seen[1]
+    );
 }
 
 /// A ball resting on a ground under a sun and a graded sky, N = 2^14.

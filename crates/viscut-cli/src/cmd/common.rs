@@ -117,6 +117,10 @@ pub struct SceneArgs {
     /// Precompute even when the estimated memory or disk exceeds what the machine has.
     #[arg(long)]
     pub no_resource_check: bool,
+    /// Let ground-field lookups blend across the objects' footprints on the ground
+    /// (docs/DESIGN.md, "The footprint"): as before the footprints, for comparison.
+    #[arg(long)]
+    pub no_footprints: bool,
     /// No progress output.
     #[arg(short, long)]
     pub quiet: bool,
@@ -174,6 +178,7 @@ impl SceneArgs {
             } else {
                 ResourceCheck::Machine
             },
+            footprints: !self.no_footprints,
         };
         let (mut engine, report) = build_engine(&scene, &opts)
             .with_context(|| format!("building {}", scene.path.display()))?;

@@ -2,10 +2,15 @@
 //! axis through the object's centre, on the plane y = h of the object's frame where its
 //! ground receivers lie; ρ_k evenly spaced out to ρ_near, then geometrically out to
 //! ρ_max = sqrt(r_out² − (h − c_y)²), M sectors per ring, point (k, m) at index k · M + m.
-//! A lookup takes the two enclosing rings and sectors with bilinear weights.
+//! A lookup takes the two enclosing rings and sectors with bilinear weights; where the
+//! object's [`Footprint`] crosses the cell, only the corners on the point's side of it
+//! keep their weights (renormalised).
+
+use std::sync::Arc;
 
 use glam::Vec3;
 
+use super::footprint::Footprint;
 use super::params::GroundFieldParams;
 use super::refine::{Refinement, Rings};
 use super::spheres::FieldGeometry;
@@ -20,6 +25,16 @@ pub struct GroundField {
     radius: f32,
     radii: Vec<f32>,
     refinement: Refinement,
+    /// The object's footprint and which sample points lie inside it (`None` without one).
+    sides: Option<Arc<Sides>>,
+}
+
+/// A footprint and the side of it each sample point is on.
+#[derive(Debug, PartialEq)]
+struct Sides {
+    footprint: Footprint,
+    /// Bit i: sample point i lies inside the footprint.
+    inside: Vec<u64>,
 }
 
 /// The 4 ground-field points around a position and their bilinear weights.
@@ -63,6 +78,7 @@ impl GroundField {
             radius: field.radius(),
             radii,
             refinement: Refinement::default(),
+            sides: None,
         })
     }
 
@@ -71,6 +87,56 @@ impl GroundField {
     pub fn with_refinement(mut self, refinement: Refinement) -> Self {
         self.refinement = refinement;
         self
+    }
+
+    /// This field with the object's footprint on its plane (see the module docs); set
+    /// after the refinement, whose points it classifies too.
+    pub fn with_footprint(mut self, footprint: Footprint) -> Self {
+        let mut inside = vec![0u64; self.point_count().div_ceil(64)];
+        for i in 0..self.point_count() {
+            let p = self.point(i);
+            if footprint.contains(p.x, p.z) {
+                inside[i / 64] |= 1 << (i % 64);
+            }
+        }
+        // A footprint no sample point lies in changes no lookup.
+        self.sides = inside
+            .iter()
+            .any(|&w| w != 0)
+            .then(|| Arc::new(Sides { footprint, inside }));
+        self
+    }
+
+    /// The object's footprint on the plane, if it has one that holds sample points.
+    pub fn footprint(&self) -> Option<&Footprint> {
+        self.sides.as_deref().map(|s| &s.footprint)
+    }
+
+    /// `l` at `x` with only the corners on `x`'s side of the footprint weighted, where
+    /// its corners lie on both sides (see the module docs).
+    fn separated(&self, x: Vec3, mut l: GroundLookup) -> GroundLookup {
+        let Some(sides) = self.sides.as_deref() else {
+            return l;
+        };
+        let is_inside = |i: u32| sides.inside[i as usize / 64] & (1 << (i % 64)) != 0;
+        let side_of = l.points.map(is_inside);
+        let weighted = |side: bool| (0..4).any(|i| l.weights[i] > 0.0 && side_of[i] == side);
+        if !(weighted(true) && weighted(false)) {
+            return l;
+        }
+        let side = sides.footprint.contains(x.x, x.z);
+        let kept: f32 = (0..4)
+            .filter(|&i| side_of[i] == side)
+            .map(|i| l.weights[i])
+            .sum();
+        for i in 0..4 {
+            l.weights[i] = if side_of[i] == side {
+                l.weights[i] / kept
+            } else {
+                0.0
+            };
+        }
+        l
     }
 
     /// The refinement near contact (empty when there is none).
@@ -172,16 +238,18 @@ impl GroundField {
         if k1 > k0 {
             let cell = (k0 * m + s0) as u32;
             if let Some((points, t, u)) = self.refinement.descend(cell, t, u) {
-                return Some(GroundLookup {
+                let l = GroundLookup {
                     points,
                     weights: [(1.0 - t) * (1.0 - u), (1.0 - t) * u, t * (1.0 - u), t * u],
-                });
+                };
+                return Some(self.separated(x, l));
             }
         }
         let idx = |k: usize, s: usize| (k * m + s) as u32;
-        Some(GroundLookup {
+        let l = GroundLookup {
             points: [idx(k0, s0), idx(k0, s1), idx(k1, s0), idx(k1, s1)],
             weights: [(1.0 - t) * (1.0 - u), (1.0 - t) * u, t * (1.0 - u), t * u],
-        })
+        };
+        Some(self.separated(x, l))
     }
 }

@@ -76,13 +76,16 @@
 //! | `cube` | cube-face grids on a sphere: points, nearest cell, bilinear corners |
 //! | `ground` | the ground field: [`GroundField`] and its bilinear [`GroundLookup`] |
 //! | `refine` | the ground field's quadtrees near contact: [`Refinement`], [`RefinementBuilder`] |
+//! | `footprint` | where the object stands on the ground field's plane: [`Footprint`] |
 
 pub mod cube;
+pub mod footprint;
 pub mod ground;
 pub mod params;
 pub mod refine;
 pub mod spheres;
 
+pub use footprint::Footprint;
 pub use ground::{GroundField, GroundLookup};
 pub use params::{FieldParams, GroundFieldParams, RadiusSpacing};
 pub use refine::{RefineLeaf, RefinedNode, Refinement, RefinementBuilder};

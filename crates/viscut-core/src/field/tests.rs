@@ -333,3 +333,59 @@ fn spread_matches_a_leaf_by_leaf_sum() {
     assert!((refine::spread(&refs, &prefix) - num / den).abs() < 1e-9);
     assert_eq!(refine::spread(&refs[2..], &prefix), 0.0);
 }
+
+#[test]
+fn a_lookup_weights_only_the_corners_on_the_points_side_of_the_footprint() {
+    // A leg 0.1 square standing on the plane, off the axis: a cube of 8 shared corners.
+    let (lo, hi) = (Vec3::new(1.6, 0.0, -2.05), Vec3::new(1.7, 0.4, -1.95));
+    let p: Vec<Vec3> = (0..8)
+        .map(|i| {
+            Vec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect();
+    let t: Vec<[u32; 3]> = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ]
+    .iter()
+    .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+    .collect();
+    let plain = ground();
+    let g = ground().with_footprint(Footprint::of_mesh(&p, &t, 0.0, 0.5));
+    let inside = |x: Vec3| (lo.x..hi.x).contains(&x.x) && (lo.z..hi.z).contains(&x.z);
+    let mut rng = 7u64;
+    let mut next = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (rng >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let (mut mixed, mut kept) = (0, 0);
+    for _ in 0..4000 {
+        let x = Vec3::new(1.5 + 0.3 * next(), 0.0, -2.15 + 0.3 * next());
+        let (l, l0) = (g.lookup(x).unwrap(), plain.lookup(x).unwrap());
+        assert_eq!(l.points, l0.points);
+        assert!((l.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5, "{l:?}");
+        let side = |k: usize| inside(g.point(l.points[k] as usize));
+        let both = (0..4).any(|k| l0.weights[k] > 0.0 && side(k))
+            && (0..4).any(|k| l0.weights[k] > 0.0 && !side(k));
+        if both {
+            mixed += 1;
+            for k in 0..4 {
+                assert!(l.weights[k] == 0.0 || side(k) == inside(x), "{x}: {l:?}");
+            }
+        } else {
+            kept += 1;
+            assert_eq!(l.weights, l0.weights);
+        }
+    }
+    assert!(mixed > 50 && kept > 50, "{mixed} cells crossed, {kept} not");
+}

@@ -31,7 +31,7 @@ use viscut_core::sphere::NearestDirection;
 use viscut_core::tree::DirectionTree;
 
 use super::field_group::Group;
-use super::object::{Object, ObjectKind};
+use super::object::Object;
 
 /// Which frame the vertices of turned objects are merged and shaded in (a choice,
 /// docs/DESIGN.md "Rotation"; `Engine::set_turned_frames`).
@@ -110,7 +110,7 @@ pub(super) fn common_frame(objects: &[Object], policy: TurnedFrames) -> Option<Q
 
 /// Whether object `o` is a ground.
 pub(super) fn is_ground(o: &Object) -> bool {
-    matches!(o.kind, ObjectKind::Ground { .. })
+    o.is_ground()
 }
 
 /// The frames of a scene's vertices can be in: every object's own frame.

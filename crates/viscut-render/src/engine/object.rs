@@ -92,6 +92,11 @@ impl Object {
         }
     }
 
+    /// Whether the object is a ground (a plane: exact occlusion, analytic SVC).
+    pub fn is_ground(&self) -> bool {
+        matches!(self.kind, ObjectKind::Ground { .. })
+    }
+
     /// The object put at `pose`.
     pub(super) fn at_pose(&self, pose: Pose) -> Self {
         Self {
@@ -108,9 +113,7 @@ impl Object {
         let q = self.rotation;
         let problem = if !q.is_finite() || (q.length() - 1.0).abs() > 1e-3 {
             RotationProblem::NotUnit
-        } else if matches!(self.kind, ObjectKind::Ground { .. })
-            && viscut_core::rotate::yaw_of(q).is_none()
-        {
+        } else if self.is_ground() && viscut_core::rotate::yaw_of(q).is_none() {
             RotationProblem::GroundOffAxis
         } else {
             return Ok(());

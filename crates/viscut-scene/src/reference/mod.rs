@@ -236,6 +236,9 @@ struct TracedObject<'a> {
     /// Its index in the scene.
     index: usize,
     eps: f32,
+    /// Whether it is a ground: a plane, which rays leaving its upper side cannot meet,
+    /// so that they need no t_near beyond rounding.
+    planar: bool,
     /// Its material and per-vertex albedo.
     shading: VertexShading<'a>,
 }
@@ -263,6 +266,7 @@ impl Tracing<'_> {
             o,
             index: i,
             eps: ray_offset * radius,
+            planar: o.is_ground(),
             shading: o.vertex_shading(),
         };
         (0..o.mesh.positions.len())
@@ -315,7 +319,7 @@ impl Tracing<'_> {
         // A vertex on a ground's plane is taken on its object's side of it, as the
         // engine takes it (`off_ground_planes`).
         let x = off_ground_planes(self.objects, at.index, o.to_world(o.mesh.positions[v]));
-        self.visible_leaves((x, n), at.eps, None, scratch);
+        self.visible_leaves((x, n), at, None, scratch);
         let d = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         if self.progress && d.is_multiple_of(4096) {
             eprint!("\rreference: {d}/{total} vertices", total = self.total);
@@ -327,14 +331,14 @@ impl Tracing<'_> {
 
     /// Fills the leaf values of `scratch` with Ṽ = V · max(0, n·ω) at every leaf for the
     /// point x with normal n (`at`): each direction above x is traced from the offset
-    /// origin (`offset_at`, ray offset `eps`), or only those within one of `cones`
+    /// origin (`offset_at`, with `at`'s ray offset), or only those within one of `cones`
     /// ((axis, cosine of the half-angle): the directions that may hit something) when
     /// given, the others counted visible; grounds that occlude as planes test their
     /// plane.
     fn visible_leaves(
         &self,
         (x, n): (Vec3, Vec3),
-        eps: f32,
+        at: &TracedObject,
         cones: Option<&[(Vec3, f32)]>,
         scratch: &mut Scratch,
     ) {
@@ -358,7 +362,16 @@ impl Tracing<'_> {
             return;
         }
         hits.resize(dirs.len(), false);
-        let (offset, tnear) = self.offset_at(x, n, eps);
+        let (offset, tnear) = self.offset_at(x, n, at.eps);
+        // A ground's own triangles lie below the offset origin, out of reach of rays
+        // that leave its upper side, so its t_near only has to absorb rounding; one as
+        // long as the offset would skip any surface the origin lies inside of or next to
+        // (a leg standing on the ground, whose faces pass within ε of a ground vertex).
+        let tnear = if at.planar {
+            tnear.min(0.01 * at.eps)
+        } else {
+            tnear
+        };
         self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
         self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
         for (&s, &h) in slots.iter().zip(hits.iter()) {

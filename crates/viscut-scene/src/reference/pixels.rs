@@ -93,6 +93,7 @@ pub fn reference_image(
             o,
             index: i,
             eps: opts.ray_offset * o.mesh.bounding_sphere().1,
+            planar: o.is_ground(),
             shading: o.vertex_shading(),
         })
         .collect();
@@ -198,7 +199,7 @@ impl Tracing<'_> {
                 })
                 .collect()
         });
-        self.visible_leaves((x, n), at.eps, cones.as_deref(), scratch);
+        self.visible_leaves((x, n), at, cones.as_deref(), scratch);
         let wo = (self.eye - x).normalize_or(n);
         at.shading
             .color_at(p.albedo, |b| self.ctx.shade_leaves(&scratch.3, b, n, wo))
