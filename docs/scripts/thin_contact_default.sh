@@ -3,9 +3,10 @@
 # shapes of thin_contact.sh (a table on legs 0.02 wide, CGAL's camel and triceratops),
 # each fitted to 1.0 on a ground of 257² vertices over 2.0 under sunrise.hdr, with the
 # precomputation's defaults (N = 2^15, 512 sectors, the refinement near contact).
-# Per shape, contact_report with the ground-field lookups blending across the shape's
-# footprint (no-footprints), as the engine shades by default, and with the outline's
-# signed distances; each prints the error against the brute-force reference of the
+# Per shape, contact_report three times: `no-footprints` (the ground-field lookups blend
+# across the shape's footprint, as before it), `vertices` (the engine's vertex colours
+# with its defaults, footprints on), `outline` (footprints on, the ground vertices
+# coloured with the outline's signed distances, a choice); each prints the error against the brute-force reference of the
 # ground vertices within 0.02 (2% of the object's size), in distance bands, and writes
 # them to WORKDIR/SHAPE-MODE.csv.
 #   cargo build --release --features embree -p viscut-scene --example contact_report

@@ -1,13 +1,14 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [centre|outline] [no-footprints] [dump=CSV]`
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [vertices|centre|outline] [no-footprints] [dump=CSV]`
 //!
 //! `no-footprints` builds the engine with `BuildOptions::footprints` off (ground-field
 //! lookups blend across the objects' footprints); `dump=CSV` writes every vertex near
 //! contact (position, distance, ours and the reference) to CSV.
 //!
-//! With `centre` or `outline`, each ground's vertices are coloured as ground points
+//! With `vertices` (the default) the engine's vertex colours are compared; with `centre`
+//! or `outline`, each ground's vertices are coloured as ground points
 //! (`Engine::ground_point_colors`) with the parallax correction of their brightest
 //! leaves through the centre pivot or the outline's signed distances, and the vertices
 //! whose error grew most are listed (docs/BENCHMARKS.md §26).
@@ -26,20 +27,7 @@ fn main() {
     let path = args.next().expect("usage: contact_report SCENE [delta]");
     let delta: f32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.02);
     let flags: Vec<String> = args.collect();
-    let skip_inside = flags.iter().any(|a| a == "skip-inside");
-
-    // The repository's scenes read the shared data folder.
-    let folders =
-        viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
-            .expect("the data folder");
-    let scene = Scene::load(std::path::Path::new(&path), &folders).expect("a scene");
-    let opts = BuildOptions {
-        footprints: !flags.iter().any(|a| a == "no-footprints"),
-        ..BuildOptions::default()
-    };
-    let (mut e, built) = build_engine(&scene, &opts).expect("an engine");
-    print_precomputed(&built);
-    e.set_skip_inside(skip_inside);
+    let (scene, mut e) = build(&path, &flags);
     let cam = scene_camera(&scene, &e);
     e.update(cam.position);
     let p = scene.precompute_params();
@@ -126,6 +114,24 @@ fn dump(
         }
     }
     std::fs::write(path, s).expect("the dump file");
+}
+
+/// The scene at `path` and its engine as `flags` ask (`skip-inside`, `no-footprints`),
+/// with what was precomputed printed.
+fn build(path: &str, flags: &[String]) -> (Scene, Engine) {
+    // The repository's scenes read the shared data folder.
+    let folders =
+        viscut_scene::folders::Folders::allowing_with_env(viscut_testkit::data_dir::shared_data())
+            .expect("the data folder");
+    let scene = Scene::load(std::path::Path::new(path), &folders).expect("a scene");
+    let opts = BuildOptions {
+        footprints: !flags.iter().any(|a| a == "no-footprints"),
+        ..BuildOptions::default()
+    };
+    let (mut e, built) = build_engine(&scene, &opts).expect("an engine");
+    print_precomputed(&built);
+    e.set_skip_inside(flags.iter().any(|a| a == "skip-inside"));
+    (scene, e)
 }
 
 /// The relative RMS error of the vertices `near` in bands of distance (fractions of

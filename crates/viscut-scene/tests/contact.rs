@@ -15,43 +15,13 @@ use viscut_scene::scene::Scene;
 
 /// A table top on four legs 0.02 thick (docs/scripts/thin_shapes.py), as OBJ text.
 fn table_obj() -> String {
-    let mut v: Vec<[f32; 3]> = Vec::new();
-    let mut f: Vec<[usize; 3]> = Vec::new();
-    let mut bx = |lo: [f32; 3], hi: [f32; 3]| {
-        let b = v.len();
-        for i in 0..8 {
-            v.push([
-                if i & 1 != 0 { hi[0] } else { lo[0] },
-                if i & 2 != 0 { hi[1] } else { lo[1] },
-                if i & 4 != 0 { hi[2] } else { lo[2] },
-            ]);
-        }
-        for [a, c, d, e] in [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ] {
-            f.push([b + a, b + c, b + d]);
-            f.push([b + a, b + d, b + e]);
-        }
-    };
-    bx([-0.5, 0.48, -0.3], [0.5, 0.5, 0.3]);
+    let mut parts = vec![(Vec3::new(-0.5, 0.48, -0.3), Vec3::new(0.5, 0.5, 0.3))];
     for x in [-0.45, 0.43] {
         for z in [-0.25, 0.23] {
-            bx([x, 0.0, z], [x + 0.02, 0.48, z + 0.02]);
+            parts.push((Vec3::new(x, 0.0, z), Vec3::new(x + 0.02, 0.48, z + 0.02)));
         }
     }
-    let mut s = String::new();
-    for p in &v {
-        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
-    }
-    for t in &f {
-        s += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
-    }
-    s
+    viscut_testkit::boxes::boxes_obj(&parts)
 }
 
 /// The table on a ground of 161² vertices over 1.6 under a low sun, moved by `shift`;

@@ -10,19 +10,22 @@ use viscut_scene::folders::Folders;
 use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
-/// A ball whose lowest point is `gap` above a ground, under a sky whose lower
-/// hemisphere is bright (0.5) and upper one dark but for the sun.
-fn scene(cache: &Path, gap: f32, x: f32) -> Scene {
-    let text = format!(
-        r#"
-[precompute]
+/// The small precomputation of these scenes, but for the data folder.
+const SMALL: &str = "[precompute]
 log2_n = 10
 spheres = 4
 grid = 4
 ground_rings = 8
 ground_far_rings = 4
 ground_sectors = 16
-cache = "{}"
+";
+
+/// A ball whose lowest point is `gap` above a ground, under a sky whose lower
+/// hemisphere is bright (0.5) and upper one dark but for the sun.
+fn scene(cache: &Path, gap: f32, x: f32) -> Scene {
+    let text = format!(
+        r#"
+{SMALL}cache = "{}"
 
 [environment]
 sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 8.0, sun_radiance = 100.0, sun_color = [1.0, 1.0, 1.0], zenith = [0.0, 0.0, 0.0], horizon = [0.0, 0.0, 0.0], ground = [0.5, 0.5, 0.5], width = 256 }}
@@ -102,42 +105,15 @@ fn a_vertex_just_above_the_ground_facing_it_is_in_its_shadow() {
 /// A closed box standing on a ground whose grid vertex at the origin lies `inset` inside
 /// the box's +x face (outside it where `inset` is negative), under a uniform sky.
 fn box_scene(dir: &Path, inset: f32) -> Scene {
-    let (lo, hi) = (Vec3::new(-0.2, 0.0, -0.1), Vec3::new(inset, 0.3, 0.1));
-    let mut obj = String::new();
-    for i in 0..8 {
-        let c = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
-        obj += &format!(
-            "v {} {} {}\n",
-            c(1, lo.x, hi.x),
-            c(2, lo.y, hi.y),
-            c(4, lo.z, hi.z)
-        );
-    }
-    for q in [
-        [1, 3, 4, 2],
-        [5, 6, 8, 7],
-        [1, 2, 6, 5],
-        [3, 7, 8, 4],
-        [1, 5, 7, 3],
-        [2, 4, 8, 6],
-    ] {
-        obj += &format!(
-            "f {} {} {}\nf {} {} {}\n",
-            q[0], q[1], q[2], q[0], q[2], q[3]
-        );
-    }
+    let obj = viscut_testkit::boxes::boxes_obj(&[(
+        Vec3::new(-0.2, 0.0, -0.1),
+        Vec3::new(inset, 0.3, 0.1),
+    )]);
     let mesh = dir.join(format!("box{inset}.obj"));
     std::fs::write(&mesh, obj).unwrap();
     let text = format!(
         r#"
-[precompute]
-log2_n = 10
-spheres = 4
-grid = 4
-ground_rings = 8
-ground_far_rings = 4
-ground_sectors = 16
-cache = "{}"
+{SMALL}cache = "{}"
 
 [environment]
 sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 2.0, sun_radiance = 0.01, sun_color = [1.0, 1.0, 1.0], zenith = [1.0, 1.0, 1.0], horizon = [1.0, 1.0, 1.0], ground = [0.0, 0.0, 0.0], width = 256 }}

@@ -9,5 +9,6 @@
 //!
 //! Only dev-dependencies name this crate; it is not published.
 
+pub mod boxes;
 pub mod data_dir;
 pub mod synth;

@@ -3,8 +3,8 @@
 //! ground receivers lie; ρ_k evenly spaced out to ρ_near, then geometrically out to
 //! ρ_max = sqrt(r_out² − (h − c_y)²), M sectors per ring, point (k, m) at index k · M + m.
 //! A lookup takes the two enclosing rings and sectors with bilinear weights; where the
-//! object's [`Footprint`] crosses the cell, only the corners on the point's side of it
-//! keep their weights (renormalised).
+//! weighted corners lie on both sides of the object's [`Footprint`], only those on the
+//! point's side keep their weights (renormalised).
 
 use std::sync::Arc;
 
@@ -86,11 +86,14 @@ impl GroundField {
     /// [`crate::field::refine`]); `refinement` must come from this field's ring grid.
     pub fn with_refinement(mut self, refinement: Refinement) -> Self {
         self.refinement = refinement;
+        // The footprint's sides are of the points there were.
+        self.sides = None;
         self
     }
 
     /// This field with the object's footprint on its plane (see the module docs); set
-    /// after the refinement, whose points it classifies too.
+    /// after the refinement, whose points it classifies too (a later refinement drops
+    /// it).
     pub fn with_footprint(mut self, footprint: Footprint) -> Self {
         let mut inside = vec![0u64; self.point_count().div_ceil(64)];
         for i in 0..self.point_count() {
@@ -118,7 +121,12 @@ impl GroundField {
         let Some(sides) = self.sides.as_deref() else {
             return l;
         };
-        let is_inside = |i: u32| sides.inside[i as usize / 64] & (1 << (i % 64)) != 0;
+        let is_inside = |i: u32| {
+            sides
+                .inside
+                .get(i as usize / 64)
+                .is_some_and(|w| w & (1 << (i % 64)) != 0)
+        };
         let side_of = l.points.map(is_inside);
         let weighted = |side: bool| (0..4).any(|i| l.weights[i] > 0.0 && side_of[i] == side);
         if !(weighted(true) && weighted(false)) {

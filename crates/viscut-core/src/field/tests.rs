@@ -334,32 +334,16 @@ fn spread_matches_a_leaf_by_leaf_sum() {
     assert_eq!(refine::spread(&refs[2..], &prefix), 0.0);
 }
 
-#[test]
-fn a_lookup_weights_only_the_corners_on_the_points_side_of_the_footprint() {
-    // A leg 0.1 square standing on the plane, off the axis: a cube of 8 shared corners.
-    let (lo, hi) = (Vec3::new(1.6, 0.0, -2.05), Vec3::new(1.7, 0.4, -1.95));
-    let p: Vec<Vec3> = (0..8)
-        .map(|i| {
-            Vec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        })
-        .collect();
-    let t: Vec<[u32; 3]> = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ]
-    .iter()
-    .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-    .collect();
-    let plain = ground();
-    let g = ground().with_footprint(Footprint::of_mesh(&p, &t, 0.0, 0.5));
+/// Lookups of `plain` with the footprint of the box [lo, hi] standing on its plane, at
+/// random points of the square of side 0.3 at `corner`: weights only on the point's side
+/// where the corners lie on both, unchanged elsewhere.
+fn keeps_to_its_side(plain: &GroundField, (lo, hi): (Vec3, Vec3), corner: Vec3) {
+    let (p, t) = super::footprint::cube(lo, hi);
+    let g =
+        plain
+            .clone()
+            .with_footprint(Footprint::of_mesh(&p, &t, plain.height(), plain.radius()));
+    assert!(g.footprint().is_some());
     let inside = |x: Vec3| (lo.x..hi.x).contains(&x.x) && (lo.z..hi.z).contains(&x.z);
     let mut rng = 7u64;
     let mut next = || {
@@ -370,7 +354,7 @@ fn a_lookup_weights_only_the_corners_on_the_points_side_of_the_footprint() {
     };
     let (mut mixed, mut kept) = (0, 0);
     for _ in 0..4000 {
-        let x = Vec3::new(1.5 + 0.3 * next(), 0.0, -2.15 + 0.3 * next());
+        let x = corner + Vec3::new(0.3 * next(), 0.0, 0.3 * next());
         let (l, l0) = (g.lookup(x).unwrap(), plain.lookup(x).unwrap());
         assert_eq!(l.points, l0.points);
         assert!((l.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5, "{l:?}");
@@ -388,4 +372,16 @@ fn a_lookup_weights_only_the_corners_on_the_points_side_of_the_footprint() {
         }
     }
     assert!(mixed > 50 && kept > 50, "{mixed} cells crossed, {kept} not");
+}
+
+#[test]
+fn a_lookup_weights_only_the_corners_on_the_points_side_of_the_footprint() {
+    // A leg 0.1 square standing on the plane, off the axis; on the ring grid, and on a
+    // refined field (lookups descend into the quadtrees, whose points are classified too).
+    let leg = (Vec3::new(1.6, 0.0, -2.05), Vec3::new(1.7, 0.4, -1.95));
+    keeps_to_its_side(&ground(), leg, Vec3::new(1.5, 0.0, -2.15));
+    let fine = refined(3, false);
+    assert!(fine.refinement().point_count() > 0);
+    let leg = (Vec3::new(1.1, 2.0, 2.95), Vec3::new(1.2, 2.4, 3.05));
+    keeps_to_its_side(&fine, leg, Vec3::new(1.0, 2.0, 2.85));
 }
