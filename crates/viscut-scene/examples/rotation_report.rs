@@ -22,7 +22,7 @@ use std::time::Instant;
 use glam::{Quat, Vec3};
 use viscut_render::compare::error_stats;
 use viscut_render::contact::contact_distances;
-use viscut_render::engine::{Engine, ObjectKind, TurnedFrames};
+use viscut_render::engine::{Engine, TurnedFrames};
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::reference::{
     FinerDirections, ReferenceOptions, reference_colors, reference_colors_over,
@@ -193,7 +193,7 @@ fn errors(e: &Engine, r: &[Vec<Vec3>], i: usize, delta: f32) -> [f64; 5] {
         }
         (a.len(), 100.0 * error_stats(&a, &b).rel_rms)
     };
-    let ground = |k: usize| matches!(e.objects()[k].kind, ObjectKind::Ground { .. });
+    let ground = |k: usize| e.objects()[k].is_ground();
     let dist = contact_distances(e.objects(), delta);
     let (_, all) = pick(&|_, _| true);
     let (_, obj) = pick(&|k, _| k == i);

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use viscut_render::blocks::block_errors;
-use viscut_render::engine::{Engine, GroundPoint, ObjectKind, PointParallax};
+use viscut_render::engine::{Engine, GroundPoint, PointParallax};
 use viscut_render::raster::{GroundDetail, ImageSize, draw_detailed};
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::folders::Folders;
@@ -80,10 +80,7 @@ fn options() -> ReferenceOptions {
 }
 
 fn ground_index(e: &Engine) -> usize {
-    e.objects()
-        .iter()
-        .position(|o| matches!(o.kind, ObjectKind::Ground { .. }))
-        .unwrap()
+    e.objects().iter().position(|o| o.is_ground()).unwrap()
 }
 
 #[test]

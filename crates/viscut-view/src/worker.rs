@@ -28,7 +28,7 @@ use viscut_core::brdf::Brdf;
 use viscut_core::light::EnvMap;
 use viscut_mesh::Mesh;
 use viscut_render::camera::Camera;
-use viscut_render::engine::{Engine, Fidelity, ObjectKind, UpdateTimes};
+use viscut_render::engine::{Engine, Fidelity, UpdateTimes};
 use viscut_render::envmap::load_envmap;
 use viscut_scene::build::{BuildOptions, build_engine, scene_camera};
 use viscut_scene::scene::Scene;
@@ -203,7 +203,7 @@ fn scene_info(engine: &Engine, camera: Camera) -> SceneInfo {
                 translation: o.translation,
                 rotation: o.rotation,
                 brdf: o.brdf.clone(),
-                is_ground: matches!(o.kind, ObjectKind::Ground { .. }),
+                is_ground: o.is_ground(),
             })
             .collect(),
         camera,

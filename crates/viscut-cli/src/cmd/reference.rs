@@ -6,7 +6,6 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use viscut_render::compare::VertexColors;
-use viscut_render::engine::ObjectKind;
 use viscut_render::image_io::write_image;
 use viscut_render::raster::HdrImage;
 use viscut_scene::reference::{Culling, ReferenceOptions, reference_colors, reference_image};
@@ -91,7 +90,7 @@ fn per_pixel(a: &Args, b: &super::common::Built, opts: &ReferenceOptions) -> Res
     )?;
     write_image(&a.output, &r.image, im.exposure, im.tonemap)?;
     if let Some(m) = &a.mask {
-        let ground = |i: usize| matches!(e.objects()[i].kind, ObjectKind::Ground { .. });
+        let ground = |i: usize| e.objects()[i].is_ground();
         let mask = r.surfaces.pixel_mask(ground);
         let mut img = HdrImage::new(r.image.width, r.image.height);
         for (p, &on) in img.pixels.iter_mut().zip(&mask) {

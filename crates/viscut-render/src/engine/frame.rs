@@ -63,7 +63,7 @@ pub(super) fn own_frame(o: &Object, policy: TurnedFrames) -> Quat {
     let upright = yaw_of(o.rotation).is_some();
     match policy {
         TurnedFrames::Own if upright => o.rotation,
-        TurnedFrames::World if is_ground(o) => o.rotation,
+        TurnedFrames::World if o.is_ground() => o.rotation,
         _ => Quat::IDENTITY,
     }
 }
@@ -106,11 +106,6 @@ pub(super) fn common_frame(objects: &[Object], policy: TurnedFrames) -> Option<Q
         .iter()
         .all(|o| o.rotation == f && own_frame(o, policy) == f)
         .then_some(f)
-}
-
-/// Whether object `o` is a ground.
-pub(super) fn is_ground(o: &Object) -> bool {
-    o.is_ground()
 }
 
 /// The frames of a scene's vertices can be in: every object's own frame.

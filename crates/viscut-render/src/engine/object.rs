@@ -197,7 +197,7 @@ pub(super) fn bounds(objects: &[Object]) -> (Vec3, f32) {
         .iter()
         .any(|o| matches!(o.kind, ObjectKind::Mesh { .. }));
     for o in objects {
-        if any_mesh && matches!(o.kind, ObjectKind::Ground { .. }) {
+        if any_mesh && o.is_ground() {
             continue;
         }
         let (a, b) = world_box(o);

@@ -13,7 +13,7 @@ use viscut_core::shade::ShadeContext;
 use viscut_core::svc::SvcFunction;
 
 use super::Engine;
-use super::object::{ObjectKind, Receiver};
+use super::object::Receiver;
 use super::parallax::{BrightLeaves, Outline, Parallax, ParallaxScratch, Pivot};
 use crate::RenderError;
 use viscut_core::sphere::NearestDirection;
@@ -88,7 +88,7 @@ impl Engine {
                 count: self.objects.len(),
             });
         };
-        if !matches!(obj.kind, ObjectKind::Ground { .. }) {
+        if !obj.is_ground() {
             return Err(RenderError::NotAGround {
                 object: obj.name.clone(),
             });

@@ -15,7 +15,7 @@ use glam::Vec3;
 use super::{HdrImage, ImageSize, SurfaceSamples, downsample, draw_colors};
 use crate::RenderError;
 use crate::camera::Camera;
-use crate::engine::{Engine, GroundPoint, ObjectKind, PointParallax};
+use crate::engine::{Engine, GroundPoint, PointParallax};
 
 /// Which ground pixels are shaded per pixel (choice; docs/DESIGN.md).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -75,7 +75,7 @@ fn refine_flags(engine: &Engine, detail: GroundDetail) -> Vec<Vec<Vec3>> {
         .enumerate()
         .map(|(i, o)| {
             let mut flags = vec![Vec3::ZERO; o.mesh.positions.len()];
-            if !matches!(o.kind, ObjectKind::Ground { .. }) {
+            if !o.is_ground() {
                 return flags;
             }
             let contrast = match detail {
@@ -139,7 +139,7 @@ pub fn draw_detailed(
     let mut report = DetailReport::default();
     let eye = camera.position;
     let grounds: Vec<usize> = (0..engine.objects().len())
-        .filter(|&g| matches!(engine.objects()[g].kind, ObjectKind::Ground { .. }))
+        .filter(|&g| engine.objects()[g].is_ground())
         .collect();
     for g in grounds {
         let mut at = Vec::new();

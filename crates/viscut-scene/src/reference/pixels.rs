@@ -28,7 +28,7 @@ use viscut_core::light::LightTree;
 use viscut_core::shade::ShadeContext;
 use viscut_core::tree::DirectionTree;
 use viscut_render::camera::Camera;
-use viscut_render::engine::{Engine, ObjectKind, off_ground_planes};
+use viscut_render::engine::{Engine, off_ground_planes};
 use viscut_render::raster::{HdrImage, ImageSize, SurfaceSamples, downsample};
 
 use super::{ReferenceOptions, ReferenceReport, Scratch, TracedObject, Tracing};
@@ -160,7 +160,7 @@ fn bounding_spheres(engine: &Engine, ray_offset: f32) -> Vec<Bound> {
             Bound {
                 centre: o.to_world(c),
                 radius: r * (1.0 + 1e-3 + ray_offset),
-                ground: matches!(o.kind, ObjectKind::Ground { .. }),
+                ground: o.is_ground(),
             }
         })
         .collect()

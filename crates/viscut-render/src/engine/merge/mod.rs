@@ -205,7 +205,7 @@ impl MergePass<'_> {
             return f;
         }
         let obj = &self.objects[at.object];
-        if !frame::is_ground(obj) {
+        if !obj.is_ground() {
             return frame::own_frame(obj, self.config.frames);
         }
         let rule = GroupRule {
