@@ -3,10 +3,10 @@
 # shapes of thin_contact.sh (a table on legs 0.02 wide, CGAL's camel and triceratops),
 # each fitted to 1.0 on a ground of 257² vertices over 2.0 under sunrise.hdr, with the
 # precomputation's defaults (N = 2^15, 512 sectors, the refinement near contact).
-# Per shape, contact_report three times: `no-footprints` (the ground-field lookups blend
-# across the shape's footprint, as before it), `vertices` (the engine's vertex colours
-# with its defaults, footprints on), `outline` (footprints on, the ground vertices
-# coloured with the outline's signed distances, a choice); each prints the error against the brute-force reference of the
+# Per shape, contact_report three times: `contact-blend` (ground vertices in refined
+# cells blend their corners, as before BENCHMARKS §29), `vertices` (the engine's vertex
+# colours with its defaults), `outline` (every ground vertex coloured with the
+# outline's signed distances, a choice); each prints the error against the brute-force reference of the
 # ground vertices within 0.02 (2% of the object's size), in distance bands, and writes
 # them to WORKDIR/SHAPE-MODE.csv.
 #   cargo build --release --features embree -p viscut-scene --example contact_report
@@ -44,9 +44,14 @@ material = { model = "lambert", albedo = [0.6, 0.6, 0.6] }
 [precompute]
 cache = "cache15"
 TOML
-  for mode in no-footprints vertices outline; do
+  for mode in contact-blend vertices outline; do
     echo "== $m, $mode"
     VISCUT_ALLOW="$(dirname "$map")" "$here/target/release/examples/contact_report" "$w/$m-15.toml" 0.02 \
       "$mode" "dump=$w/$m-$mode.csv" | grep -E "precomputed|rel RMS error, all|^  ground|^ground|distance"
   done
 done
+# The same shapes in `viscut bench`'s output (its near-contact table; needs the CLI:
+# cargo build --release --features embree -p viscut).
+VISCUT_ALLOW="$(dirname "$map")" "$here/target/release/viscut" bench --scene none \
+  --contact-scene "$w/table-15.toml" --contact-scene "$w/camel-15.toml" \
+  --contact-scene "$w/triceratops-15.toml" -o "$w/bench" -q | grep -A8 "further scenes"

@@ -80,6 +80,7 @@ fn main() {
         figures: false,
         sweep: false,
         progress: false,
+        contact_scenes: Vec::new(),
     };
     let mut scene = load_scene(which, &opts).expect("scene");
     if a.get(6).map(String::as_str) == Some("plane") {

@@ -65,7 +65,7 @@ fn smallest_extent(e: &Engine) -> f32 {
 }
 
 /// Error near contact at δ = 2% of the smallest mesh object's extent, object by object.
-fn contact_objects(e: &Engine, reference: &[Vec<Vec3>]) -> Vec<ObjectContact> {
+pub(crate) fn contact_objects(e: &Engine, reference: &[Vec<Vec3>]) -> Vec<ObjectContact> {
     let delta = 0.02 * smallest_extent(e);
     let dist = contact_distances(e.objects(), delta);
     contact_by_object(e.objects(), &dist, e.all_colors(), reference, delta)

@@ -130,6 +130,25 @@ pub(crate) fn full_report() -> BenchReport {
             scene(BenchScene::Bunny, 2.0),
         ],
         sweep,
+        contact_scenes: vec![crate::ContactScene {
+            path: "thin/table.toml".into(),
+            objects: vec![
+                viscut_render::contact::ObjectContact {
+                    object: "table".into(),
+                    delta: 0.02,
+                    vertices: 0,
+                    rel_rms: 0.0,
+                },
+                viscut_render::contact::ObjectContact {
+                    object: "ground".into(),
+                    delta: 0.02,
+                    vertices: 209,
+                    rel_rms: 0.01156,
+                },
+            ],
+            data_bytes: 61_244_604,
+            precompute_seconds: Some(35.4),
+        }],
     }
 }
 
@@ -138,6 +157,7 @@ pub(crate) fn quick_report() -> BenchReport {
     BenchReport {
         quick: true,
         sweep: Vec::new(),
+        contact_scenes: Vec::new(),
         ..full_report()
     }
 }

@@ -30,6 +30,7 @@
 //!   `figures`: its outputs.
 
 mod bench_scene;
+mod contact_scenes;
 mod engines;
 mod error;
 mod figures;
@@ -50,6 +51,7 @@ pub mod timing;
 mod fixture;
 
 pub use bench_scene::bench_scene;
+pub use contact_scenes::{ContactScene, contact_scene};
 pub use error::BenchError;
 pub use figures::{FigureImage, write_figures};
 pub use json::write_json;
@@ -70,6 +72,11 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, BenchError> {
         scenes.push(bench_scene(*s, opts)?);
     }
     let sweep = if opts.sweep { sweep(opts)? } else { Vec::new() };
+    let contact_scenes = opts
+        .contact_scenes
+        .iter()
+        .map(|p| contact_scene(p, opts))
+        .collect::<Result<_, _>>()?;
     Ok(BenchReport {
         machine: machine(),
         runs: opts.runs,
@@ -77,5 +84,6 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, BenchError> {
         backend: opts.backend.name().into(),
         scenes,
         sweep,
+        contact_scenes,
     })
 }

@@ -10,14 +10,18 @@ fn mb(b: u64) -> f64 {
 }
 
 /// The report as Markdown: a table laid out like the paper's Table 1 with the paper's
-/// figures beside ours, then the breakdown and the ratios.
+/// figures beside ours, then the breakdown and the ratios (where Table 1's scenes ran),
+/// and the further scenes' error near contact.
 pub fn markdown(r: &BenchReport) -> String {
     let mut s = header(r);
-    s += &table_1(r);
-    s += &breakdown(r);
-    s += &ratios(r);
-    s += &contact(r);
-    s += &preview(r);
+    if !r.scenes.is_empty() {
+        s += &table_1(r);
+        s += &breakdown(r);
+        s += &ratios(r);
+        s += &contact(r);
+        s += &preview(r);
+    }
+    s += &contact_scenes(r);
     if !r.sweep.is_empty() {
         s += &sweep(r);
     }
@@ -176,6 +180,36 @@ fn contact(r: &BenchReport) -> String {
                 c.delta,
                 c.vertices,
                 100.0 * c.rel_rms
+            );
+        }
+    }
+    s
+}
+
+/// The error near contact of the further scenes, object by object.
+fn contact_scenes(r: &BenchReport) -> String {
+    if r.contact_scenes.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "\nNear contact on further scenes (ours at the scene's own settings, δ = 2% of the smallest object's extent): relative RMS error of each object's vertices within δ of another object.\n\n| scene | object | δ | vertices | rel. RMS near contact | data | precomputation |\n|---|---|---|---|---|---|---|\n",
+    );
+    for sc in &r.contact_scenes {
+        let name = sc.path.file_stem().map_or_else(
+            || sc.path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let made = sc
+            .precompute_seconds
+            .map_or_else(|| "cached".to_string(), |t| format!("{t:.1} s"));
+        for c in sc.objects.iter().filter(|c| c.vertices > 0) {
+            s += &format!(
+                "| {name} | {} | {:.3} | {} | {:.3}% | {:.2} MB | {made} |\n",
+                c.object,
+                c.delta,
+                c.vertices,
+                100.0 * c.rel_rms,
+                mb(sc.data_bytes)
             );
         }
     }

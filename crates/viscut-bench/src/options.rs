@@ -31,6 +31,8 @@ pub struct BenchOptions {
     pub sweep: bool,
     /// Progress on standard error.
     pub progress: bool,
+    /// Further scene files whose error near contact is reported (`contact_scenes`).
+    pub contact_scenes: Vec<PathBuf>,
 }
 
 impl BenchOptions {

@@ -148,6 +148,8 @@ pub struct BenchReport {
     pub scenes: Vec<SceneResult>,
     /// The threshold sweep, if run.
     pub sweep: Vec<SweepPoint>,
+    /// The error near contact of further scenes (`--contact-scene`).
+    pub contact_scenes: Vec<crate::ContactScene>,
 }
 
 /// The machine this runs on.

@@ -98,6 +98,8 @@ pub enum SceneSelection {
     Bunny,
     /// Every scene, in [`BenchScene::ALL`]'s order.
     All,
+    /// None (only the `--contact-scene` files).
+    None,
 }
 
 viscut_choice::choices! {
@@ -105,6 +107,7 @@ viscut_choice::choices! {
     Teapot => "teapot",
     Bunny => "bunny",
     All => "all",
+    None => "none",
 }
 
 impl SceneSelection {
@@ -114,6 +117,7 @@ impl SceneSelection {
             SceneSelection::Teapot => vec![BenchScene::Teapot],
             SceneSelection::Bunny => vec![BenchScene::Bunny],
             SceneSelection::All => BenchScene::ALL.to_vec(),
+            SceneSelection::None => Vec::new(),
         }
     }
 }
@@ -202,10 +206,14 @@ mod tests {
         }
         assert!("all".parse::<BenchScene>().is_err());
         let e = "x".parse::<SceneSelection>().unwrap_err();
-        assert!(e.contains("expected teapot, bunny or all"), "{e}");
+        assert!(e.contains("expected teapot, bunny, all or none"), "{e}");
         assert_eq!(
             "all".parse::<SceneSelection>().map(SceneSelection::scenes),
             Ok(vec![BenchScene::Teapot, BenchScene::Bunny])
+        );
+        assert_eq!(
+            "none".parse::<SceneSelection>().map(SceneSelection::scenes),
+            Ok(vec![])
         );
     }
 

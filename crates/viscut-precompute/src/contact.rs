@@ -8,7 +8,6 @@
 //!   where visibility from the plane changes fastest;
 //! - it is larger than `contact_cell` · r and than [`ANGULAR_STEP`] times its distance
 //!   to the surface;
-//! - not all its corners are enclosed by the object (under [`ENCLOSED`] of the sky);
 //! - interpolation fails there: for a base cell its 4 corner cuts differ ([`spread`]),
 //!   for a cell split from a parent the parent's centre was off the parent's bilinear
 //!   interpolant ([`nonlinearity`]), by more than `contact_spread`;
@@ -26,7 +25,7 @@ use glam::Vec3;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 use viscut_core::cut::{Cut, CutStreamWriter, CutStreams, CutStreamsRef};
-use viscut_core::field::refine::{LEVELS, nonlinearity, open_sky, spread, upper_weights};
+use viscut_core::field::refine::{LEVELS, nonlinearity, spread, upper_weights};
 use viscut_core::field::{GroundField, RefineLeaf, Refinement, RefinementBuilder};
 use viscut_mesh::distance::PlaneNeighbourhood;
 
@@ -40,13 +39,10 @@ pub(crate) const CHUNK_POINTS: usize = 2048;
 /// times d (a point that moves by δ at distance d sees the outline move by δ/d).
 const ANGULAR_STEP: f32 = 0.1;
 
-/// A point that sees less than this fraction of the cosine-weighted sky is enclosed by
-/// the object (under its base).
-const ENCLOSED: f64 = 0.02;
-
 /// The fixed rules of the refinement, in the data's identity: a change to them is new
 /// data.
-pub(crate) const RULE: &[u8] = b"refinement: spread then parent nonlinearity; angular step 0.1; enclosed below 0.02; over budget, highest first";
+pub(crate) const RULE: &[u8] =
+    b"refinement: spread then parent nonlinearity; angular step 0.1; over budget, highest first";
 
 /// What the refinement is made from.
 pub(crate) struct ContactInputs<'a> {
@@ -127,10 +123,12 @@ pub(crate) fn refine(
     Ok((all.finish(), refinement))
 }
 
-/// How much splitting leaf `l` may change: 0 when it is not near the surface, when
-/// every corner is enclosed by the object (under its base: nothing there is seen), or
-/// else, for a base cell, how far its corner cuts spread and, for a cell split from a
-/// parent, how far the parent's centre was from the parent's bilinear interpolant.
+/// How much splitting leaf `l` may change: 0 when it is not near the surface, else, for
+/// a base cell, how far its corner cuts spread and, for a cell split from a parent, how
+/// far the parent's centre was from the parent's bilinear interpolant. Cells whose
+/// corners see little of the sky are split as any other (until BENCHMARKS §29 those
+/// under 2% were left alone): a low sun reaches under a rim or an overhang through
+/// that little, and is then most of the light.
 fn score(
     l: &RefineLeaf,
     cuts: &Decoded<'_>,
@@ -138,7 +136,7 @@ fn score(
     near: &impl Fn(&RefineLeaf) -> bool,
 ) -> f64 {
     let corners = l.corners.map(|i| cuts.get(i));
-    if !near(l) || corners.iter().all(|c| open_sky(c, prefix) < ENCLOSED) {
+    if !near(l) {
         return 0.0;
     }
     match l.parent {

@@ -40,6 +40,9 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     h.update(b"viscut-precompute-v1");
     mesh.hash_into(&mut h);
     let height = params.ground_field_height();
+    if height.is_some() {
+        h.update(crate::tracers::GROUND_LIFT_RULE);
+    }
     if height.is_some() && params.ground_field.refines() {
         // The refinement's fixed rules decide its points as much as its parameters.
         h.update(crate::contact::RULE);
@@ -82,6 +85,10 @@ pub fn vcf_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
         for i in t {
             h.update(&i.to_le_bytes());
         }
+    }
+    if params.ground_field_height().is_some() {
+        // A donor's ground cuts are taken over with its VCF cuts.
+        h.update(crate::tracers::GROUND_LIFT_RULE);
     }
     let part = (
         &params.directions,

@@ -45,6 +45,7 @@ pub use identity::{find_vcf_donor, source_hash, vcf_hash};
 pub use params::PrecomputeParams;
 pub use report::PrecomputeReport;
 pub use run::Precomputer;
+pub use tracers::GROUND_LIFT;
 
 /// Errors of the precomputation.
 #[derive(Debug, thiserror::Error)]

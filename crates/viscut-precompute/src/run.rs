@@ -10,7 +10,6 @@
 use std::path::Path;
 use std::time::Instant;
 
-use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use viscut_core::cut::CutStreams;
 use viscut_core::field::Refinement;
@@ -304,7 +303,7 @@ impl<'a> Precomputer<'a> {
         // Cells reach at most a base cell (well under 0.1 r) beyond the zone.
         let reach = (gp.contact + 0.1) * field.radius();
         let near = viscut_mesh::distance::PlaneNeighbourhood::new(self.mesh, field.height(), reach);
-        let lift = Vec3::Y * inputs.offset.normal;
+        let lift = crate::tracers::ground_lift(inputs.offset);
         let contact = crate::contact::ContactInputs {
             field,
             base,
@@ -405,7 +404,7 @@ impl<'a> Precomputer<'a> {
             (Some(_), Some(s)) => Source::Donated(s),
             (Some(field), None) => {
                 // Lifted off the plane as a ground vertex's rays are.
-                let lift = Vec3::Y * inputs.offset.normal;
+                let lift = crate::tracers::ground_lift(inputs.offset);
                 Source::Traced(self.vcf_tracer(
                     inputs,
                     SamplePoints::Ground {

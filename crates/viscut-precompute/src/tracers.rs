@@ -66,12 +66,29 @@ impl<'a> Tracer for SvcTracer<'a> {
     }
 }
 
+/// How far above its plane a ground-field point's rays start, in ray offsets: rounding
+/// only. Rays that leave a plane's upper side cannot meet it, so they need no offset
+/// against it; and under a rounded rim resting on the plane, a low sun reaches the
+/// plane itself through a wedge of air thinner than one offset (BENCHMARKS §29), so a
+/// point lifted by a whole offset would be dark where the plane is lit. The
+/// reference lifts a ground vertex's rays by the same fraction.
+pub const GROUND_LIFT: f32 = 0.01;
+
+/// The rule behind [`GROUND_LIFT`], in the data's identity.
+pub(crate) const GROUND_LIFT_RULE: &[u8] =
+    b"ground points traced from 0.01 ray offsets above the plane";
+
+/// The lift off the plane of a ground-field point whose object has ray offset `offset`.
+pub(crate) fn ground_lift(offset: RayOffset) -> Vec3 {
+    Vec3::Y * (GROUND_LIFT * offset.normal)
+}
+
 /// Where VCF cuts are taken.
 #[derive(Clone, Copy)]
 pub(crate) enum SamplePoints<'a> {
     /// The points of the field around the object, every direction looked at.
     Field(&'a FieldGeometry),
-    /// The ground field's points, lifted by `lift` as a ground vertex's rays are, the
+    /// The ground field's points, lifted by `lift` ([`ground_lift`]), the
     /// lower hemisphere left untraced ([`VcfWorker::upper_only`]).
     Ground {
         /// The ground field.

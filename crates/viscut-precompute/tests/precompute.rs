@@ -158,12 +158,13 @@ fn a_ground_field_holds_the_visibility_above_its_plane() {
     assert_eq!(ground.refinement().point_count(), report.contact_points);
     let cuts = f.ground_streams().unwrap();
     assert_eq!(cuts.len(), ground.point_count());
-    // Each cut is the object's visibility from its point (lifted as a ground vertex's
-    // rays are) at every leaf above the horizon, traced without any culling.
+    // Each cut is the object's visibility from its point (lifted by GROUND_LIFT ray
+    // offsets, rounding only) at every leaf above the horizon, traced without any
+    // culling.
     let occ = build(Backend::Bvh, &m.positions, &m.triangles).unwrap();
     let (c, r) = m.bounding_sphere();
     let mut full = VcfWorker::new(&t, occ.as_ref(), c, r, Culling::Off);
-    let lift = Vec3::Y * params.ray_offset * r;
+    let lift = Vec3::Y * viscut_precompute::GROUND_LIFT * params.ray_offset * r;
     let (mut shadowed, mut compared) = (0usize, 0usize);
     for i in 0..ground.point_count() {
         let want = full.function(ground.point(i) + lift).to_vec();

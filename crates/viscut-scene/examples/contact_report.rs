@@ -1,11 +1,13 @@
 //! The vertices near contact on a scene: how many per object, their error against the
 //! brute-force reference, and the worst of them.
 //!
-//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [vertices|centre|outline] [no-footprints] [dump=CSV]`
+//! `cargo run --release -p viscut-scene --example contact_report -- SCENE [delta] [skip-inside] [vertices|centre|outline] [no-footprints] [contact-blend] [dump=CSV]`
 //!
 //! `no-footprints` builds the engine with `BuildOptions::footprints` off (ground-field
-//! lookups blend across the objects' footprints); `dump=CSV` writes every vertex near
-//! contact (position, distance, ours and the reference) to CSV.
+//! lookups blend across the objects' footprints); `contact-blend` sets
+//! `ContactShading::Blend` (ground vertices in refined cells blend their corners as
+//! elsewhere); `dump=CSV` writes every vertex near contact (position, distance, ours and
+//! the reference) to CSV.
 //!
 //! With `vertices` (the default) the engine's vertex colours are compared; with `centre`
 //! or `outline`, each ground's vertices are coloured as ground points
@@ -20,7 +22,7 @@ use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
 use glam::Vec3;
-use viscut_render::engine::{Engine, GroundPoint, PointParallax};
+use viscut_render::engine::{ContactShading, Engine, GroundPoint, PointParallax};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -116,7 +118,8 @@ fn dump(
     std::fs::write(path, s).expect("the dump file");
 }
 
-/// The scene at `path` and its engine as `flags` ask (`skip-inside`, `no-footprints`),
+/// The scene at `path` and its engine as `flags` ask (`skip-inside`, `no-footprints`,
+/// `contact-blend`),
 /// with what was precomputed printed.
 fn build(path: &str, flags: &[String]) -> (Scene, Engine) {
     // The repository's scenes read the shared data folder.
@@ -131,6 +134,9 @@ fn build(path: &str, flags: &[String]) -> (Scene, Engine) {
     let (mut e, built) = build_engine(&scene, &opts).expect("an engine");
     print_precomputed(&built);
     e.set_skip_inside(flags.iter().any(|a| a == "skip-inside"));
+    if flags.iter().any(|a| a == "contact-blend") {
+        e.set_contact_shading(ContactShading::Blend);
+    }
     (scene, e)
 }
 

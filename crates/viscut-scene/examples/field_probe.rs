@@ -7,7 +7,7 @@
 //! (X, Z: a world point on the ground; object 0 must have a ground field).
 use glam::Vec3;
 use viscut_core::cut::LeafLookup;
-use viscut_core::field::GroundLookup;
+use viscut_core::field::{GroundLookup, refine};
 use viscut_render::engine::{Engine, ObjectKind};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::scene::Scene;
@@ -47,8 +47,14 @@ fn main() {
     );
     let cuts = data.ground_streams().expect("ground cuts");
     let mut corners = Vec::new();
+    let mut corner_cuts = Vec::new();
     for i in 0..4 {
         let p = gf.point(l.points[i] as usize);
+        corner_cuts.push(
+            cuts.cut(l.points[i] as usize)
+                .to_cut(e.tree().height())
+                .expect("a cut"),
+        );
         let mut c = LeafLookup::default();
         c.set(e.tree().height(), &cuts.cut(l.points[i] as usize));
         println!(
@@ -61,6 +67,25 @@ fn main() {
     }
     let (p0, p1, p2) = (corners[0].0, corners[1].0, corners[2].0);
     println!("cell edges {:.5} {:.5}", p0.distance(p2), p0.distance(p1));
+    // What the refinement's rules read at this cell (viscut_precompute::contact).
+    let prefix = refine::upper_weights(e.tree().leaf_dirs().iter().copied());
+    let cell: Vec<&viscut_core::cut::Cut> = (0..4).map(|i| &corner_cuts[i]).collect();
+    let centre = corners.iter().map(|c| c.0).sum::<Vec3>() / 4.0;
+    let near =
+        viscut_mesh::distance::PlaneNeighbourhood::new(&o.mesh, gf.height(), 0.2 * gf.radius());
+    let sky: Vec<String> = cell
+        .iter()
+        .map(|c| format!("{:.4}", refine::open_sky(c, &prefix)))
+        .collect();
+    println!(
+        "refinement: r {:.4}, zone {:.4}, centre's distance to the surface {:?}, spread {:.2e} (threshold {}), open sky {}",
+        gf.radius(),
+        gf.params().contact * gf.radius(),
+        near.distance(centre),
+        refine::spread(&cell, &prefix),
+        gf.params().contact_spread,
+        sky.join(" ")
+    );
     compare_leaves(&e, rel, &l, &corners);
 }
 
@@ -79,12 +104,28 @@ fn compare_leaves(e: &Engine, x: Vec3, l: &GroundLookup, corners: &[(Vec3, LeafL
     .expect("a tracer");
     let up: Vec<usize> = (0..dirs.len()).filter(|&k| dirs[k].y > 0.0).collect();
     let up_dirs: Vec<Vec3> = up.iter().map(|&k| dirs[k]).collect();
-    let visible = |at: Vec3| {
+    let visible_at = |at: Vec3, lift: f32| {
         let mut hit = vec![false; up.len()];
-        tracer.occluded_from(at + Vec3::Y * 1e-5, &up_dirs, 1e-5, &mut hit);
+        tracer.occluded_from(at + Vec3::Y * lift, &up_dirs, lift.min(1e-5), &mut hit);
         hit.into_iter().map(|h| !h).collect::<Vec<bool>>()
     };
+    let visible = |at: Vec3| visible_at(at, 1e-5);
     let at_x = visible(x);
+    // How much the point's own visibility depends on how far its rays start off the
+    // plane: beside a surface a hair above it, the lift decides what is seen.
+    let weighed = |v: &[bool]| -> f32 {
+        up.iter()
+            .zip(v)
+            .filter(|(_, s)| **s)
+            .map(|(&k, _)| lum(k))
+            .sum()
+    };
+    let lifts = [1e-6f32, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3];
+    let by_lift: Vec<String> = lifts
+        .iter()
+        .map(|&h| format!("{h:.0e}: {:.4}", weighed(&visible_at(x, h))))
+        .collect();
+    println!("traced at lifts {}", by_lift.join(", "));
     let at_c: Vec<Vec<bool>> = corners.iter().map(|(p, _)| visible(*p)).collect();
     let total: f32 = up.iter().map(|&k| lum(k)).sum();
     let (mut blend, mut truth) = (0.0f32, 0.0f32);

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use viscut_render::contact::{contact_by_object, contact_distances};
-use viscut_render::engine::Engine;
+use viscut_render::engine::{ContactShading, Engine};
 use viscut_scene::build::{BuildOptions, build_engine};
 use viscut_scene::folders::Folders;
 use viscut_scene::reference::{ReferenceOptions, reference_colors};
@@ -25,13 +25,18 @@ fn table_obj() -> String {
 }
 
 /// The table on a ground of 161² vertices over 1.6 under a low sun, moved by `shift`;
-/// the refinement near contact as `contact` (bounding radii; 0: none).
+/// the refinement near contact as `contact` (bounding radii; 0: none); N = 2^10.
 fn scene(dir: &Path, contact: f32, shift: [f32; 2]) -> Scene {
+    scene_n(dir, contact, shift, 10)
+}
+
+/// [`scene`] with N = 2^`log2_n` directions.
+fn scene_n(dir: &Path, contact: f32, shift: [f32; 2], log2_n: u32) -> Scene {
     std::fs::write(dir.join("table.obj"), table_obj()).unwrap();
     let text = format!(
         r#"
 [precompute]
-log2_n = 10
+log2_n = {log2_n}
 spheres = 8
 grid = 8
 ground_contact = {contact}
@@ -124,4 +129,61 @@ fn ground_vertices_just_under_and_beside_a_leg_keep_to_their_side_of_it() {
         kept < 0.8 * blended,
         "near contact: {kept} with footprints, {blended} without"
     );
+}
+
+#[test]
+fn ground_vertices_in_refined_cells_read_the_sun_through_the_outline() {
+    let d = tempfile::tempdir().unwrap();
+    let off = [0.00317, 0.00213];
+    // The signed distances need leaves finer than the sun's disc.
+    let n = 12;
+    let (mut outline, _) =
+        build_engine(&scene_n(d.path(), 0.03, off, n), &BuildOptions::default()).unwrap();
+    let mut blend = build_engine(&scene_n(d.path(), 0.03, off, n), &BuildOptions::default())
+        .unwrap()
+        .0;
+    blend.set_contact_shading(ContactShading::Blend);
+    let eye = Vec3::new(2.0, 2.0, 2.0);
+    outline.update(eye);
+    blend.update(eye);
+    let (with, _) = near_contact_error(&outline);
+    let (without, _) = near_contact_error(&blend);
+    eprintln!("near contact: {with} through the outline, {without} blending");
+    // Measured: 0.55% against 1.53%.
+    assert!(
+        with < 0.8 * without,
+        "near contact: {with} through the outline, {without} blending"
+    );
+    // Only vertices whose lookups land in refined cells change: all of them within the
+    // refinement's zone (0.03 of the table's bounding radius, 0.6) and a base cell of
+    // the surface.
+    let dist = contact_distances(outline.objects(), 0.1);
+    let mut changed = 0;
+    for (v, (a, b)) in outline.colors(1).iter().zip(blend.colors(1)).enumerate() {
+        if a != b {
+            changed += 1;
+            assert!(dist[1][v] < 0.05, "vertex {v} at {} changed", dist[1][v]);
+        }
+    }
+    assert!(changed >= 10, "{changed} vertices changed");
+    // The correction follows moves and lighting edits as a full recompute makes it.
+    let to = Vec3::new(0.0317, 0.0, -0.0481);
+    outline.move_object(0, to);
+    outline.set_rotation(0.9).unwrap();
+    outline.update(eye);
+    let (mut fresh, _) = build_engine(
+        &scene_n(d.path(), 0.03, [to.x, to.z], n),
+        &BuildOptions::default(),
+    )
+    .unwrap();
+    fresh.set_rotation(0.9).unwrap();
+    fresh.update(eye);
+    for i in 0..2 {
+        for (v, (a, b)) in outline.colors(i).iter().zip(fresh.colors(i)).enumerate() {
+            assert!(
+                (*a - *b).abs().max_element() <= 1e-6 * b.max_element().max(1e-3),
+                "object {i} vertex {v}: {a} after the edits, {b} afresh"
+            );
+        }
+    }
 }

@@ -1,6 +1,7 @@
 //! The brute-force reference where rays start next to another surface (issue 13, item
 //! 4): a vertex just above the ground, facing it, is in the ground's shadow; a ground
-//! vertex just inside a box standing on it is in the dark.
+//! vertex just inside a box standing on it is in the dark, and one under a box raised a
+//! hair above the ground sees the sky through the gap.
 
 use std::path::Path;
 
@@ -172,6 +173,91 @@ fn a_ground_vertex_just_inside_a_standing_box_is_dark_and_one_just_outside_is_no
         seen[1] > 0.15 && seen[1] < 0.3,
         "beside the box: {} (0.5 unshadowed)",
         seen[1]
+    );
+}
+
+/// A closed box whose bottom face lies `gap` above a ground, its +x face `inset` beyond
+/// the ground's grid vertex at the origin (which the box overhangs), under a uniform sky.
+fn raised_box_scene(dir: &Path, gap: f32, inset: f32) -> Scene {
+    let obj = viscut_testkit::boxes::boxes_obj(&[(
+        Vec3::new(-0.2, gap, -0.1),
+        Vec3::new(inset, 0.3, 0.1),
+    )]);
+    let mesh = dir.join(format!("raised{gap}-{inset}.obj"));
+    std::fs::write(&mesh, obj).unwrap();
+    let text = format!(
+        r#"
+[precompute]
+log2_n = 12
+spheres = 4
+grid = 4
+ground_rings = 8
+ground_far_rings = 4
+ground_sectors = 16
+cache = "{}"
+
+[environment]
+sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 2.0, sun_radiance = 0.0, sun_color = [1.0, 1.0, 1.0], zenith = [1.0, 1.0, 1.0], horizon = [1.0, 1.0, 1.0], ground = [0.0, 0.0, 0.0], width = 512 }}
+
+[[object]]
+name = "box"
+mesh = "{}"
+material = {{ model = "lambert", albedo = [0.8, 0.8, 0.8] }}
+
+[[object]]
+name = "ground"
+primitive = "ground"
+size = 4.0
+resolution = 9
+material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
+"#,
+        dir.display(),
+        mesh.display()
+    );
+    let folders = Folders::allowing([dir]).unwrap();
+    Scene::parse(
+        &text,
+        Path::new("raised-test.toml"),
+        Path::new("."),
+        &folders,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_ground_vertex_under_a_rim_a_hair_above_the_ground_sees_the_sky_through_the_gap() {
+    // The box's bottom 10⁻⁴ above the plane, under the ray offset of the ground's
+    // vertices (2.8·10⁻⁴), its +x face 10⁻⁴ beyond the vertex: the vertex sees the sky
+    // through the gap up to an elevation β with tan β = (gap / inset) cos φ at azimuth φ
+    // from +x, and nothing else (the other faces are 0.1 and more away). Over a uniform
+    // sky of radiance 1 the cosine-weighted fraction of the hemisphere so seen is
+    // (1/2π) ∫ k² cos²φ / (1 + k² cos²φ) dφ over |φ| < π/2 = (1 − 1/√(1 + k²)) / 2,
+    // k = gap / inset. Rays started a whole offset up (halved to clear the box: 3.5·10⁻⁵)
+    // would see k shrink to 0.65 and the fraction halve.
+    let d = tempfile::tempdir().unwrap();
+    let (gap, inset) = (1e-4f32, 1e-4f32);
+    let s = raised_box_scene(d.path(), gap, inset);
+    let (e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
+    let ground = &e.objects()[1];
+    let v = ground
+        .world_positions()
+        .iter()
+        .position(|p| p.length() < 1e-6)
+        .expect("a ground vertex at the origin");
+    let opts = ReferenceOptions {
+        backend: viscut_trace::Backend::best(),
+        ray_offset: 1e-4,
+        progress: false,
+    };
+    let (r, _) = reference_colors(&e, Vec3::new(2.0, 1.0, 2.0), &opts).unwrap();
+    let k = f64::from(gap / inset);
+    let exact = 0.5 * 0.5 * (1.0 - 1.0 / (1.0 + k * k).sqrt());
+    let got = f64::from(r[1][v].x);
+    // The 2^12 directions sample the slit (a fifth of the upper hemisphere) within a few
+    // percent; the lifted origin's value would be 0.55 times the exact one.
+    assert!(
+        (got - exact).abs() < 0.12 * exact,
+        "under the rim: {got}, exact {exact} (0.5 unshadowed)"
     );
 }
 

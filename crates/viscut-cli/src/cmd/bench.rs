@@ -17,9 +17,13 @@ use super::common::AllowArgs;
 /// Arguments of `viscut bench`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// teapot, bunny or all.
+    /// teapot, bunny, all or none.
     #[arg(long, default_value = "all")]
     pub scene: String,
+    /// A further scene file whose ground near contact is reported against the
+    /// reference (no timing); repeatable.
+    #[arg(long)]
+    pub contact_scene: Vec<PathBuf>,
     /// Runs per method (medians are reported; at least 5 for the record).
     #[arg(long, default_value_t = 5)]
     pub runs: usize,
@@ -117,6 +121,7 @@ pub fn run(a: Args) -> Result<()> {
         figures: a.figures,
         sweep: a.sweep,
         progress: !a.quiet,
+        contact_scenes: a.contact_scene.clone(),
     };
     if a.scaling {
         return scaling(&opts);
@@ -124,7 +129,11 @@ pub fn run(a: Args) -> Result<()> {
     let report = run_bench(&opts)?;
     let json = a.json.clone().unwrap_or_else(|| a.out.join("report.json"));
     write_json(&json, &report)?;
-    let plots = write_plots(&report, &a.out.join("plots"))?;
+    let plots = if report.scenes.is_empty() {
+        Vec::new()
+    } else {
+        write_plots(&report, &a.out.join("plots"))?
+    };
     let md = markdown(&report);
     let md_path = a.out.join("report.md");
     write_atomic(&md_path, md.as_bytes())

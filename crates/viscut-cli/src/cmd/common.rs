@@ -9,7 +9,7 @@ use glam::Vec3;
 use viscut_precompute::estimate::ResourceCheck;
 use viscut_render::camera::Camera;
 use viscut_render::compare::heat;
-use viscut_render::engine::{Engine, MergeMethod, NodeDirections};
+use viscut_render::engine::{ContactShading, Engine, MergeMethod, NodeDirections};
 use viscut_scene::build::{BuildOptions, BuildReport, build_engine, scene_camera_checked};
 use viscut_scene::folders::Folders;
 use viscut_scene::gltf_import::{GroundChoice, scene_from_gltf};
@@ -107,6 +107,11 @@ pub struct SceneArgs {
     /// Node directions for shading: light-weighted (default) or mean (METHOD.md's).
     #[arg(long)]
     pub node_directions: Option<NodeDirections>,
+    /// How ground vertices near contact read the objects' ground fields: outline
+    /// (default: the brightest directions through the corners' signed distances to
+    /// their outlines) or blend (the corners' bilinear blend, as elsewhere).
+    #[arg(long)]
+    pub contact_shading: Option<ContactShading>,
     /// Leave field sample points inside objects out of the interpolation (by default all
     /// 8 are interpolated, as the paper does).
     #[arg(long)]
@@ -190,6 +195,9 @@ impl SceneArgs {
             engine.set_node_directions(d);
         }
         engine.set_skip_inside(self.skip_inside_points);
+        if let Some(c) = self.contact_shading {
+            engine.set_contact_shading(c);
+        }
         // Moves after building: the data stays the one of the scene's own placement.
         for (i, t) in self.edits.moves(&scene)? {
             engine.move_object(i, t);

@@ -162,6 +162,12 @@ impl GroundField {
         self.params.point_count()
     }
 
+    /// Whether point `p` is one the refinement near contact added (it comes after the
+    /// base points): a lookup with one among its corners landed in a refined cell.
+    pub fn is_refinement_point(&self, p: u32) -> bool {
+        p as usize >= self.base_point_count()
+    }
+
     fn rings(&self) -> Rings<'_> {
         Rings {
             radii: &self.radii,

@@ -101,7 +101,7 @@ impl FieldParams {
 /// | `near` | 2 | ρ_near / r |
 /// | `contact` | 0.03 | refinement near contact: cells within this many r of the surface may be split (0: none) |
 /// | `contact_cell` | 0.002 | smallest refined cell edge / r |
-/// | `contact_budget` | 1 | at most this many refinement points per base point |
+/// | `contact_budget` | 2 | at most this many refinement points per base point (1 until BENCHMARKS §29) |
 /// | `contact_spread` | 0.001 | a cell is split when its corner cuts spread over more than this cosine-weighted fraction of the sky |
 ///
 /// The defaults put rings 0.021 r apart and points 0.012 r apart along the ring at
@@ -147,7 +147,7 @@ impl Default for GroundFieldParams {
             contact: 0.03,
             contact_cell: 0.002,
             contact_spread: 0.001,
-            contact_budget: 1.0,
+            contact_budget: 2.0,
         }
     }
 }

@@ -49,6 +49,7 @@
 
 mod albedo;
 mod cache;
+mod contact;
 mod fidelity;
 mod field_group;
 mod frame;
@@ -73,6 +74,7 @@ use viscut_core::merge::MergedCut;
 use viscut_core::tree::DirectionTree;
 
 pub use albedo::VertexShading;
+pub use contact::ContactShading;
 pub use fidelity::Fidelity;
 pub use frame::TurnedFrames;
 pub use ground::GroundSvcParams;
@@ -132,6 +134,11 @@ pub struct Engine {
     last: UpdateTimes,
     /// Seconds of the last relight not yet reported by an update.
     pending_light: f64,
+    /// How ground receivers near contact read the objects' ground fields.
+    contact: ContactShading,
+    /// The inputs of their corrections for the current light, once made (`None`
+    /// inside: the light has no leaf to correct).
+    contact_cache: Option<Option<Arc<contact::ParallaxInputs>>>,
 }
 
 impl Engine {
@@ -173,6 +180,8 @@ impl Engine {
             maps,
             last: UpdateTimes::default(),
             pending_light: 0.0,
+            contact: ContactShading::default(),
+            contact_cache: None,
         })
     }
 
@@ -311,10 +320,16 @@ impl Engine {
     /// merges it changes; a move and a turn cost the same rule (`moves`).
     pub fn set_pose(&mut self, i: usize, pose: Pose) -> Result<(), RenderError> {
         let old = self.objects[i].pose();
-        let pose = Pose {
-            rotation: pose.rotation.normalize(),
-            ..pose
+        // A rotation by an angle of rounding (a whole turn gives q ≈ ±1) is no turn, so
+        // that the object and the vertices around it are merged and shaded as unturned
+        // (the world frame: `frame`, and the corrections near contact of `contact`).
+        let rotation = pose.rotation.normalize();
+        let rotation = if rotation.xyz().length() < 1e-6 {
+            Quat::IDENTITY
+        } else {
+            rotation
         };
+        let pose = Pose { rotation, ..pose };
         if old == pose {
             return Ok(());
         }
@@ -375,6 +390,7 @@ impl Engine {
     /// Rebuilds the light tree; every colour is shaded again at the next update.
     fn relight(&mut self) -> Result<(), RenderError> {
         self.pending_light = self.lighting.relight()?;
+        self.contact_cache = None;
         self.cache.invalidate_all_shading();
         Ok(())
     }

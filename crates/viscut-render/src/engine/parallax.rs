@@ -185,8 +185,13 @@ pub(super) struct Parallax<'a> {
     /// its normal n: what an unoccluded leaf's value is then; `None` where it holds
     /// visibility alone (1 unoccluded, the cosine applied at shading).
     pub cosine_in_cut: Option<Vec3>,
-    /// How a corner's view is taken to the point's.
-    pub pivot: Pivot<'a>,
+    /// How a corner's view is taken to the point's where the lookup lands in a cell of
+    /// the field's base grid; `None`: the blend stays there.
+    pub pivot: Option<Pivot<'a>>,
+    /// Where the lookup lands in a cell the field's refinement split (near contact,
+    /// docs/DESIGN.md "Ground vertices near contact"): the outline's signed distances
+    /// through these neighbourhoods, whatever `pivot` says; `None`: as `pivot` says.
+    pub contact: Option<&'a Outline>,
 }
 
 /// Per-thread buffers.
@@ -239,11 +244,11 @@ impl Parallax<'_> {
             if j == g {
                 continue;
             }
-            let Some(l) = self.lookup((oj, self.spheres[j]), x, corners) else {
+            let Some((l, pivot)) = self.lookup((oj, self.spheres[j]), x, corners) else {
                 continue;
             };
             any = true;
-            match self.pivot {
+            match pivot {
                 Pivot::Outline(o) => self.outline(o, (&l, corners), vals, (lin, warp)),
                 Pivot::Centre => self.centre((&l, corners), (lin, warp)),
             }
@@ -368,13 +373,14 @@ impl Parallax<'_> {
     }
 
     /// Object `oj`'s ground-field lookup at world point `x`, its corner cuts decoded into
-    /// `corners`; `None` where it has none there (as `super::field_group` decides).
+    /// `corners`, and the pivot it is corrected through; `None` where it has none there
+    /// (as `super::field_group` decides) or nothing corrects it.
     fn lookup(
         &self,
         object: (&Object, (Vec3, f32)),
         x: Vec3,
         corners: &mut [LeafLookup; 4],
-    ) -> Option<Lookup> {
+    ) -> Option<(Lookup, Pivot<'_>)> {
         let (oj, (centre, radius)) = object;
         let ObjectKind::Mesh {
             data,
@@ -391,6 +397,13 @@ impl Parallax<'_> {
             return None;
         }
         let l = gf.lookup(rel)?;
+        // A refined cell has a refinement point among its corners (its centre or an edge
+        // midpoint of the cell it was split from).
+        let refined = (0..4).any(|i| l.weights[i] > 0.0 && gf.is_refinement_point(l.points[i]));
+        let pivot = match (refined, self.contact) {
+            (true, Some(o)) => Pivot::Outline(o),
+            _ => self.pivot?,
+        };
         let cuts = data.ground_streams()?;
         let big_h = self.tree.height();
         let mut out = [(Vec3::ZERO, 0.0); 4];
@@ -400,13 +413,14 @@ impl Parallax<'_> {
                 corners[i].set(big_h, &cuts.cut(l.points[i] as usize));
             }
         }
-        Some(Lookup {
+        let l = Lookup {
             corners: out,
             centre,
             radius,
             at: rel,
             rotation: pose.rotation,
-        })
+        };
+        Some((l, pivot))
     }
 }
 
@@ -511,7 +525,8 @@ mod tests {
             bright: &bright,
             spheres: &[],
             cosine_in_cut: None,
-            pivot: Pivot::Outline(&o),
+            pivot: Some(Pivot::Outline(&o)),
+            contact: None,
         };
         let run = |offsets: [f32; 4]| {
             let mut corners: [LeafLookup; 4] = Default::default();

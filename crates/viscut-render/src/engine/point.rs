@@ -6,6 +6,8 @@
 //! points its pixels show where the ground's vertex colours change too fast for a
 //! triangle to interpolate (`crate::raster::detail`).
 
+use std::sync::Arc;
+
 use glam::{Quat, Vec3};
 use rayon::prelude::*;
 use viscut_core::merge::MergedCut;
@@ -13,17 +15,18 @@ use viscut_core::shade::ShadeContext;
 use viscut_core::svc::SvcFunction;
 
 use super::Engine;
+use super::contact::{ContactShading, CorrectionScratch, ParallaxInputs, corrected_color};
 use super::object::Receiver;
-use super::parallax::{BrightLeaves, Outline, Parallax, ParallaxScratch, Pivot};
+use super::parallax::{Parallax, Pivot};
 use crate::RenderError;
-use viscut_core::sphere::NearestDirection;
 
 /// Whether a ground point's brightest directions are corrected for parallax
 /// (`super::parallax`; a choice, docs/DESIGN.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PointParallax {
-    /// The field's bilinear blend, as at a vertex.
+    /// As at a vertex: the field's bilinear blend, but near contact as the engine's
+    /// [`ContactShading`] says.
     Off,
     /// The `count` brightest leaves (those with at least 1% of the brightest's
     /// luminance) read through each corner's parallax.
@@ -106,6 +109,7 @@ impl Engine {
         let mut kept = self.cache.frames_to_shade(true);
         kept.extend(frames.iter().copied());
         self.lighting.prepare_frames(&self.tree, (&frames, &kept));
+        let inputs = self.parallax_inputs(parallax);
         let lighting = &self.lighting;
         let cosine = self.ground.function == SvcFunction::Visibility;
         let contexts: Vec<(Quat, ShadeContext<'_>)> = frames
@@ -118,15 +122,13 @@ impl Engine {
                 )
             })
             .collect();
-        let inputs = self.parallax_inputs(parallax);
-        let par = inputs.as_ref().map(|i| Parallax {
-            tree: &self.tree,
-            nearest: &i.nearest,
-            objects: &self.objects,
-            bright: &i.bright,
-            spheres: &i.spheres,
-            cosine_in_cut: (!cosine).then(|| self.objects[g].world_normal(0)),
-            pivot: i.outline.as_ref().map_or(Pivot::Centre, Pivot::Outline),
+        let par = inputs.as_ref().map(|i| {
+            let pivot = match parallax {
+                PointParallax::Off => None,
+                PointParallax::Bright { .. } => Some(Pivot::Centre),
+                PointParallax::Outline { .. } => i.outline.as_ref().map(Pivot::Outline),
+            };
+            i.parallax((&self.tree, &self.objects, g), pivot, self.contact, cosine)
         });
         let shader = PointShader {
             obj: &self.objects[g],
@@ -135,43 +137,27 @@ impl Engine {
             cosine,
             contexts: &contexts,
             par: par.as_ref(),
-            first: self.tree.leaf_count() - 1,
         };
         Ok(merged
             .par_iter()
             .zip(points)
-            .map_init(
-                || (ParallaxScratch::default(), Vec::new()),
-                |scratch, (m, p)| shader.color(m, p, scratch),
-            )
+            .map_init(CorrectionScratch::default, |scratch, (m, p)| {
+                shader.color(m, p, scratch)
+            })
             .collect())
     }
 
-    /// What the parallax correction reads: the leaves it corrects, a nearest-leaf
-    /// lookup, and every object's bounding sphere; `None` for [`PointParallax::Off`] or
-    /// a light with no leaf to correct.
-    fn parallax_inputs(&self, parallax: PointParallax) -> Option<ParallaxInputs> {
+    /// What the parallax correction reads: `None` for [`PointParallax::Off`] with
+    /// [`ContactShading::Blend`], or a light with no leaf to correct. Without a
+    /// correction elsewhere the engine's own inputs serve, as at its vertices.
+    fn parallax_inputs(&mut self, parallax: PointParallax) -> Option<Arc<ParallaxInputs>> {
         let (count, outline) = match parallax {
-            PointParallax::Off => return None,
-            PointParallax::Bright { count } => (count, false),
+            PointParallax::Off => return self.contact_inputs(),
+            PointParallax::Bright { count } => (count, self.contact == ContactShading::Outline),
             PointParallax::Outline { count } => (count, true),
         };
-        let bright = BrightLeaves::of(&self.lighting.light, count, 0.01);
-        if bright.leaves.is_empty() {
-            return None;
-        }
-        let spheres = self
-            .objects
-            .iter()
-            .map(|o| o.mesh.bounding_sphere())
-            .collect();
-        let outline = outline.then(|| Outline::of(&self.tree, &bright));
-        Some(ParallaxInputs {
-            outline,
-            bright,
-            nearest: NearestDirection::new(self.tree.leaf_dirs()),
-            spheres,
-        })
+        let scene = (&*self.tree, &self.lighting.light, &self.objects[..]);
+        ParallaxInputs::new(scene, count, outline).map(Arc::new)
     }
 
     /// The merged cut of each point of ground `g`, and its frame.
@@ -196,18 +182,6 @@ impl Engine {
     }
 }
 
-/// What [`Parallax`] borrows.
-struct ParallaxInputs {
-    /// The leaves corrected.
-    bright: BrightLeaves,
-    /// A nearest-leaf lookup.
-    nearest: NearestDirection,
-    /// Every object's bounding sphere (centre, radius).
-    spheres: Vec<(Vec3, f32)>,
-    /// The bright leaves' neighbourhoods, for [`Pivot::Outline`].
-    outline: Option<Outline>,
-}
-
 /// Shades merged points of one ground.
 struct PointShader<'a> {
     obj: &'a super::Object,
@@ -217,8 +191,6 @@ struct PointShader<'a> {
     contexts: &'a [(Quat, ShadeContext<'a>)],
     /// The parallax correction, if any.
     par: Option<&'a Parallax<'a>>,
-    /// The first leaf's level-order index.
-    first: usize,
 }
 
 impl PointShader<'_> {
@@ -228,7 +200,7 @@ impl PointShader<'_> {
         &self,
         (m, f): &(MergedCut, Quat),
         p: &GroundPoint,
-        (scratch, deltas): &mut (ParallaxScratch, Vec<(u32, f32)>),
+        scratch: &mut CorrectionScratch,
     ) -> Vec3 {
         let (_, ctx) = self
             .contexts
@@ -238,23 +210,13 @@ impl PointShader<'_> {
         let n = self.obj.world_normal(0);
         let wo = (self.eye - p.x).normalize_or(n);
         let inv = f.inverse();
-        let (nf, wof) = (inv * n, inv * wo);
-        deltas.clear();
-        if let (Some(par), true) = (self.par, *f == Quat::IDENTITY) {
-            par.corrections((self.g, p.x), m, scratch, deltas);
-            if self.cosine {
-                for (k, d) in deltas.iter_mut() {
-                    *d *= nf.dot(ctx.node_dirs[self.first + *k as usize]).max(0.0);
-                }
-            }
-        }
-        self.obj.vertex_shading().color_at(p.albedo, |b| {
-            let c = ctx.shade(m, b, nf, wof);
-            if deltas.is_empty() {
-                c
-            } else {
-                c + ctx.shade_leaf_list(deltas, b, nf, wof)
-            }
-        })
+        let shading = self.obj.vertex_shading();
+        corrected_color(
+            self.par,
+            ((self.g, p.x), (m, *f)),
+            (ctx, inv * n, inv * wo, self.cosine),
+            scratch,
+            |shade| shading.color_at(p.albedo, shade),
+        )
     }
 }

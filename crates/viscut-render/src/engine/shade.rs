@@ -10,6 +10,7 @@ use viscut_core::shade::ShadeContext;
 use viscut_core::svc::SvcFunction;
 
 use super::Engine;
+use super::contact::{CorrectionScratch, corrected_color};
 use super::object::ObjectKind;
 
 /// Which direction of a node shading uses (see [`viscut_core::light::LightTree`]).
@@ -35,6 +36,7 @@ impl Engine {
     /// vertex merged in a turned frame (`super::frame`) is shaded there: with that
     /// frame's light tree, its normal and view direction taken into the frame.
     pub(super) fn shade(&mut self, eye: Vec3) -> (usize, f64) {
+        let contact = self.contact_inputs();
         let all = self.cache.take_shade_all();
         let frames = self.cache.frames_to_shade(all);
         let kept = self.cache.frames_to_shade(true);
@@ -56,6 +58,13 @@ impl Engine {
                     (f, ctx)
                 })
                 .collect();
+            // A ground's vertices near contact read the objects' ground fields as
+            // `super::contact` says.
+            let cosine = self.ground.function == SvcFunction::Visibility;
+            let par = contact
+                .as_ref()
+                .filter(|_| obj.is_ground())
+                .map(|c| c.parallax((&self.tree, &self.objects, i), None, self.contact, cosine));
             let slot = self.cache.shade_slot(i);
             let (merged, frames_of) = (slot.merged, slot.frames);
             let shading = obj.vertex_shading();
@@ -65,7 +74,7 @@ impl Engine {
                 .zip(slot.needs.par_iter_mut())
                 .enumerate()
                 .filter(|(_, (_, need))| all || **need)
-                .map(|(v, (c, need))| {
+                .map_init(CorrectionScratch::default, |scratch, (v, (c, need))| {
                     *need = false;
                     let f = frames_of[v];
                     let (_, ctx) = contexts
@@ -81,7 +90,16 @@ impl Engine {
                         viscut_core::shade::prefetch(next);
                     }
                     let m = &merged[v];
-                    *c = shading.color(v, |b| ctx.shade(m, b, n, wo));
+                    *c = match &par {
+                        None => shading.color(v, |b| ctx.shade(m, b, n, wo)),
+                        Some(p) => corrected_color(
+                            Some(p),
+                            ((i, x), (m, f)),
+                            (ctx, n, wo, cosine),
+                            scratch,
+                            |shade| shading.color(v, shade),
+                        ),
+                    };
                     1usize
                 })
                 .sum::<usize>();

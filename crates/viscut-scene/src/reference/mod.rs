@@ -362,15 +362,16 @@ impl Tracing<'_> {
             return;
         }
         hits.resize(dirs.len(), false);
-        let (offset, tnear) = self.offset_at(x, n, at.eps);
-        // A ground's own triangles lie below the offset origin, out of reach of rays
-        // that leave its upper side, so its t_near only has to absorb rounding; one as
-        // long as the offset would skip any surface the origin lies inside of or next to
-        // (a leg standing on the ground, whose faces pass within ε of a ground vertex).
-        let tnear = if at.planar {
-            tnear.min(0.01 * at.eps)
+        // A ground's own triangles lie in its plane, out of reach of rays that leave its
+        // upper side, so its rays need an offset and a t_near of rounding only. One as
+        // long as ε would skip any surface the origin lies inside of or next to (a leg
+        // standing on the ground, whose faces pass within ε of a ground vertex), and
+        // lift the origin out of the thin wedge of air under a rounded rim resting on
+        // the ground, through which a low sun reaches points of the plane itself.
+        let (offset, tnear) = if at.planar {
+            (0.01 * at.eps, 0.01 * at.eps)
         } else {
-            tnear
+            self.offset_at(x, n, at.eps)
         };
         self.occ.occluded_from(x + n * offset, dirs, tnear, hits);
         self.rays.fetch_add(dirs.len() as u64, Ordering::Relaxed);
