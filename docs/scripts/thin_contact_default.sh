@@ -54,4 +54,4 @@ done
 # cargo build --release --features embree -p viscut).
 VISCUT_ALLOW="$(dirname "$map")" "$here/target/release/viscut" bench --scene none \
   --contact-scene "$w/table-15.toml" --contact-scene "$w/camel-15.toml" \
-  --contact-scene "$w/triceratops-15.toml" -o "$w/bench" -q | grep -A8 "further scenes"
+  --contact-scene "$w/triceratops-15.toml" -o "$w/bench" -q | sed -n '/further scenes/,/^$/p' 

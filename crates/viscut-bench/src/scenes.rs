@@ -98,8 +98,8 @@ pub enum SceneSelection {
     Bunny,
     /// Every scene, in [`BenchScene::ALL`]'s order.
     All,
-    /// None (only the `--contact-scene` files).
-    None,
+    /// No Table 1 scene (only the `--contact-scene` files).
+    Nothing,
 }
 
 viscut_choice::choices! {
@@ -107,7 +107,7 @@ viscut_choice::choices! {
     Teapot => "teapot",
     Bunny => "bunny",
     All => "all",
-    None => "none",
+    Nothing => "none",
 }
 
 impl SceneSelection {
@@ -117,7 +117,7 @@ impl SceneSelection {
             SceneSelection::Teapot => vec![BenchScene::Teapot],
             SceneSelection::Bunny => vec![BenchScene::Bunny],
             SceneSelection::All => BenchScene::ALL.to_vec(),
-            SceneSelection::None => Vec::new(),
+            SceneSelection::Nothing => Vec::new(),
         }
     }
 }

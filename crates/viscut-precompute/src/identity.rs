@@ -42,6 +42,7 @@ pub fn source_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     let height = params.ground_field_height();
     if height.is_some() {
         h.update(crate::tracers::GROUND_LIFT_RULE);
+        h.update(&crate::tracers::GROUND_LIFT.to_le_bytes());
     }
     if height.is_some() && params.ground_field.refines() {
         // The refinement's fixed rules decide its points as much as its parameters.
@@ -89,6 +90,7 @@ pub fn vcf_hash(mesh: &Mesh, params: &PrecomputeParams) -> [u8; 32] {
     if params.ground_field_height().is_some() {
         // A donor's ground cuts are taken over with its VCF cuts.
         h.update(crate::tracers::GROUND_LIFT_RULE);
+        h.update(&crate::tracers::GROUND_LIFT.to_le_bytes());
     }
     let part = (
         &params.directions,

@@ -166,24 +166,31 @@ fn ground_vertices_in_refined_cells_read_the_sun_through_the_outline() {
         }
     }
     assert!(changed >= 10, "{changed} vertices changed");
-    // The correction follows moves and lighting edits as a full recompute makes it.
+    // The correction follows a move, then a lighting edit, as a full recompute makes it.
     let to = Vec3::new(0.0317, 0.0, -0.0481);
+    let fresh = |rotation: Option<f32>| {
+        let s = scene_n(d.path(), 0.03, [to.x, to.z], n);
+        let (mut f, _) = build_engine(&s, &BuildOptions::default()).unwrap();
+        if let Some(r) = rotation {
+            f.set_rotation(r).unwrap();
+        }
+        f.update(eye);
+        f
+    };
+    let same = |e: &Engine, f: &Engine, after: &str| {
+        for i in 0..2 {
+            for (v, (a, b)) in e.colors(i).iter().zip(f.colors(i)).enumerate() {
+                assert!(
+                    (*a - *b).abs().max_element() <= 1e-6 * b.max_element().max(1e-3),
+                    "object {i} vertex {v} after {after}: {a}, afresh {b}"
+                );
+            }
+        }
+    };
     outline.move_object(0, to);
+    outline.update(eye);
+    same(&outline, &fresh(None), "the move");
     outline.set_rotation(0.9).unwrap();
     outline.update(eye);
-    let (mut fresh, _) = build_engine(
-        &scene_n(d.path(), 0.03, [to.x, to.z], n),
-        &BuildOptions::default(),
-    )
-    .unwrap();
-    fresh.set_rotation(0.9).unwrap();
-    fresh.update(eye);
-    for i in 0..2 {
-        for (v, (a, b)) in outline.colors(i).iter().zip(fresh.colors(i)).enumerate() {
-            assert!(
-                (*a - *b).abs().max_element() <= 1e-6 * b.max_element().max(1e-3),
-                "object {i} vertex {v}: {a} after the edits, {b} afresh"
-            );
-        }
-    }
+    same(&outline, &fresh(Some(0.9)), "the lighting edit");
 }

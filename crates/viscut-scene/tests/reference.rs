@@ -11,22 +11,27 @@ use viscut_scene::folders::Folders;
 use viscut_scene::reference::{ReferenceOptions, reference_colors};
 use viscut_scene::scene::Scene;
 
-/// The small precomputation of these scenes, but for the data folder.
-const SMALL: &str = "[precompute]
-log2_n = 10
+/// The small precomputation of these scenes with N = 2^`log2_n`, but for the data
+/// folder.
+fn small(log2_n: u32) -> String {
+    format!(
+        "[precompute]
+log2_n = {log2_n}
 spheres = 4
 grid = 4
 ground_rings = 8
 ground_far_rings = 4
 ground_sectors = 16
-";
+"
+    )
+}
 
 /// A ball whose lowest point is `gap` above a ground, under a sky whose lower
 /// hemisphere is bright (0.5) and upper one dark but for the sun.
 fn scene(cache: &Path, gap: f32, x: f32) -> Scene {
     let text = format!(
         r#"
-{SMALL}cache = "{}"
+{small}cache = "{}"
 
 [environment]
 sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 8.0, sun_radiance = 100.0, sun_color = [1.0, 1.0, 1.0], zenith = [0.0, 0.0, 0.0], horizon = [0.0, 0.0, 0.0], ground = [0.5, 0.5, 0.5], width = 256 }}
@@ -47,6 +52,7 @@ resolution = 9
 material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 "#,
         cache.display(),
+        small = small(10),
         z = 0.6 * x
     );
     let folders = Folders::allowing([cache]).unwrap();
@@ -103,18 +109,19 @@ fn a_vertex_just_above_the_ground_facing_it_is_in_its_shadow() {
     }
 }
 
-/// A closed box standing on a ground whose grid vertex at the origin lies `inset` inside
-/// the box's +x face (outside it where `inset` is negative), under a uniform sky.
-fn box_scene(dir: &Path, inset: f32) -> Scene {
+/// A closed box whose bottom face lies `gap` above a ground (0: on it) and whose +x face
+/// lies `inset` beyond the ground's grid vertex at the origin (short of it where `inset`
+/// is negative), under a uniform sky, N = 2^`log2_n`.
+fn box_scene(dir: &Path, (gap, inset): (f32, f32), log2_n: u32) -> Scene {
     let obj = viscut_testkit::boxes::boxes_obj(&[(
-        Vec3::new(-0.2, 0.0, -0.1),
+        Vec3::new(-0.2, gap, -0.1),
         Vec3::new(inset, 0.3, 0.1),
     )]);
-    let mesh = dir.join(format!("box{inset}.obj"));
+    let mesh = dir.join(format!("box{gap}-{inset}.obj"));
     std::fs::write(&mesh, obj).unwrap();
     let text = format!(
         r#"
-{SMALL}cache = "{}"
+{small}cache = "{}"
 
 [environment]
 sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 2.0, sun_radiance = 0.01, sun_color = [1.0, 1.0, 1.0], zenith = [1.0, 1.0, 1.0], horizon = [1.0, 1.0, 1.0], ground = [0.0, 0.0, 0.0], width = 256 }}
@@ -132,10 +139,29 @@ resolution = 9
 material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
 "#,
         dir.display(),
-        mesh.display()
+        mesh.display(),
+        small = small(log2_n)
     );
     let folders = Folders::allowing([dir]).unwrap();
     Scene::parse(&text, Path::new("box-test.toml"), Path::new("."), &folders).unwrap()
+}
+
+/// The reference's colour (red) at the ground's vertex at the origin.
+fn reference_at_the_origin(s: &Scene) -> f32 {
+    let (e, _) = build_engine(s, &BuildOptions::default()).unwrap();
+    let ground = &e.objects()[1];
+    let v = ground
+        .world_positions()
+        .iter()
+        .position(|p| p.length() < 1e-6)
+        .expect("a ground vertex at the origin");
+    let opts = ReferenceOptions {
+        backend: viscut_trace::Backend::best(),
+        ray_offset: 1e-4,
+        progress: false,
+    };
+    let (r, _) = reference_colors(&e, Vec3::new(2.0, 1.0, 2.0), &opts).unwrap();
+    r[1][v].x
 }
 
 #[test]
@@ -144,24 +170,10 @@ fn a_ground_vertex_just_inside_a_standing_box_is_dark_and_one_just_outside_is_no
     // 5·10⁻⁵ from the face, under the ray offset of the ground's vertices (10⁻⁴ of its
     // radius 2.83): rays from inside leave through the face within t_near unless a
     // ground's t_near stays at rounding.
-    let mut seen = Vec::new();
-    for inset in [5e-5f32, -5e-5] {
-        let s = box_scene(d.path(), inset);
-        let (e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
-        let ground = &e.objects()[1];
-        let v = ground
-            .world_positions()
-            .iter()
-            .position(|p| p.length() < 1e-6)
-            .expect("a ground vertex at the origin");
-        let opts = ReferenceOptions {
-            backend: viscut_trace::Backend::best(),
-            ray_offset: 1e-4,
-            progress: false,
-        };
-        let (r, _) = reference_colors(&e, Vec3::new(2.0, 1.0, 2.0), &opts).unwrap();
-        seen.push(r[1][v].x);
-    }
+    let seen: Vec<f32> = [5e-5f32, -5e-5]
+        .iter()
+        .map(|&inset| reference_at_the_origin(&box_scene(d.path(), (0.0, inset), 10)))
+        .collect();
     // Unshadowed, the uniform sky gives albedo × 1 = 0.5; beside the box's face half
     // the sky is left, less what the box's top hides.
     assert!(
@@ -176,54 +188,6 @@ fn a_ground_vertex_just_inside_a_standing_box_is_dark_and_one_just_outside_is_no
     );
 }
 
-/// A closed box whose bottom face lies `gap` above a ground, its +x face `inset` beyond
-/// the ground's grid vertex at the origin (which the box overhangs), under a uniform sky.
-fn raised_box_scene(dir: &Path, gap: f32, inset: f32) -> Scene {
-    let obj = viscut_testkit::boxes::boxes_obj(&[(
-        Vec3::new(-0.2, gap, -0.1),
-        Vec3::new(inset, 0.3, 0.1),
-    )]);
-    let mesh = dir.join(format!("raised{gap}-{inset}.obj"));
-    std::fs::write(&mesh, obj).unwrap();
-    let text = format!(
-        r#"
-[precompute]
-log2_n = 12
-spheres = 4
-grid = 4
-ground_rings = 8
-ground_far_rings = 4
-ground_sectors = 16
-cache = "{}"
-
-[environment]
-sky = {{ sun_elevation = 50.0, sun_azimuth = 30.0, sun_radius = 2.0, sun_radiance = 0.0, sun_color = [1.0, 1.0, 1.0], zenith = [1.0, 1.0, 1.0], horizon = [1.0, 1.0, 1.0], ground = [0.0, 0.0, 0.0], width = 512 }}
-
-[[object]]
-name = "box"
-mesh = "{}"
-material = {{ model = "lambert", albedo = [0.8, 0.8, 0.8] }}
-
-[[object]]
-name = "ground"
-primitive = "ground"
-size = 4.0
-resolution = 9
-material = {{ model = "lambert", albedo = [0.5, 0.5, 0.5] }}
-"#,
-        dir.display(),
-        mesh.display()
-    );
-    let folders = Folders::allowing([dir]).unwrap();
-    Scene::parse(
-        &text,
-        Path::new("raised-test.toml"),
-        Path::new("."),
-        &folders,
-    )
-    .unwrap()
-}
-
 #[test]
 fn a_ground_vertex_under_a_rim_a_hair_above_the_ground_sees_the_sky_through_the_gap() {
     // The box's bottom 10⁻⁴ above the plane, under the ray offset of the ground's
@@ -236,24 +200,14 @@ fn a_ground_vertex_under_a_rim_a_hair_above_the_ground_sees_the_sky_through_the_
     // would see k shrink to 0.65 and the fraction halve.
     let d = tempfile::tempdir().unwrap();
     let (gap, inset) = (1e-4f32, 1e-4f32);
-    let s = raised_box_scene(d.path(), gap, inset);
-    let (e, _) = build_engine(&s, &BuildOptions::default()).unwrap();
-    let ground = &e.objects()[1];
-    let v = ground
-        .world_positions()
-        .iter()
-        .position(|p| p.length() < 1e-6)
-        .expect("a ground vertex at the origin");
-    let opts = ReferenceOptions {
-        backend: viscut_trace::Backend::best(),
-        ray_offset: 1e-4,
-        progress: false,
-    };
-    let (r, _) = reference_colors(&e, Vec3::new(2.0, 1.0, 2.0), &opts).unwrap();
+    let got = f64::from(reference_at_the_origin(&box_scene(
+        d.path(),
+        (gap, inset),
+        12,
+    )));
     let k = f64::from(gap / inset);
     let exact = 0.5 * 0.5 * (1.0 - 1.0 / (1.0 + k * k).sqrt());
-    let got = f64::from(r[1][v].x);
-    // The 2^12 directions sample the slit (a fifth of the upper hemisphere) within a few
+    // The 2^12 directions sample the slit (a quarter of the upper hemisphere) within a few
     // percent; the lifted origin's value would be 0.55 times the exact one.
     assert!(
         (got - exact).abs() < 0.12 * exact,

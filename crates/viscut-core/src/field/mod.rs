@@ -64,7 +64,7 @@
 //! (`refine`, [`Refinement`]): a cell whose 4 corner cuts differ ([`refine::spread`]
 //! above `contact_spread`) and whose centre lies within `contact` · r of the surface is
 //! split, level by level, until its edges are under `contact_cell` · r (the
-//! precomputation's further rules — distance, enclosure, a budget — are in
+//! precomputation's further rules — distance, a budget — are in
 //! docs/DESIGN.md, "Ground fields near contact"). A lookup
 //! in a refined cell descends to the leaf holding the point and interpolates that leaf's
 //! 4 corners bilinearly, so the weights still sum to 1.

@@ -53,6 +53,8 @@ pub(super) struct ShadeSlot<'a> {
     pub merged: &'a [MergedCut],
     /// Their frames.
     pub frames: &'a [Quat],
+    /// Whether each cut is a drag's preview (`Fidelity::Preview`).
+    pub approximate: &'a [bool],
     /// Whether each vertex needs shading (cleared as it is shaded).
     pub needs: &'a mut [bool],
     /// The colours.
@@ -269,6 +271,7 @@ impl MergedCutCache {
         ShadeSlot {
             merged: &self.merged[i],
             frames: &self.frames[i],
+            approximate: &self.approximate[i],
             needs: &mut self.needs_shade[i],
             colors: &mut self.colors[i],
         }

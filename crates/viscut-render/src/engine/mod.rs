@@ -94,6 +94,19 @@ use lighting::Lighting;
 use merge::MergeConfig;
 use partial::PartialProducts;
 
+/// `r` normalised, and a rotation by an angle of rounding (a whole turn gives q ≈ ±1)
+/// taken for none, so that the object and the vertices around it are merged and shaded
+/// as unturned (in the world frame, `frame`, with the corrections near contact of
+/// `contact`), whether it was built so or turned there.
+pub fn canonical_rotation(r: Quat) -> Quat {
+    let r = r.normalize();
+    if r.xyz().length() < 1e-6 {
+        Quat::IDENTITY
+    } else {
+        r
+    }
+}
+
 /// Times of the last update, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct UpdateTimes {
@@ -162,7 +175,7 @@ impl Engine {
         let mut objects = objects;
         for o in &mut objects {
             o.check_rotation()?;
-            o.rotation = o.rotation.normalize();
+            o.rotation = canonical_rotation(o.rotation);
         }
         Ok(Self {
             tree,
@@ -317,19 +330,14 @@ impl Engine {
     }
 
     /// Puts object i at `pose` (a move, a turn or both), marking stale exactly the
-    /// merges it changes; a move and a turn cost the same rule (`moves`).
+    /// merges it changes; a move and a turn cost the same rule (`moves`). A rotation
+    /// by an angle of rounding is taken for none ([`canonical_rotation`]).
     pub fn set_pose(&mut self, i: usize, pose: Pose) -> Result<(), RenderError> {
         let old = self.objects[i].pose();
-        // A rotation by an angle of rounding (a whole turn gives q ≈ ±1) is no turn, so
-        // that the object and the vertices around it are merged and shaded as unturned
-        // (the world frame: `frame`, and the corrections near contact of `contact`).
-        let rotation = pose.rotation.normalize();
-        let rotation = if rotation.xyz().length() < 1e-6 {
-            Quat::IDENTITY
-        } else {
-            rotation
+        let pose = Pose {
+            rotation: canonical_rotation(pose.rotation),
+            ..pose
         };
-        let pose = Pose { rotation, ..pose };
         if old == pose {
             return Ok(());
         }

@@ -66,7 +66,7 @@ impl Engine {
                 .filter(|_| obj.is_ground())
                 .map(|c| c.parallax((&self.tree, &self.objects, i), None, self.contact, cosine));
             let slot = self.cache.shade_slot(i);
-            let (merged, frames_of) = (slot.merged, slot.frames);
+            let (merged, frames_of, approximate) = (slot.merged, slot.frames, slot.approximate);
             let shading = obj.vertex_shading();
             count += slot
                 .colors
@@ -90,7 +90,9 @@ impl Engine {
                         viscut_core::shade::prefetch(next);
                     }
                     let m = &merged[v];
-                    *c = match &par {
+                    // A preview's cut blends no corners, so there is nothing to
+                    // correct: it is corrected when merged exactly again.
+                    *c = match par.as_ref().filter(|_| !approximate[v]) {
                         None => shading.color(v, |b| ctx.shade(m, b, n, wo)),
                         Some(p) => corrected_color(
                             Some(p),

@@ -16,7 +16,11 @@
 //! x → x + εn is halved until it is clear (one any-hit ray per halving, only for such
 //! vertices): clear at length ℓ, the surface lies in (ℓ, 2ℓ], so the origin goes to
 //! x + (ℓ/2) n with t_near = ℓ/4, in front of it. Surfaces nearer than ε/100 along n
-//! are taken for the vertex's own (its adjacent faces meet it at t = 0).
+//! are taken for the vertex's own (its adjacent faces meet it at t = 0). A ground's
+//! vertices and points, whose plane is behind every ray leaving its upper side, start
+//! their rays ε/100 above it with t_near = ε/100 (per vertex and per pixel), as the
+//! precomputation traces its ground fields (docs/DESIGN.md, "Rays that start next to a
+//! surface").
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -331,7 +335,8 @@ impl Tracing<'_> {
 
     /// Fills the leaf values of `scratch` with Ṽ = V · max(0, n·ω) at every leaf for the
     /// point x with normal n (`at`): each direction above x is traced from the offset
-    /// origin (`offset_at`, with `at`'s ray offset), or only those within one of `cones`
+    /// origin (`offset_at`, with `at`'s ray offset; ε/100 above a ground's point, with
+    /// t_near ε/100), or only those within one of `cones`
     /// ((axis, cosine of the half-angle): the directions that may hit something) when
     /// given, the others counted visible; grounds that occlude as planes test their
     /// plane.
