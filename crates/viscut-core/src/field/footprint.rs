@@ -171,24 +171,10 @@ fn crossing(u: Vec3, v: Vec3, level: f32) -> [f32; 2] {
     [u.x + s * (v.x - u.x), u.z + s * (v.z - u.z)]
 }
 
+/// A closed box [lo, hi] for the tests (the testkit's boxes).
 #[cfg(test)]
 pub(super) fn cube(lo: Vec3, hi: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let p = (0..8)
-        .map(|i| Vec3::select(glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo))
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let t = quads
-        .iter()
-        .flat_map(|q: &[u32; 4]| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-        .collect();
-    (p, t)
+    viscut_testkit::boxes::boxes(&[(lo, hi)])
 }
 
 #[cfg(test)]

@@ -52,9 +52,10 @@ viscut_choice::choices! {
     Outline => "outline",
 }
 
-/// How many of the brightest leaves a correction reads, and the fraction of the
-/// brightest's luminance a leaf must have to be one of them.
-const BRIGHT: (usize, f32) = (64, 0.01);
+/// How many of the brightest leaves a correction reads (as the per-pixel corrections
+/// do by default), and the fraction of the brightest's luminance a leaf must have to be
+/// one of them.
+const BRIGHT: (usize, f32) = (super::PointParallax::BRIGHT_LEAVES, 0.01);
 
 /// What the parallax corrections read, made once for a light: the leaves corrected, a
 /// nearest-leaf lookup, every object's bounding sphere and, for the outline's signed
