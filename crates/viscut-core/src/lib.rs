@@ -33,6 +33,7 @@ pub mod cut;
 pub mod error;
 pub mod field;
 pub mod format;
+pub mod gnomonic;
 pub mod lanes;
 pub mod light;
 pub mod merge;

@@ -37,6 +37,7 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use crate::error::CoreError;
+use crate::gnomonic::Gnomonic;
 
 /// How the leaves of the direction tree are ordered.
 #[derive(
@@ -95,6 +96,7 @@ pub struct DirectionTree {
     node_cone_cos: Vec<f32>,
     node_cone_sin: Vec<f32>,
     node_cone_bounds: Vec<[f32; 4]>,
+    gnomonic: Gnomonic,
 }
 
 impl DirectionTree {
@@ -162,6 +164,7 @@ impl DirectionTree {
             .map(|c| (1.0 - c * c).max(0.0).sqrt())
             .collect();
         let node_cone_bounds = cone_bounds(&node_dirs, &node_cone_cos, &node_cone_sin);
+        let gnomonic = Gnomonic::new(&leaf_dirs);
         Ok(Self {
             height,
             ordering,
@@ -171,7 +174,14 @@ impl DirectionTree {
             node_cone_cos,
             node_cone_sin,
             node_cone_bounds,
+            gnomonic,
         })
+    }
+
+    /// The leaves' gnomonic projections onto a horizontal plane and the nodes' boxes
+    /// around them ([`crate::gnomonic`]).
+    pub fn gnomonic(&self) -> &Gnomonic {
+        &self.gnomonic
     }
 
     /// Height H of the root (log2 N).

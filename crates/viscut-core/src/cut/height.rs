@@ -98,6 +98,23 @@ impl<'a> HeightCutRef<'a> {
         self.values.get(self.first + i)
     }
 
+    /// Decodes into `out` (cleared first), in one loop over the heights and one over
+    /// the values.
+    pub fn decode_into(&self, out: &mut Cut) {
+        let (hs, vs) = out.parts_mut();
+        hs.clear();
+        vs.clear();
+        if self.len == 1 {
+            hs.push(self.big_h as u8);
+        } else {
+            let h = self.heights;
+            hs.extend(
+                (self.first..self.first + self.len).map(|j| (h[j >> 1] >> ((j & 1) << 2)) & 15),
+            );
+        }
+        self.values.decode_range(self.first, self.len, vs);
+    }
+
     /// Decodes into an in-memory cut.
     pub fn to_cut(&self) -> Cut {
         let mut c = Cut::default();

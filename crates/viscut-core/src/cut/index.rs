@@ -106,6 +106,16 @@ impl<'a> IndexCutRef<'a> {
         self.values.get(self.first + i)
     }
 
+    /// Decodes into `out` (cleared first) without checking validity: heights from the
+    /// indices of a tree of height `big_h`.
+    pub fn decode_into(&self, big_h: u32, out: &mut Cut) {
+        let (hs, vs) = out.parts_mut();
+        hs.clear();
+        vs.clear();
+        hs.extend((0..self.len).map(|i| crate::tree::index_height(big_h, self.index(i)) as u8));
+        self.values.decode_range(self.first, self.len, vs);
+    }
+
     /// Decodes into an in-memory cut, checking validity.
     pub fn to_cut(&self, big_h: u32) -> Result<Cut, CoreError> {
         let idx: Vec<u32> = (0..self.len).map(|i| self.index(i)).collect();

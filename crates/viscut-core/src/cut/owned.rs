@@ -86,6 +86,11 @@ impl Cut {
         &mut self.values
     }
 
+    /// Both streams, to be filled in place by a decoder; they must stay equally long.
+    pub(crate) fn parts_mut(&mut self) -> (&mut Vec<u8>, &mut Vec<f32>) {
+        (&mut self.heights, &mut self.values)
+    }
+
     /// Iterates over (height, first leaf, value).
     pub fn iter(&self) -> impl Iterator<Item = (u32, u32, f32)> + '_ {
         let mut c = 0u32;

@@ -238,6 +238,15 @@ impl AnyCutRef<'_> {
         self.len() == 0
     }
 
+    /// Decodes into `out` (cleared first) without checking validity, in a tree of
+    /// height `big_h`.
+    pub fn decode_into(&self, big_h: u32, out: &mut Cut) {
+        match self {
+            AnyCutRef::Height(c) => c.decode_into(out),
+            AnyCutRef::Index(c) => c.decode_into(big_h, out),
+        }
+    }
+
     /// Decodes into an in-memory cut.
     pub fn to_cut(&self, big_h: u32) -> Result<Cut, CoreError> {
         match self {

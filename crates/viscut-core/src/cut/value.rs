@@ -92,6 +92,24 @@ impl<'a> ValuesRef<'a> {
         }
     }
 
+    /// Appends the values of global nodes [first, first + len) to `out`, decoded in one
+    /// loop per coding.
+    pub fn decode_range(&self, first: usize, len: usize, out: &mut Vec<f32>) {
+        match self {
+            ValuesRef::F32(b) => out.extend(
+                b[4 * first..4 * (first + len)]
+                    .chunks_exact(4)
+                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+            ),
+            ValuesRef::U8(b) => {
+                out.extend(b[first..first + len].iter().map(|&q| U8_TABLE[q as usize]))
+            }
+            ValuesRef::Bit(b) => {
+                out.extend((first..first + len).map(|j| ((b[j >> 3] >> (j & 7)) & 1) as f32))
+            }
+        }
+    }
+
     /// Value of global node j.
     #[inline(always)]
     pub fn get(&self, j: usize) -> f32 {

@@ -16,14 +16,21 @@
 //! is exactly the zero-threshold cut of the leaf-wise visibility, i.e. what a VCF would
 //! store at x with infinite resolution, and it costs a number of node tests proportional
 //! to the polygon's outline on the sphere, not to N.
+//!
+//! A horizontal ground seen from above is multiplied with an SVC through the gnomonic
+//! projection instead ([`projected`]): it blocks the directions whose projections lie
+//! in one convex polygon (an axis-aligned rectangle for an unturned ground), tested per
+//! node against precomputed boxes ([`crate::gnomonic`]).
 
 use glam::Vec3;
 
 mod product;
+mod projected;
 mod silhouette;
 
 use crate::cut::Cut;
 use crate::tree::DirectionTree;
+use projected::HorizontalPolygon;
 use silhouette::Silhouette;
 
 /// A convex planar polygon that blocks light (counter-clockwise or clockwise corners).
@@ -37,6 +44,9 @@ pub struct PlanarOccluder {
     /// product), without a cross product per test. It rounds differently from the cross
     /// product only for a point within rounding of the edge.
     edges: Vec<(Vec3, Vec3)>,
+    /// The polygon as one of a horizontal plane, if it is one: [`PlanarOccluder::multiply`]
+    /// then goes through the gnomonic projection.
+    rect: Option<HorizontalPolygon>,
 }
 
 /// What the occlusion cut of a [`PlanarOccluder`] at a point depends on
@@ -71,11 +81,13 @@ impl PlanarOccluder {
         let normal = normal.try_normalize()?;
         let offset = normal.dot(corners[0]);
         let edges = Self::edge_planes(&corners, normal);
+        let rect = HorizontalPolygon::of(&corners);
         Some(Self {
             corners,
             normal,
             offset,
             edges,
+            rect,
         })
     }
 
@@ -102,6 +114,7 @@ impl PlanarOccluder {
             normal: Vec3::Y,
             offset: height,
             edges: Vec::new(),
+            rect: None,
         }
     }
 
@@ -128,6 +141,7 @@ impl PlanarOccluder {
                 normal: self.normal,
                 offset: self.offset + self.normal.dot(t),
                 edges: Vec::new(),
+                rect: None,
             };
         }
         Self::new(self.corners.iter().map(|c| *c + t).collect())
@@ -142,6 +156,7 @@ impl PlanarOccluder {
                 normal: (q * self.normal).normalize(),
                 offset: self.offset,
                 edges: Vec::new(),
+                rect: None,
             };
         }
         Self::new(self.corners.iter().map(|c| q * *c).collect())
@@ -327,7 +342,11 @@ mod tests {
         let big_h = 11;
         let d = generate_directions(&RepulsionParams::with_log2_n(big_h)).unwrap();
         let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
-        let g = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0);
+        // Tipped, so that the cone walk runs (a horizontal ground goes through the
+        // projection: `projected`'s tests).
+        let g = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0)
+            .rotated(glam::Quat::from_rotation_x(0.2));
+        assert!(!g.is_projected_at(Vec3::new(0.0, 1.0, 0.0)));
         let p = SelectParams {
             max_error: 0.0,
             max_solid_angle: 0.02,

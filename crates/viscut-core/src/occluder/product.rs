@@ -79,18 +79,23 @@ struct Walk<'w, 's, 'c> {
     g: &'w mut Cut,
 }
 
+/// Appends node i to `out` unless its value is 0. Written without a branch on the
+/// value: the node is pushed, then dropped again when it is 0, since SVC values
+/// alternate between 0 and nonzero too irregularly for a branch to be predicted
+/// (BENCHMARKS §27); the truncation's own test never fires.
+#[inline]
+pub(super) fn emit(out: &mut MergedCut, i: u32, value: f32) {
+    out.indices.push(i);
+    out.values.push(value);
+    let keep = out.values.len() - usize::from(value == 0.0);
+    out.indices.truncate(keep);
+    out.values.truncate(keep);
+}
+
 impl Walk<'_, '_, '_> {
-    /// Appends node i unless its value is 0. Written without a branch on the value:
-    /// the node is pushed, then dropped again when it is 0, since SVC values alternate
-    /// between 0 and nonzero too irregularly for a branch to be predicted (BENCHMARKS
-    /// §27); the truncation's own test never fires.
     #[inline]
     fn emit(&mut self, i: u32, value: f32) {
-        self.out.indices.push(i);
-        self.out.values.push(value);
-        let keep = self.out.values.len() - usize::from(value == 0.0);
-        self.out.indices.truncate(keep);
-        self.out.values.truncate(keep);
+        emit(self.out, i, value);
     }
 
     /// Tree node i (height h, first leaf s), where the SVC's current node starts at s
@@ -156,7 +161,9 @@ impl PlanarOccluder {
     /// plane ([`PlanarOccluder::cut_above`]), with zero skip and dropped zeros, into `out`
     /// (cleared first): what a merge of the two gives, without making the whole
     /// occlusion cut (see the module docs). `at` is x and its normal; `out` holds the
-    /// result and a buffer for the occlusion cut's pieces.
+    /// result and a buffer for the occlusion cut's pieces. A horizontal ground seen from
+    /// above goes through the gnomonic projection ([`super::projected`]), whose
+    /// occlusion differs only on nodes that straddle x's tangent plane.
     pub fn multiply(
         &self,
         tree: &DirectionTree,
@@ -165,6 +172,12 @@ impl PlanarOccluder {
         out: (&mut MergedCut, &mut Cut),
     ) {
         let (out, g) = out;
+        if let Some(rect) = &self.rect
+            && self.is_projected_at(at.0)
+            && !Silhouette::wholly_below(self, at.0, at.1)
+        {
+            return super::projected::multiply(rect, tree, at, svc, (out, g));
+        }
         out.clear();
         let big_h = tree.height();
         let mut cur = Cursor::new(svc, big_h);

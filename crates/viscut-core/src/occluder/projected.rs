@@ -1,0 +1,580 @@
+//! A cut times a horizontal ground's occlusion cut, through the gnomonic projection
+//! (issue 12; BENCHMARKS §30).
+//!
+//! Seen from a point x at height h above the plane y = y₀, a convex polygon of that plane
+//! with corners p_k blocks exactly the directions whose gnomonic points q(ω)
+//! ([`crate::gnomonic`]) lie in the convex polygon R with corners (p_k − x)_{xz}/h (the
+//! projection maps the plane's lines to lines). For an unturned ground, an axis-aligned
+//! rectangle [x₀, x₁] × [z₀, z₁], R is the rectangle [(x₀ − x_x)/h, (x₁ − x_x)/h] ×
+//! [(z₀ − x_z)/h, (z₁ − x_z)/h]; for a turned one, the intersection of its edges'
+//! half-planes e·q ≥ c. The walk is [`super::product`]'s, with two cheaper
+//! classifications:
+//!
+//! - a node higher than a block (2^6 leaves) is tested by its leaves' bounding box in the
+//!   projection: inside R, every leaf is blocked (V = 0); outside R (beyond one edge),
+//!   every leaf is visible (V = 1); four comparisons for a rectangle, two products per
+//!   edge for a polygon, whose tests keep a margin over rounding so that a box's verdict
+//!   never contradicts a leaf's own test;
+//! - a node within a block is decided by the block's leaf mask (bit s: leaf s visible),
+//!   made once for the block's 64 leaves when the walk first needs it, in a loop without
+//!   branches: the node is uniform iff its bits are.
+//!
+//! The occlusion function is the polygon's own at every leaf (q(ω) ∈ R, closed), with
+//! one "don't care" as in [`PlanarOccluder::cut_above`]: a node whose cone lies wholly
+//! below x's tangent plane, where every SVC is 0, counts as visible. Every claim of a
+//! uniform node is exact, so the occlusion cut inside an SVC node is the zero-threshold
+//! cut of that function (two uniform siblings of equal value are merged, as
+//! [`crate::select::classifier_cut`] merges them), and the product is the merge of the
+//! SVC with it, zeros dropped.
+
+use glam::Vec3;
+
+use super::product::emit;
+use super::{ON_PLANE, PlanarOccluder};
+use crate::cut::{AnyCutRef, Cut};
+use crate::merge::MergedCut;
+use crate::select::NodeClass;
+use crate::tree::{DirectionTree, node_index};
+
+/// log2 of a block's leaves (the leaf mask is one u64).
+const BLOCK_LOG2: u32 = 6;
+
+/// Most corners a horizontal polygon may have to be projected.
+const MAX_CORNERS: usize = 8;
+
+/// A convex polygon of a horizontal plane y = `y`, as the projected walk reads it: an
+/// axis-aligned rectangle (tested with comparisons alone), or any other (a turned ground,
+/// tested against its edges' lines).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct HorizontalPolygon {
+    y: f32,
+    shape: Shape,
+}
+
+/// The polygon's outline in its plane.
+#[derive(Clone, Debug, PartialEq)]
+enum Shape {
+    /// [min x, min z, max x, max z].
+    Rect([f32; 4]),
+    /// Corners (x, z), in order, at most [`MAX_CORNERS`].
+    Convex(Vec<[f32; 2]>),
+}
+
+impl HorizontalPolygon {
+    /// The polygon with these corners (convex, in order), if they lie in one horizontal
+    /// plane (to 10⁻⁶ of their size, as a ground turned about +Y does) and are at most
+    /// [`MAX_CORNERS`].
+    pub(super) fn of(corners: &[Vec3]) -> Option<Self> {
+        if corners.len() < 3 || corners.len() > MAX_CORNERS {
+            return None;
+        }
+        let (lo, hi) = corners.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), c| (lo.min(*c), hi.max(*c)),
+        );
+        let size = (hi - lo).max_element().max(hi.abs().max_element());
+        if hi.y - lo.y > 1e-6 * size || !(hi.x > lo.x && hi.z > lo.z) {
+            return None;
+        }
+        let y = corners.iter().map(|c| c.y).sum::<f32>() / corners.len() as f32;
+        let is_rect = corners.len() == 4
+            && corners
+                .iter()
+                .all(|c| (c.x == lo.x || c.x == hi.x) && (c.z == lo.z || c.z == hi.z))
+            && (0..4).all(|i| {
+                (0..i).all(|j| corners[i].x != corners[j].x || corners[i].z != corners[j].z)
+            });
+        let shape = if is_rect {
+            Shape::Rect([lo.x, lo.z, hi.x, hi.z])
+        } else {
+            Shape::Convex(corners.iter().map(|c| [c.x, c.z]).collect())
+        };
+        Some(Self { y, shape })
+    }
+
+    /// Height of x above the polygon's plane.
+    pub(super) fn height_of(&self, x: Vec3) -> f32 {
+        x.y - self.y
+    }
+
+    /// The polygon in the projection plane of x, at height h above it: the offsets of
+    /// its corners from x's foot over h.
+    fn seen_from(&self, x: Vec3, h: f32) -> Region {
+        match &self.shape {
+            Shape::Rect(r) => Region::Rect([
+                (r[0] - x.x) / h,
+                (r[1] - x.z) / h,
+                (r[2] - x.x) / h,
+                (r[3] - x.z) / h,
+            ]),
+            Shape::Convex(c) => {
+                let q: Vec<[f32; 2]> = c
+                    .iter()
+                    .map(|p| [(p[0] - x.x) / h, (p[1] - x.z) / h])
+                    .collect();
+                Region::convex(&q)
+            }
+        }
+    }
+}
+
+/// The blocked region of the projection plane: q blocked iff q lies in it.
+#[derive(Clone, Copy, Debug)]
+enum Region {
+    /// [min q_x, min q_z, max q_x, max q_z].
+    Rect([f32; 4]),
+    /// Inward edge lines e·q ≥ c as (e_x, e_z, c, margin), `count` of them. A box is
+    /// taken as inside or outside an edge only beyond `margin` (rounding of e·q), so
+    /// that a leaf's own test never contradicts its box's.
+    Convex {
+        edges: [[f32; 4]; MAX_CORNERS],
+        count: usize,
+    },
+}
+
+impl Region {
+    /// The convex polygon with corners q (in order, either orientation).
+    fn convex(q: &[[f32; 2]]) -> Self {
+        let n = q.len();
+        let centre = q.iter().fold([0.0f32; 2], |a, p| {
+            [a[0] + p[0] / n as f32, a[1] + p[1] / n as f32]
+        });
+        let mut edges = [[0.0f32; 4]; MAX_CORNERS];
+        for k in 0..n {
+            let (a, b) = (q[k], q[(k + 1) % n]);
+            let (mut ex, mut ez) = (a[1] - b[1], b[0] - a[0]);
+            if ex * (centre[0] - a[0]) + ez * (centre[1] - a[1]) < 0.0 {
+                (ex, ez) = (-ex, -ez);
+            }
+            let c = ex * a[0] + ez * a[1];
+            let scale =
+                ex.abs() * a[0].abs().max(b[0].abs()) + ez.abs() * a[1].abs().max(b[1].abs());
+            edges[k] = [ex, ez, c, 1e-5 * scale + f32::MIN_POSITIVE];
+        }
+        Region::Convex { edges, count: n }
+    }
+
+    /// Whether the point q is blocked (in the closed region).
+    #[inline]
+    fn contains(&self, qx: f32, qz: f32) -> bool {
+        match self {
+            Region::Rect([x0, z0, x1, z1]) => (qx >= *x0) & (qx <= *x1) & (qz >= *z0) & (qz <= *z1),
+            Region::Convex { edges, count } => edges[..*count]
+                .iter()
+                .fold(true, |inside, e| inside & (e[0] * qx + e[1] * qz >= e[2])),
+        }
+    }
+
+    /// A box [min q_x, min q_z, max q_x, max q_z] against the region: `Some(1.0)` if it
+    /// lies outside, `Some(0.0)` inside, `None` if it may hold both.
+    #[inline]
+    fn classify_box(&self, b: [f32; 4]) -> Option<f32> {
+        match self {
+            Region::Rect([x0, z0, x1, z1]) => {
+                if b[2] < *x0 || b[0] > *x1 || b[3] < *z0 || b[1] > *z1 {
+                    Some(1.0)
+                } else if b[0] >= *x0 && b[2] <= *x1 && b[1] >= *z0 && b[3] <= *z1 {
+                    Some(0.0)
+                } else {
+                    None
+                }
+            }
+            Region::Convex { edges, count } => {
+                if b[0] == f32::INFINITY {
+                    // Every leaf points up.
+                    return Some(1.0);
+                }
+                let mut inside = true;
+                for e in &edges[..*count] {
+                    let (lo_x, hi_x) = if e[0] > 0.0 {
+                        (b[0], b[2])
+                    } else {
+                        (b[2], b[0])
+                    };
+                    let (lo_z, hi_z) = if e[1] > 0.0 {
+                        (b[1], b[3])
+                    } else {
+                        (b[3], b[1])
+                    };
+                    let max = e[0] * hi_x + e[1] * hi_z;
+                    if max < e[2] - e[3] {
+                        return Some(1.0);
+                    }
+                    let min = e[0] * lo_x + e[1] * lo_z;
+                    inside &= min >= e[2] + e[3];
+                }
+                inside.then_some(0.0)
+            }
+        }
+    }
+}
+
+/// The polygon as seen from one point above it: its region R in the projection plane,
+/// the tangent plane, and the current block's mask.
+struct View<'t> {
+    tree: &'t DirectionTree,
+    r: Region,
+    normal: Option<Vec3>,
+    block_h: u32,
+    block: u32,
+    mask: u64,
+}
+
+impl View<'_> {
+    /// Leaf s's bit: 1 where it is visible.
+    #[inline]
+    fn leaf_bit(&mut self, s: u32) -> u64 {
+        let m = self.block_mask(s >> self.block_h);
+        (m >> (s & ((1 << self.block_h) - 1))) & 1
+    }
+
+    /// The mask of block b (bit k: leaf b·2^block_h + k visible), made once.
+    #[inline]
+    fn block_mask(&mut self, b: u32) -> u64 {
+        if self.block != b {
+            self.block = b;
+            self.mask = self.make_mask(b);
+        }
+        self.mask
+    }
+
+    /// Block b's mask, without branches per leaf.
+    fn make_mask(&self, b: u32) -> u64 {
+        let len = 1usize << self.block_h;
+        let start = b as usize * len;
+        let g = self.tree.gnomonic();
+        let qx = &g.leaf_qx()[start..start + len];
+        let qz = &g.leaf_qz()[start..start + len];
+        let mut m = 0u64;
+        match self.r {
+            // The same test as `Region::contains`, written out so that it vectorises.
+            Region::Rect([x0, z0, x1, z1]) => {
+                for k in 0..len {
+                    let inside = (qx[k] >= x0) & (qx[k] <= x1) & (qz[k] >= z0) & (qz[k] <= z1);
+                    m |= u64::from(!inside) << k;
+                }
+            }
+            r @ Region::Convex { .. } => {
+                for k in 0..len {
+                    m |= u64::from(!r.contains(qx[k], qz[k])) << k;
+                }
+            }
+        }
+        m
+    }
+
+    /// Node i (height h, first leaf s): uniform where every leaf is visible (or the node
+    /// is wholly below the tangent plane) or every leaf blocked, else mixed.
+    #[inline]
+    fn classify(&mut self, i: u32, h: u32, s: u32) -> NodeClass {
+        if let Some(n) = self.normal {
+            let [ax, ay, az, bound] = self.tree.node_cone_bounds()[i as usize];
+            if n.dot(Vec3::new(ax, ay, az)) <= -bound {
+                return NodeClass::Uniform(1.0);
+            }
+        }
+        if h <= self.block_h {
+            let m = self.block_mask(s >> self.block_h);
+            let len = 1u32 << h;
+            let full = if len == 64 {
+                u64::MAX
+            } else {
+                (1u64 << len) - 1
+            };
+            let bits = (m >> (s & ((1 << self.block_h) - 1))) & full;
+            return match bits {
+                0 => NodeClass::Uniform(0.0),
+                b if b == full => NodeClass::Uniform(1.0),
+                _ => NodeClass::Mixed,
+            };
+        }
+        let b = self.tree.gnomonic().node_boxes()[i as usize];
+        match self.r.classify_box(b) {
+            Some(g) => NodeClass::Uniform(g),
+            None => NodeClass::Mixed,
+        }
+    }
+}
+
+/// The walk's state: the view, the SVC decoded (heights and values in leaf order), its
+/// current node and first leaf, and the output.
+struct Walk<'w, 't> {
+    view: View<'t>,
+    big_h: u32,
+    hs: &'w [u8],
+    vs: &'w [f32],
+    p: usize,
+    start: u32,
+    out: &'w mut MergedCut,
+}
+
+impl Walk<'_, '_> {
+    /// Tree node i (height h, first leaf s), where the SVC's current node starts at s
+    /// and is no coarser than i.
+    fn node(&mut self, i: u32, h: u32, s: u32) {
+        if u32::from(self.hs[self.p]) == h {
+            let v = self.vs[self.p];
+            if v != 0.0 {
+                self.occlusion(i, h, s, v);
+            }
+            self.p += 1;
+            self.start += 1u32 << h;
+            return;
+        }
+        match self.view.classify(i, h, s) {
+            NodeClass::Uniform(g) => self.copy_span(s + (1u32 << h), g),
+            NodeClass::Mixed => {
+                self.node(2 * i + 1, h - 1, s);
+                self.node(2 * i + 2, h - 1, s + (1u32 << (h - 1)));
+            }
+        }
+    }
+
+    /// The SVC's nodes up to leaf `end`, times g (0 or 1): skipped, or copied with
+    /// their zeros dropped.
+    #[inline]
+    fn copy_span(&mut self, end: u32, g: f32) {
+        let (mut p, mut start) = (self.p, self.start);
+        if g == 0.0 {
+            while start < end {
+                start += 1u32 << self.hs[p];
+                p += 1;
+            }
+        } else {
+            while start < end {
+                let h = u32::from(self.hs[p]);
+                emit(self.out, node_index(self.big_h, h, start), self.vs[p]);
+                start += 1u32 << h;
+                p += 1;
+            }
+        }
+        (self.p, self.start) = (p, start);
+    }
+
+    /// v (an SVC node's value, ≠ 0) times the occlusion cut of node i's span: its
+    /// zero-threshold cut, zeros dropped.
+    fn occlusion(&mut self, i: u32, h: u32, s: u32, v: f32) {
+        if h == 0 {
+            let g = self.view.leaf_bit(s) as f32;
+            emit(self.out, i, v * g);
+            return;
+        }
+        match self.view.classify(i, h, s) {
+            NodeClass::Uniform(g) => emit(self.out, i, v * g),
+            NodeClass::Mixed => {
+                let before = self.out.len();
+                self.occlusion(2 * i + 1, h - 1, s, v);
+                self.occlusion(2 * i + 2, h - 1, s + (1u32 << (h - 1)), v);
+                // Both children wholly visible (a box that met R without a leaf in it):
+                // the zero-threshold cut keeps their parent.
+                let o = &mut *self.out;
+                if o.len() == before + 2
+                    && o.indices[before] == 2 * i + 1
+                    && o.indices[before + 1] == 2 * i + 2
+                {
+                    o.indices.truncate(before);
+                    o.values.truncate(before);
+                    emit(o, i, v);
+                }
+            }
+        }
+    }
+}
+
+/// `svc` times `rect`'s occlusion cut at `at` (x strictly above the plane, and its
+/// normal), into `out` (cleared first); `decoded` holds the SVC decoded. See the module
+/// docs.
+pub(super) fn multiply(
+    rect: &HorizontalPolygon,
+    tree: &DirectionTree,
+    at: (Vec3, Option<Vec3>),
+    svc: AnyCutRef<'_>,
+    out: (&mut MergedCut, &mut Cut),
+) {
+    let (out, decoded) = out;
+    out.clear();
+    let big_h = tree.height();
+    let (x, normal) = at;
+    let h = rect.height_of(x);
+    debug_assert!(h > ON_PLANE);
+    let r = rect.seen_from(x, h);
+    svc.decode_into(big_h, decoded);
+    if decoded.is_empty() {
+        return;
+    }
+    let mut walk = Walk {
+        view: View {
+            tree,
+            r,
+            normal,
+            block_h: BLOCK_LOG2.min(big_h),
+            block: u32::MAX,
+            mask: 0,
+        },
+        big_h,
+        hs: decoded.heights(),
+        vs: decoded.values(),
+        p: 0,
+        start: 0,
+        out,
+    };
+    walk.node(0, big_h, 0);
+}
+
+impl PlanarOccluder {
+    /// Whether [`PlanarOccluder::multiply`] at x goes through the gnomonic projection:
+    /// the occluder is a convex polygon of at most 8 corners in a horizontal plane, and
+    /// x lies above it.
+    pub fn is_projected_at(&self, x: Vec3) -> bool {
+        self.rect
+            .as_ref()
+            .is_some_and(|r| r.height_of(x) > ON_PLANE)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::silhouette::Silhouette;
+    use super::*;
+    use crate::cut::{CutCoding, CutStreams, ValueCoding};
+    use crate::merge::{MergeOp, counter_merge};
+    use crate::select::{CutSelector, ErrorMeasure, SelectParams, classifier_cut};
+    use crate::sphere::{RepulsionParams, generate_directions};
+    use crate::tree::{LeafOrdering, index_first_leaf, index_height};
+
+    /// The occlusion cut the module docs define, made the slow way: every leaf's q
+    /// tested against R, a node uniform iff its leaves are (or wholly below the
+    /// tangent plane), equal siblings merged.
+    fn reference_cut(t: &DirectionTree, r: &Region, n: Vec3) -> Cut {
+        let g = t.gnomonic();
+        let big_h = t.height();
+        let leaf = |s: u32| {
+            let (qx, qz) = (g.leaf_qx()[s as usize], g.leaf_qz()[s as usize]);
+            if r.contains(qx, qz) { 0.0 } else { 1.0 }
+        };
+        let mut out = Cut::default();
+        classifier_cut(
+            big_h,
+            |i| {
+                let [ax, ay, az, b] = t.node_cone_bounds()[i as usize];
+                if n.dot(Vec3::new(ax, ay, az)) <= -b {
+                    return NodeClass::Uniform(1.0);
+                }
+                let (h, s) = (index_height(big_h, i), index_first_leaf(big_h, i));
+                let first = leaf(s);
+                if (s..s + (1 << h)).all(|k| leaf(k) == first) {
+                    NodeClass::Uniform(first)
+                } else {
+                    NodeClass::Mixed
+                }
+            },
+            leaf,
+            &mut out,
+        );
+        out
+    }
+
+    /// The projected product equals the counter merge of the SVC with the reference
+    /// occlusion cut, node for node and bit for bit, anywhere above the ground (over
+    /// it, beside it, a hair above it) for any normal; and its occlusion agrees with
+    /// the ray test of [`PlanarOccluder::blocks`] at the leaves above the tangent plane
+    /// but for leaves within rounding of the outline.
+    #[test]
+    fn the_projected_product_is_the_merge_with_the_rectangles_cut() {
+        let big_h = 11;
+        let d = generate_directions(&RepulsionParams::with_log2_n(big_h)).unwrap();
+        let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
+        let big = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0);
+        // A rectangle small in the projection, whose boxes meet R without a leaf in R.
+        let small = PlanarOccluder::ground(0.0, 0.4, 0.3, 0.01, 0.02);
+        // Turned about +Y: a polygon tested against its edges' lines.
+        let turned = big.rotated(glam::Quat::from_rotation_y(0.3));
+        let turned_small = small.rotated(glam::Quat::from_rotation_y(2.0));
+        let grounds = [&big, &small, &turned, &turned_small];
+        let p = SelectParams {
+            max_error: 0.0,
+            max_solid_angle: f32::INFINITY,
+            measure: ErrorMeasure::MeanAbsolute,
+        };
+        let mut sel = CutSelector::new(big_h);
+        let mut rnd = viscut_testkit::synth::uniform(0x9e37_79b9_7f4a_7c15);
+        let op = MergeOp::product(2)
+            .with_zero_skip(true)
+            .with_drop_zeros(true);
+        let (mut mismatched, mut compared) = (0usize, 0usize);
+        for case in 0..320 {
+            let ground = grounds[case % 4];
+            let rect = ground.rect.clone().expect("a horizontal ground");
+            let lift = if case % 5 == 0 { 1e-4 } else { rnd() * 0.8 };
+            let x = Vec3::new(rnd() * 5.0 - 2.5, lift + 2e-5, rnd() * 4.0 - 2.0);
+            let n = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize_or(Vec3::X);
+            let blob = Vec3::new(rnd() - 0.5, rnd(), rnd() - 0.5).normalize_or(Vec3::Y);
+            let f: Vec<f32> = t
+                .leaf_dirs()
+                .iter()
+                .map(|w| {
+                    let c = n.dot(*w).max(0.0);
+                    if w.dot(blob) > 0.9 { 0.0 } else { c }
+                })
+                .collect();
+            // Every third SVC is a single node: the occlusion cut is made whole.
+            let svc = if case % 3 == 0 {
+                sel.select(&vec![0.5; f.len()], &p)
+            } else {
+                sel.select(&f, &p)
+            };
+            let r = rect.seen_from(x, rect.height_of(x));
+            let occ = reference_cut(&t, &r, n);
+            let a = CutStreams::pack(big_h, CutCoding::Height, ValueCoding::F32, [&svc]);
+            let b = CutStreams::pack(big_h, CutCoding::Height, ValueCoding::F32, [&occ]);
+            let mut want = MergedCut::default();
+            counter_merge(big_h, &[a.height_cut(0), b.height_cut(0)], &op, &mut want);
+            let (mut got, mut decoded) = (MergedCut::default(), Cut::default());
+            multiply(
+                &rect,
+                &t,
+                (x, Some(n)),
+                a.view().cut(0),
+                (&mut got, &mut decoded),
+            );
+            assert_eq!(got, want, "case {case} at {x}, normal {n}");
+            let (mut out, mut buf) = (MergedCut::default(), Cut::default());
+            ground.multiply(&t, (x, Some(n)), a.view().cut(0), (&mut out, &mut buf));
+            if !Silhouette::wholly_below(ground, x, Some(n)) {
+                assert_eq!(out, got, "multiply goes through the projection");
+            }
+            let expanded = occ.expand(big_h);
+            for (s, w) in t.leaf_dirs().iter().enumerate() {
+                if n.dot(*w) > 1e-6 {
+                    compared += 1;
+                    let ray = if ground.blocks(x, *w) { 0.0 } else { 1.0 };
+                    mismatched += usize::from(ray != expanded[s]);
+                }
+            }
+        }
+        assert!(
+            mismatched * 10_000 <= compared,
+            "{mismatched} of {compared} leaves differ from the ray test"
+        );
+    }
+
+    #[test]
+    fn only_horizontal_polygons_are_projected() {
+        let g = PlanarOccluder::ground(0.5, 1.0, -2.0, 0.5, 3.0);
+        assert!(g.is_projected_at(Vec3::new(0.0, 0.6, 0.0)));
+        assert!(!g.is_projected_at(Vec3::new(0.0, 0.5, 0.0)));
+        assert!(!g.is_projected_at(Vec3::new(0.0, 0.2, 0.0)));
+        let turned = g.rotated(glam::Quat::from_rotation_y(0.3));
+        assert!(turned.is_projected_at(Vec3::new(0.0, 0.6, 0.0)));
+        assert!(matches!(
+            turned.rect.as_ref().unwrap().shape,
+            Shape::Convex(_)
+        ));
+        assert!(matches!(g.rect.as_ref().unwrap().shape, Shape::Rect(_)));
+        let tipped = g.rotated(glam::Quat::from_rotation_x(0.1));
+        assert!(!tipped.is_projected_at(Vec3::new(0.0, 3.0, 0.0)));
+        assert!(!PlanarOccluder::plane(0.0).is_projected_at(Vec3::Y));
+        let moved = g.translated(Vec3::new(0.3, 0.1, -0.2));
+        assert!(moved.is_projected_at(Vec3::new(0.0, 0.61, 0.0)));
+    }
+}
