@@ -1,5 +1,5 @@
 //! The direction tree seen through the gnomonic projection onto a horizontal plane
-//! (issue 12: the ground's exact cut at a moved vertex, METHOD.md "Ground").
+//! (issue 12: the ground's exact cut at a moved vertex; DESIGN.md, "Moves").
 //!
 //! A direction ω pointing down (ω_y < 0) from a point x at height h above a horizontal
 //! plane meets it at x + (h / −ω_y) ω, whose horizontal offset from x's foot is h·q(ω)
@@ -11,7 +11,8 @@
 //! (+∞ for ω_y ≥ 0, which never meet the plane from above) are stored once per tree, and
 //! each node keeps the bounding box of its leaves' points. A box inside R means every
 //! leaf of the node is blocked; a box disjoint from R, every leaf visible; both tests are
-//! four comparisons, against the four dot products per edge of a cone test.
+//! four comparisons, against a dot product per edge (four for a rectangle) of a cone
+//! test.
 
 use glam::Vec3;
 

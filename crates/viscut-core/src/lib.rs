@@ -17,6 +17,7 @@
 //! | [`lanes`] | f32 lane groups and vectorisable log2, exp2, pow for shading | "Shading" |
 //! | [`field`] | VCF sample points, lookup and trilinear weights; ground fields for ground receivers | "Cuts", "Rendering" 2; issue 4 §5 |
 //! | [`occluder`] | exact cuts of planar occluders (the ground) | issue 4 §5 |
+//! | [`gnomonic`] | the tree's leaves and nodes projected onto a horizontal plane | issue 12 |
 //! | [`rotate`] | cuts of a turned object's frame brought onto the fixed tree | issue 15 |
 //! | [`svc`] | what an SVC is a cut of, its leaf function (the ground's analytic SVC) | "Shading" (2), "Cuts" |
 //! | [`format`](mod@format) | the cut data file | "The compact cut" |

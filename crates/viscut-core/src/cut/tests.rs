@@ -89,3 +89,30 @@ proptest::proptest! {
         }
     }
 }
+
+/// `decode_into` gives what `to_cut` gives, for both node codings, every value coding,
+/// a one-node cut and one of many.
+#[test]
+fn decode_into_equals_to_cut_for_every_coding() {
+    let big_h = 8;
+    let mut many = Cut::default();
+    for (k, h) in [7u8, 6, 5, 4, 3, 2, 1, 0, 0].iter().enumerate() {
+        many.push(*h, if k % 3 == 0 { 0.0 } else { 1.0 });
+    }
+    let mut one = Cut::default();
+    one.push(big_h as u8, 1.0);
+    assert!(many.validate(big_h).is_ok());
+    for cut in [&many, &one] {
+        for coding in [CutCoding::Height, CutCoding::Index] {
+            for values in [ValueCoding::F32, ValueCoding::U8, ValueCoding::Bit] {
+                let packed = CutStreams::pack(big_h, coding, values, [cut]);
+                let view = packed.view().cut(0);
+                let mut got = Cut::default();
+                got.push(3, 0.5); // cleared first
+                view.decode_into(big_h, &mut got);
+                assert_eq!(got, view.to_cut(big_h).unwrap(), "{coding:?}, {values:?}");
+                assert_eq!(got.heights(), cut.heights());
+            }
+        }
+    }
+}

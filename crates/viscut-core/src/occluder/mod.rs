@@ -17,20 +17,21 @@
 //! store at x with infinite resolution, and it costs a number of node tests proportional
 //! to the polygon's outline on the sphere, not to N.
 //!
-//! A horizontal ground seen from above is multiplied with an SVC through the gnomonic
-//! projection instead ([`projected`]): it blocks the directions whose projections lie
+//! A horizontal ground seen from above is cut, and multiplied with an SVC, through the
+//! gnomonic projection instead (`projected.rs`, `horizontal.rs`): it blocks the directions whose projections lie
 //! in one convex polygon (an axis-aligned rectangle for an unturned ground), tested per
 //! node against precomputed boxes ([`crate::gnomonic`]).
 
 use glam::Vec3;
 
+mod horizontal;
 mod product;
 mod projected;
 mod silhouette;
 
 use crate::cut::Cut;
 use crate::tree::DirectionTree;
-use projected::HorizontalPolygon;
+use horizontal::HorizontalPolygon;
 use silhouette::Silhouette;
 
 /// A convex planar polygon that blocks light (counter-clockwise or clockwise corners).
@@ -239,8 +240,15 @@ impl PlanarOccluder {
     /// that straddles the plane keeps the value the polygon test gives it. The cut is
     /// exact wherever n·ω > 0, so a merge with the SVC gives what the full cut gives;
     /// but only the polygon's outline above the tangent plane is walked, and a polygon
-    /// wholly below it costs one node.
+    /// wholly below it costs one node. A horizontal polygon seen from above is walked
+    /// through the gnomonic projection ([`PlanarOccluder::is_projected_at`]): there a
+    /// node that straddles the tangent plane keeps the polygon's values at its leaves.
     pub fn cut_above(&self, tree: &DirectionTree, x: Vec3, normal: Option<Vec3>, out: &mut Cut) {
+        if let (Some(poly), Some(h)) = (&self.rect, self.projected_height(x))
+            && !Silhouette::wholly_below(self, x, normal)
+        {
+            return projected::occlusion_cut(poly, tree, ((x, normal), h), out);
+        }
         match Silhouette::new(self, tree, x, normal) {
             None => {
                 out.clear();
@@ -342,11 +350,11 @@ mod tests {
         let big_h = 11;
         let d = generate_directions(&RepulsionParams::with_log2_n(big_h)).unwrap();
         let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
-        // Tipped, so that the cone walk runs (a horizontal ground goes through the
-        // projection: `projected`'s tests).
-        let g = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0)
-            .rotated(glam::Quat::from_rotation_x(0.2));
-        assert!(!g.is_projected_at(Vec3::new(0.0, 1.0, 0.0)));
+        // A horizontal ground (the projected walk) and a tipped one (the cone walk).
+        let flat = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0);
+        let tipped = flat.rotated(glam::Quat::from_rotation_x(0.2));
+        assert!(flat.is_projected_at(Vec3::new(0.0, 1.0, 0.0)));
+        assert!(!tipped.is_projected_at(Vec3::new(0.0, 1.0, 0.0)));
         let p = SelectParams {
             max_error: 0.0,
             max_solid_angle: 0.02,
@@ -357,7 +365,8 @@ mod tests {
         let op = MergeOp::product(2)
             .with_zero_skip(true)
             .with_drop_zeros(true);
-        for case in 0..60 {
+        for case in 0..120 {
+            let g = if case % 2 == 0 { &flat } else { &tipped };
             let x = Vec3::new(rnd() * 4.0 - 2.0, rnd() * 0.8 - 0.1, rnd() * 3.0 - 1.5);
             let n = Vec3::new(rnd() - 0.5, rnd() - 0.3, rnd() - 0.5).normalize_or(Vec3::Y);
             // An SVC-like function: visibility times the cosine, with a random blocker.

@@ -162,8 +162,8 @@ impl PlanarOccluder {
     /// (cleared first): what a merge of the two gives, without making the whole
     /// occlusion cut (see the module docs). `at` is x and its normal; `out` holds the
     /// result and a buffer for the occlusion cut's pieces. A horizontal ground seen from
-    /// above goes through the gnomonic projection ([`super::projected`]), whose
-    /// occlusion differs only on nodes that straddle x's tangent plane.
+    /// above goes through the gnomonic projection (`projected.rs`,
+    /// [`PlanarOccluder::is_projected_at`]), as `cut_above` then does too.
     pub fn multiply(
         &self,
         tree: &DirectionTree,
@@ -172,11 +172,10 @@ impl PlanarOccluder {
         out: (&mut MergedCut, &mut Cut),
     ) {
         let (out, g) = out;
-        if let Some(rect) = &self.rect
-            && self.is_projected_at(at.0)
+        if let (Some(poly), Some(h)) = (&self.rect, self.projected_height(at.0))
             && !Silhouette::wholly_below(self, at.0, at.1)
         {
-            return super::projected::multiply(rect, tree, at, svc, (out, g));
+            return super::projected::multiply(poly, tree, (at, h), svc, (out, g));
         }
         out.clear();
         let big_h = tree.height();

@@ -12,15 +12,16 @@
 //!
 //! - a node higher than a block (2^6 leaves) is tested by its leaves' bounding box in the
 //!   projection: inside R, every leaf is blocked (V = 0); outside R (beyond one edge),
-//!   every leaf is visible (V = 1); four comparisons for a rectangle, two products per
-//!   edge for a polygon, whose tests keep a margin over rounding so that a box's verdict
-//!   never contradicts a leaf's own test;
+//!   every leaf is visible (V = 1); four comparisons for a rectangle, four products per
+//!   edge for a polygon (the box's least and greatest e·q), with a small safety gap;
 //! - a node within a block is decided by the block's leaf mask (bit s: leaf s visible),
 //!   made once for the block's 64 leaves when the walk first needs it, in a loop without
 //!   branches: the node is uniform iff its bits are.
 //!
-//! The occlusion function is the polygon's own at every leaf (q(ω) ∈ R, closed), with
-//! one "don't care" as in [`PlanarOccluder::cut_above`]: a node whose cone lies wholly
+//! [`PlanarOccluder::cut_above`] makes the same occlusion cut the same way (so that a
+//! product taken in another order, as the engine's partial products take it, is the
+//! same). The occlusion function is the polygon's own at every leaf (q(ω) ∈ R,
+//! closed), with one "don't care": a node whose cone lies wholly
 //! below x's tangent plane, where every SVC is 0, counts as visible. Every claim of a
 //! uniform node is exact, so the occlusion cut inside an SVC node is the zero-threshold
 //! cut of that function (two uniform siblings of equal value are merged, as
@@ -29,6 +30,7 @@
 
 use glam::Vec3;
 
+use super::horizontal::{HorizontalPolygon, Region};
 use super::product::emit;
 use super::{ON_PLANE, PlanarOccluder};
 use crate::cut::{AnyCutRef, Cut};
@@ -38,176 +40,6 @@ use crate::tree::{DirectionTree, node_index};
 
 /// log2 of a block's leaves (the leaf mask is one u64).
 const BLOCK_LOG2: u32 = 6;
-
-/// Most corners a horizontal polygon may have to be projected.
-const MAX_CORNERS: usize = 8;
-
-/// A convex polygon of a horizontal plane y = `y`, as the projected walk reads it: an
-/// axis-aligned rectangle (tested with comparisons alone), or any other (a turned ground,
-/// tested against its edges' lines).
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct HorizontalPolygon {
-    y: f32,
-    shape: Shape,
-}
-
-/// The polygon's outline in its plane.
-#[derive(Clone, Debug, PartialEq)]
-enum Shape {
-    /// [min x, min z, max x, max z].
-    Rect([f32; 4]),
-    /// Corners (x, z), in order, at most [`MAX_CORNERS`].
-    Convex(Vec<[f32; 2]>),
-}
-
-impl HorizontalPolygon {
-    /// The polygon with these corners (convex, in order), if they lie in one horizontal
-    /// plane (to 10⁻⁶ of their size, as a ground turned about +Y does) and are at most
-    /// [`MAX_CORNERS`].
-    pub(super) fn of(corners: &[Vec3]) -> Option<Self> {
-        if corners.len() < 3 || corners.len() > MAX_CORNERS {
-            return None;
-        }
-        let (lo, hi) = corners.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), c| (lo.min(*c), hi.max(*c)),
-        );
-        let size = (hi - lo).max_element().max(hi.abs().max_element());
-        if hi.y - lo.y > 1e-6 * size || !(hi.x > lo.x && hi.z > lo.z) {
-            return None;
-        }
-        let y = corners.iter().map(|c| c.y).sum::<f32>() / corners.len() as f32;
-        let is_rect = corners.len() == 4
-            && corners
-                .iter()
-                .all(|c| (c.x == lo.x || c.x == hi.x) && (c.z == lo.z || c.z == hi.z))
-            && (0..4).all(|i| {
-                (0..i).all(|j| corners[i].x != corners[j].x || corners[i].z != corners[j].z)
-            });
-        let shape = if is_rect {
-            Shape::Rect([lo.x, lo.z, hi.x, hi.z])
-        } else {
-            Shape::Convex(corners.iter().map(|c| [c.x, c.z]).collect())
-        };
-        Some(Self { y, shape })
-    }
-
-    /// Height of x above the polygon's plane.
-    pub(super) fn height_of(&self, x: Vec3) -> f32 {
-        x.y - self.y
-    }
-
-    /// The polygon in the projection plane of x, at height h above it: the offsets of
-    /// its corners from x's foot over h.
-    fn seen_from(&self, x: Vec3, h: f32) -> Region {
-        match &self.shape {
-            Shape::Rect(r) => Region::Rect([
-                (r[0] - x.x) / h,
-                (r[1] - x.z) / h,
-                (r[2] - x.x) / h,
-                (r[3] - x.z) / h,
-            ]),
-            Shape::Convex(c) => {
-                let q: Vec<[f32; 2]> = c
-                    .iter()
-                    .map(|p| [(p[0] - x.x) / h, (p[1] - x.z) / h])
-                    .collect();
-                Region::convex(&q)
-            }
-        }
-    }
-}
-
-/// The blocked region of the projection plane: q blocked iff q lies in it.
-#[derive(Clone, Copy, Debug)]
-enum Region {
-    /// [min q_x, min q_z, max q_x, max q_z].
-    Rect([f32; 4]),
-    /// Inward edge lines e·q ≥ c as (e_x, e_z, c, margin), `count` of them. A box is
-    /// taken as inside or outside an edge only beyond `margin` (rounding of e·q), so
-    /// that a leaf's own test never contradicts its box's.
-    Convex {
-        edges: [[f32; 4]; MAX_CORNERS],
-        count: usize,
-    },
-}
-
-impl Region {
-    /// The convex polygon with corners q (in order, either orientation).
-    fn convex(q: &[[f32; 2]]) -> Self {
-        let n = q.len();
-        let centre = q.iter().fold([0.0f32; 2], |a, p| {
-            [a[0] + p[0] / n as f32, a[1] + p[1] / n as f32]
-        });
-        let mut edges = [[0.0f32; 4]; MAX_CORNERS];
-        for k in 0..n {
-            let (a, b) = (q[k], q[(k + 1) % n]);
-            let (mut ex, mut ez) = (a[1] - b[1], b[0] - a[0]);
-            if ex * (centre[0] - a[0]) + ez * (centre[1] - a[1]) < 0.0 {
-                (ex, ez) = (-ex, -ez);
-            }
-            let c = ex * a[0] + ez * a[1];
-            let scale =
-                ex.abs() * a[0].abs().max(b[0].abs()) + ez.abs() * a[1].abs().max(b[1].abs());
-            edges[k] = [ex, ez, c, 1e-5 * scale + f32::MIN_POSITIVE];
-        }
-        Region::Convex { edges, count: n }
-    }
-
-    /// Whether the point q is blocked (in the closed region).
-    #[inline]
-    fn contains(&self, qx: f32, qz: f32) -> bool {
-        match self {
-            Region::Rect([x0, z0, x1, z1]) => (qx >= *x0) & (qx <= *x1) & (qz >= *z0) & (qz <= *z1),
-            Region::Convex { edges, count } => edges[..*count]
-                .iter()
-                .fold(true, |inside, e| inside & (e[0] * qx + e[1] * qz >= e[2])),
-        }
-    }
-
-    /// A box [min q_x, min q_z, max q_x, max q_z] against the region: `Some(1.0)` if it
-    /// lies outside, `Some(0.0)` inside, `None` if it may hold both.
-    #[inline]
-    fn classify_box(&self, b: [f32; 4]) -> Option<f32> {
-        match self {
-            Region::Rect([x0, z0, x1, z1]) => {
-                if b[2] < *x0 || b[0] > *x1 || b[3] < *z0 || b[1] > *z1 {
-                    Some(1.0)
-                } else if b[0] >= *x0 && b[2] <= *x1 && b[1] >= *z0 && b[3] <= *z1 {
-                    Some(0.0)
-                } else {
-                    None
-                }
-            }
-            Region::Convex { edges, count } => {
-                if b[0] == f32::INFINITY {
-                    // Every leaf points up.
-                    return Some(1.0);
-                }
-                let mut inside = true;
-                for e in &edges[..*count] {
-                    let (lo_x, hi_x) = if e[0] > 0.0 {
-                        (b[0], b[2])
-                    } else {
-                        (b[2], b[0])
-                    };
-                    let (lo_z, hi_z) = if e[1] > 0.0 {
-                        (b[1], b[3])
-                    } else {
-                        (b[3], b[1])
-                    };
-                    let max = e[0] * hi_x + e[1] * hi_z;
-                    if max < e[2] - e[3] {
-                        return Some(1.0);
-                    }
-                    let min = e[0] * lo_x + e[1] * lo_z;
-                    inside &= min >= e[2] + e[3];
-                }
-                inside.then_some(0.0)
-            }
-        }
-    }
-}
 
 /// The polygon as seen from one point above it: its region R in the projection plane,
 /// the tangent plane, and the current block's mask.
@@ -238,7 +70,7 @@ impl View<'_> {
         self.mask
     }
 
-    /// Block b's mask, without branches per leaf.
+    /// Block b's mask (without branches per leaf for a rectangle).
     fn make_mask(&self, b: u32) -> u64 {
         let len = 1usize << self.block_h;
         let start = b as usize * len;
@@ -247,7 +79,8 @@ impl View<'_> {
         let qz = &g.leaf_qz()[start..start + len];
         let mut m = 0u64;
         match self.r {
-            // The same test as `Region::contains`, written out so that it vectorises.
+            // The same test as `Region::contains`, written out so that it vectorises
+            // (a polygon's loop below is not free of branches).
             Region::Rect([x0, z0, x1, z1]) => {
                 for k in 0..len {
                     let inside = (qx[k] >= x0) & (qx[k] <= x1) & (qz[k] >= z0) & (qz[k] <= z1);
@@ -375,42 +208,80 @@ impl Walk<'_, '_> {
                     o.indices.truncate(before);
                     o.values.truncate(before);
                     emit(o, i, v);
+                    #[cfg(test)]
+                    tests::SIBLING_MERGES.with(|m| m.set(m.get() + 1));
                 }
             }
         }
     }
 }
 
-/// `svc` times `rect`'s occlusion cut at `at` (x strictly above the plane, and its
+impl<'t> View<'t> {
+    /// `poly` seen from x (with its normal) at height h above it.
+    fn new(
+        poly: &HorizontalPolygon,
+        tree: &'t DirectionTree,
+        at: (Vec3, Option<Vec3>),
+        h: f32,
+    ) -> Self {
+        debug_assert!(h > ON_PLANE);
+        Self {
+            tree,
+            r: poly.seen_from(at.0, h),
+            normal: at.1,
+            block_h: BLOCK_LOG2.min(tree.height()),
+            block: u32::MAX,
+            mask: 0,
+        }
+    }
+
+    /// The occlusion cut of node i's span (height h, first leaf s) into `out`: its
+    /// zero-threshold cut, two uniform siblings of equal value merged.
+    fn cut(&mut self, i: u32, h: u32, s: u32, out: &mut Cut) {
+        if h == 0 {
+            out.push(0, self.leaf_bit(s) as f32);
+            return;
+        }
+        match self.classify(i, h, s) {
+            NodeClass::Uniform(g) => out.push(h as u8, g),
+            NodeClass::Mixed => {
+                let before = out.len();
+                self.cut(2 * i + 1, h - 1, s, out);
+                self.cut(2 * i + 2, h - 1, s + (1u32 << (h - 1)), out);
+                let (hs, vs) = (out.heights(), out.values());
+                if out.len() == before + 2
+                    && u32::from(hs[before]) == h - 1
+                    && u32::from(hs[before + 1]) == h - 1
+                    && vs[before] == vs[before + 1]
+                {
+                    let v = vs[before];
+                    out.truncate(before);
+                    out.push(h as u8, v);
+                }
+            }
+        }
+    }
+}
+
+/// `svc` times `poly`'s occlusion cut at `at` (x, at height h above the plane, and its
 /// normal), into `out` (cleared first); `decoded` holds the SVC decoded. See the module
 /// docs.
 pub(super) fn multiply(
-    rect: &HorizontalPolygon,
+    poly: &HorizontalPolygon,
     tree: &DirectionTree,
-    at: (Vec3, Option<Vec3>),
+    at: ((Vec3, Option<Vec3>), f32),
     svc: AnyCutRef<'_>,
     out: (&mut MergedCut, &mut Cut),
 ) {
     let (out, decoded) = out;
     out.clear();
     let big_h = tree.height();
-    let (x, normal) = at;
-    let h = rect.height_of(x);
-    debug_assert!(h > ON_PLANE);
-    let r = rect.seen_from(x, h);
     svc.decode_into(big_h, decoded);
     if decoded.is_empty() {
         return;
     }
     let mut walk = Walk {
-        view: View {
-            tree,
-            r,
-            normal,
-            block_h: BLOCK_LOG2.min(big_h),
-            block: u32::MAX,
-            mask: 0,
-        },
+        view: View::new(poly, tree, at.0, at.1),
         big_h,
         hs: decoded.heights(),
         vs: decoded.values(),
@@ -421,26 +292,51 @@ pub(super) fn multiply(
     walk.node(0, big_h, 0);
 }
 
+/// `poly`'s occlusion cut at `at` (x, at height h above the plane, and its normal), the
+/// cut [`multiply`] multiplies with, into `out` (cleared first).
+pub(super) fn occlusion_cut(
+    poly: &HorizontalPolygon,
+    tree: &DirectionTree,
+    at: ((Vec3, Option<Vec3>), f32),
+    out: &mut Cut,
+) {
+    out.clear();
+    View::new(poly, tree, at.0, at.1).cut(0, tree.height(), 0, out);
+}
+
 impl PlanarOccluder {
-    /// Whether [`PlanarOccluder::multiply`] at x goes through the gnomonic projection:
-    /// the occluder is a convex polygon of at most 8 corners in a horizontal plane, and
-    /// x lies above it.
+    /// Whether [`PlanarOccluder::multiply`] and [`PlanarOccluder::cut_above`] at x go
+    /// through the gnomonic projection: the occluder is a convex polygon of at most 8
+    /// corners in a horizontal plane, and x lies above it (off it by more than
+    /// [`ON_PLANE`]). Where the polygon lies wholly below x's tangent plane both give
+    /// the cut visible everywhere, as the cone walk does.
     pub fn is_projected_at(&self, x: Vec3) -> bool {
-        self.rect
-            .as_ref()
-            .is_some_and(|r| r.height_of(x) > ON_PLANE)
+        self.projected_height(x).is_some()
+    }
+
+    /// x's height above the plane if the occlusion cut at x goes through the projection.
+    pub(super) fn projected_height(&self, x: Vec3) -> Option<f32> {
+        self.rect.as_ref()?;
+        let up: i8 = if self.normal().y > 0.0 { 1 } else { -1 };
+        (self.side(x) == up).then(|| self.distance(x).abs())
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::horizontal::Shape;
     use super::super::silhouette::Silhouette;
     use super::*;
-    use crate::cut::{CutCoding, CutStreams, ValueCoding};
+    use crate::cut::{Cut, CutCoding, CutStreams, ValueCoding};
     use crate::merge::{MergeOp, counter_merge};
     use crate::select::{CutSelector, ErrorMeasure, SelectParams, classifier_cut};
     use crate::sphere::{RepulsionParams, generate_directions};
     use crate::tree::{LeafOrdering, index_first_leaf, index_height};
+
+    thread_local! {
+        /// How often the walk merged two visible siblings back into their parent.
+        pub(super) static SIBLING_MERGES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
 
     /// The occlusion cut the module docs define, made the slow way: every leaf's q
     /// tested against R, a node uniform iff its leaves are (or wholly below the
@@ -480,9 +376,21 @@ mod tests {
     /// the ray test of [`PlanarOccluder::blocks`] at the leaves above the tangent plane
     /// but for leaves within rounding of the outline.
     #[test]
-    fn the_projected_product_is_the_merge_with_the_rectangles_cut() {
-        let big_h = 11;
-        let d = generate_directions(&RepulsionParams::with_log2_n(big_h)).unwrap();
+    fn the_projected_product_is_the_merge_with_the_polygons_cut() {
+        // Trees whose blocks are 2^6 leaves, and smaller ones (the root a block).
+        for (big_h, cases) in [(11, 320), (6, 80), (4, 80)] {
+            check_products(big_h, cases);
+        }
+        assert!(
+            SIBLING_MERGES.with(|m| m.get()) > 0,
+            "a box that met R with no leaf in it"
+        );
+    }
+
+    fn check_products(big_h: u32, cases: usize) {
+        // The generator makes at least 2^6 directions; a smaller tree takes the first.
+        let mut d = generate_directions(&RepulsionParams::with_log2_n(big_h.max(6))).unwrap();
+        d.truncate(1 << big_h);
         let t = DirectionTree::build(&d, LeafOrdering::MedianSplit).unwrap();
         let big = PlanarOccluder::ground(0.0, 0.2, -0.1, 1.5, 1.0);
         // A rectangle small in the projection, whose boxes meet R without a leaf in R.
@@ -502,29 +410,29 @@ mod tests {
             .with_zero_skip(true)
             .with_drop_zeros(true);
         let (mut mismatched, mut compared) = (0usize, 0usize);
-        for case in 0..320 {
+        for case in 0..cases {
             let ground = grounds[case % 4];
             let rect = ground.rect.clone().expect("a horizontal ground");
             let lift = if case % 5 == 0 { 1e-4 } else { rnd() * 0.8 };
             let x = Vec3::new(rnd() * 5.0 - 2.5, lift + 2e-5, rnd() * 4.0 - 2.0);
             let n = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize_or(Vec3::X);
+            // Every seventh point has no surface: no tangent plane.
+            let normal = (case % 7 != 0).then_some(n);
+            let n = normal.unwrap_or(Vec3::ZERO);
             let blob = Vec3::new(rnd() - 0.5, rnd(), rnd() - 0.5).normalize_or(Vec3::Y);
-            let f: Vec<f32> = t
-                .leaf_dirs()
-                .iter()
-                .map(|w| {
-                    let c = n.dot(*w).max(0.0);
-                    if w.dot(blob) > 0.9 { 0.0 } else { c }
-                })
-                .collect();
             // Every third SVC is a single node: the occlusion cut is made whole.
-            let svc = if case % 3 == 0 {
-                sel.select(&vec![0.5; f.len()], &p)
-            } else {
-                sel.select(&f, &p)
-            };
-            let r = rect.seen_from(x, rect.height_of(x));
+            let svc = svc_like(&t, (n, blob), case % 3 == 0, (&mut sel, &p));
+            let h = ground.projected_height(x).expect("above the ground");
+            let r = rect.seen_from(x, h);
             let occ = reference_cut(&t, &r, n);
+            if !Silhouette::wholly_below(ground, x, normal) {
+                let mut cut = Cut::default();
+                ground.cut_above(&t, x, normal, &mut cut);
+                assert_eq!(
+                    cut, occ,
+                    "case {case}: cut_above is the occlusion multiplied"
+                );
+            }
             let a = CutStreams::pack(big_h, CutCoding::Height, ValueCoding::F32, [&svc]);
             let b = CutStreams::pack(big_h, CutCoding::Height, ValueCoding::F32, [&occ]);
             let mut want = MergedCut::default();
@@ -533,19 +441,19 @@ mod tests {
             multiply(
                 &rect,
                 &t,
-                (x, Some(n)),
+                ((x, normal), h),
                 a.view().cut(0),
                 (&mut got, &mut decoded),
             );
-            assert_eq!(got, want, "case {case} at {x}, normal {n}");
+            assert_eq!(got, want, "case {case} at {x}, normal {normal:?}");
             let (mut out, mut buf) = (MergedCut::default(), Cut::default());
-            ground.multiply(&t, (x, Some(n)), a.view().cut(0), (&mut out, &mut buf));
-            if !Silhouette::wholly_below(ground, x, Some(n)) {
+            ground.multiply(&t, (x, normal), a.view().cut(0), (&mut out, &mut buf));
+            if !Silhouette::wholly_below(ground, x, normal) {
                 assert_eq!(out, got, "multiply goes through the projection");
             }
             let expanded = occ.expand(big_h);
             for (s, w) in t.leaf_dirs().iter().enumerate() {
-                if n.dot(*w) > 1e-6 {
+                if normal.is_none_or(|n| n.dot(*w) > 1e-6) {
                     compared += 1;
                     let ray = if ground.blocks(x, *w) { 0.0 } else { 1.0 };
                     mismatched += usize::from(ray != expanded[s]);
@@ -556,6 +464,28 @@ mod tests {
             mismatched * 10_000 <= compared,
             "{mismatched} of {compared} leaves differ from the ray test"
         );
+    }
+
+    /// An SVC-like cut: the cosine about n with a blocker about `blob`, or one node.
+    fn svc_like(
+        t: &DirectionTree,
+        (n, blob): (Vec3, Vec3),
+        whole: bool,
+        (sel, p): (&mut CutSelector, &SelectParams),
+    ) -> Cut {
+        let f: Vec<f32> = t
+            .leaf_dirs()
+            .iter()
+            .map(|w| {
+                let c = n.dot(*w).max(0.0);
+                match () {
+                    _ if whole => 0.5,
+                    _ if w.dot(blob) > 0.9 => 0.0,
+                    _ => c,
+                }
+            })
+            .collect();
+        sel.select(&f, p)
     }
 
     #[test]
