@@ -167,21 +167,41 @@ impl Walk<'_, '_> {
     /// their zeros dropped.
     #[inline]
     fn copy_span(&mut self, end: u32, g: f32) {
-        let (mut p, mut start) = (self.p, self.start);
-        if g == 0.0 {
-            while start < end {
-                start += 1u32 << self.hs[p];
-                p += 1;
-            }
-        } else {
-            while start < end {
-                let h = u32::from(self.hs[p]);
-                emit(self.out, node_index(self.big_h, h, start), self.vs[p]);
-                start += 1u32 << h;
-                p += 1;
-            }
+        let (first, mut p, mut start) = (self.p, self.p, self.start);
+        while start < end {
+            start += 1u32 << self.hs[p];
+            p += 1;
+        }
+        if g != 0.0 {
+            self.copy_nodes(first..p, self.start);
         }
         (self.p, self.start) = (p, start);
+    }
+
+    /// Appends the SVC's nodes `range` (the first starting at leaf `start`), zeros
+    /// dropped: all of them first, then compacted in place without a branch on the
+    /// value (SVC values alternate too irregularly for one to be predicted; §27).
+    fn copy_nodes(&mut self, range: std::ops::Range<usize>, mut start: u32) {
+        let big_h = self.big_h;
+        let base = self.out.len();
+        let (hs, vs) = (&self.hs[range.clone()], &self.vs[range]);
+        self.out.indices.extend(hs.iter().map(|&h| {
+            let i = node_index(big_h, u32::from(h), start);
+            start += 1u32 << h;
+            i
+        }));
+        self.out.values.extend_from_slice(vs);
+        let idx = &mut self.out.indices[base..];
+        let val = &mut self.out.values[base..];
+        let mut w = 0;
+        for r in 0..idx.len() {
+            let (i, v) = (idx[r], val[r]);
+            idx[w] = i;
+            val[w] = v;
+            w += usize::from(v != 0.0);
+        }
+        self.out.indices.truncate(base + w);
+        self.out.values.truncate(base + w);
     }
 
     /// v (an SVC node's value, ≠ 0) times the occlusion cut of node i's span: its
