@@ -162,6 +162,19 @@ impl MergedCut {
         self.indices.is_empty()
     }
 
+    /// Appends node `index` unless its value is 0. Written without a branch on the
+    /// value: the node is pushed, then dropped again when it is 0, since SVC values
+    /// alternate between 0 and nonzero too irregularly for a branch to be predicted
+    /// (BENCHMARKS §27); the truncation's own test never fires.
+    #[inline]
+    pub fn push_nonzero(&mut self, index: u32, value: f32) {
+        self.indices.push(index);
+        self.values.push(value);
+        let keep = self.values.len() - usize::from(value == 0.0);
+        self.indices.truncate(keep);
+        self.values.truncate(keep);
+    }
+
     #[inline(always)]
     pub(super) fn push(&mut self, index: u32, value: f32) {
         self.indices.push(index);

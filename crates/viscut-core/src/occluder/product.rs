@@ -79,23 +79,10 @@ struct Walk<'w, 's, 'c> {
     g: &'w mut Cut,
 }
 
-/// Appends node i to `out` unless its value is 0. Written without a branch on the
-/// value: the node is pushed, then dropped again when it is 0, since SVC values
-/// alternate between 0 and nonzero too irregularly for a branch to be predicted
-/// (BENCHMARKS §27); the truncation's own test never fires.
-#[inline]
-pub(super) fn emit(out: &mut MergedCut, i: u32, value: f32) {
-    out.indices.push(i);
-    out.values.push(value);
-    let keep = out.values.len() - usize::from(value == 0.0);
-    out.indices.truncate(keep);
-    out.values.truncate(keep);
-}
-
 impl Walk<'_, '_, '_> {
     #[inline]
     fn emit(&mut self, i: u32, value: f32) {
-        emit(self.out, i, value);
+        self.out.push_nonzero(i, value);
     }
 
     /// Tree node i (height h, first leaf s), where the SVC's current node starts at s

@@ -31,7 +31,6 @@
 use glam::Vec3;
 
 use super::horizontal::{HorizontalPolygon, Region};
-use super::product::emit;
 use super::{ON_PLANE, PlanarOccluder};
 use crate::cut::{AnyCutRef, Cut};
 use crate::merge::MergedCut;
@@ -209,11 +208,11 @@ impl Walk<'_, '_> {
     fn occlusion(&mut self, i: u32, h: u32, s: u32, v: f32) {
         if h == 0 {
             let g = self.view.leaf_bit(s) as f32;
-            emit(self.out, i, v * g);
+            self.out.push_nonzero(i, v * g);
             return;
         }
         match self.view.classify(i, h, s) {
-            NodeClass::Uniform(g) => emit(self.out, i, v * g),
+            NodeClass::Uniform(g) => self.out.push_nonzero(i, v * g),
             NodeClass::Mixed => {
                 let before = self.out.len();
                 self.occlusion(2 * i + 1, h - 1, s, v);
@@ -227,7 +226,7 @@ impl Walk<'_, '_> {
                 {
                     o.indices.truncate(before);
                     o.values.truncate(before);
-                    emit(o, i, v);
+                    o.push_nonzero(i, v);
                     #[cfg(test)]
                     tests::SIBLING_MERGES.with(|m| m.set(m.get() + 1));
                 }
