@@ -244,9 +244,7 @@ impl PlanarOccluder {
     /// through the gnomonic projection ([`PlanarOccluder::is_projected_at`]): there a
     /// node that straddles the tangent plane keeps the polygon's values at its leaves.
     pub fn cut_above(&self, tree: &DirectionTree, x: Vec3, normal: Option<Vec3>, out: &mut Cut) {
-        if let (Some(poly), Some(h)) = (&self.rect, self.projected_height(x))
-            && !Silhouette::wholly_below(self, x, normal)
-        {
+        if let Some((poly, h)) = self.projection(x, normal) {
             return projected::occlusion_cut(poly, tree, ((x, normal), h), out);
         }
         match Silhouette::new(self, tree, x, normal) {

@@ -159,9 +159,7 @@ impl PlanarOccluder {
         out: (&mut MergedCut, &mut Cut),
     ) {
         let (out, g) = out;
-        if let (Some(poly), Some(h)) = (&self.rect, self.projected_height(at.0))
-            && !Silhouette::wholly_below(self, at.0, at.1)
-        {
+        if let Some((poly, h)) = self.projection(at.0, at.1) {
             return super::projected::multiply(poly, tree, (at, h), svc, (out, g));
         }
         out.clear();

@@ -31,6 +31,7 @@
 use glam::Vec3;
 
 use super::horizontal::{HorizontalPolygon, Region};
+use super::silhouette::Silhouette;
 use super::{ON_PLANE, PlanarOccluder};
 use crate::cut::{AnyCutRef, Cut};
 use crate::merge::MergedCut;
@@ -333,6 +334,18 @@ impl PlanarOccluder {
         self.projected_height(x).is_some()
     }
 
+    /// The polygon and x's height above it, where the occlusion cut at x (with its
+    /// normal) goes through the projection: `multiply`'s and `cut_above`'s one test.
+    pub(super) fn projection(
+        &self,
+        x: Vec3,
+        normal: Option<Vec3>,
+    ) -> Option<(&HorizontalPolygon, f32)> {
+        let h = self.projected_height(x)?;
+        let poly = self.rect.as_ref()?;
+        (!Silhouette::wholly_below(self, x, normal)).then_some((poly, h))
+    }
+
     /// x's height above the plane if the occlusion cut at x goes through the projection.
     pub(super) fn projected_height(&self, x: Vec3) -> Option<f32> {
         self.rect.as_ref()?;
@@ -344,7 +357,6 @@ impl PlanarOccluder {
 #[cfg(test)]
 mod tests {
     use super::super::horizontal::Shape;
-    use super::super::silhouette::Silhouette;
     use super::*;
     use crate::cut::{Cut, CutCoding, CutStreams, ValueCoding};
     use crate::merge::{MergeOp, counter_merge};
