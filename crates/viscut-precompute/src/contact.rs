@@ -135,12 +135,11 @@ fn score(
     prefix: &[f64],
     near: &impl Fn(&RefineLeaf) -> bool,
 ) -> f64 {
-    let corners = l.corners.map(|i| cuts.get(i));
     if !near(l) {
         return 0.0;
     }
     match l.parent {
-        None => spread(&corners, prefix),
+        None => spread(&l.corners.map(|i| cuts.get(i)), prefix),
         Some([a, b, c, d, m]) => {
             nonlinearity([a, b, c, d].map(|i| cuts.get(i)), cuts.get(m), prefix)
         }

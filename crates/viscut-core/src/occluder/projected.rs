@@ -341,8 +341,8 @@ impl PlanarOccluder {
         x: Vec3,
         normal: Option<Vec3>,
     ) -> Option<(&HorizontalPolygon, f32)> {
-        let h = self.projected_height(x)?;
         let poly = self.rect.as_ref()?;
+        let h = self.projected_height(x)?;
         (!Silhouette::wholly_below(self, x, normal)).then_some((poly, h))
     }
 

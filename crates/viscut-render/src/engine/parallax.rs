@@ -399,10 +399,13 @@ impl Parallax<'_> {
         let l = gf.lookup(rel)?;
         // A refined cell has a refinement point among its corners (its centre or an edge
         // midpoint of the cell it was split from).
-        let refined = (0..4).any(|i| l.weights[i] > 0.0 && gf.is_refinement_point(l.points[i]));
-        let pivot = match (refined, self.contact) {
-            (true, Some(o)) => Pivot::Outline(o),
-            _ => self.pivot?,
+        // Looked for only where an outline would be used.
+        let refined = |l: &viscut_core::field::GroundLookup| {
+            (0..4).any(|i| l.weights[i] > 0.0 && gf.is_refinement_point(l.points[i]))
+        };
+        let pivot = match self.contact.filter(|_| refined(&l)) {
+            Some(o) => Pivot::Outline(o),
+            None => self.pivot?,
         };
         let cuts = data.ground_streams()?;
         let big_h = self.tree.height();
